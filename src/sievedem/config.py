@@ -1,0 +1,91 @@
+"""Config validation with one-line errors, and the fidelity preset in force."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+
+class ConfigError(ValueError):
+    """A config value is missing, unknown or out of range."""
+
+
+def _key(path) -> str:
+    return ".".join(str(p) for p in path) or "<top level>"
+
+
+def _allowed(error: jsonschema.ValidationError) -> str:
+    """What the schema allows, in words, for the failed keyword."""
+    v, s = error.validator, error.validator_value
+    words = {
+        "enum": lambda: "one of " + ", ".join(map(str, s)),
+        "minimum": lambda: f">= {s}",
+        "exclusiveMinimum": lambda: f"> {s}",
+        "maximum": lambda: f"<= {s}",
+        "exclusiveMaximum": lambda: f"< {s}",
+        "type": lambda: f"of type {s}",
+        "minItems": lambda: f"a list of at least {s} item(s)",
+        "maxItems": lambda: f"a list of at most {s} item(s)",
+        "uniqueItems": lambda: "a list without repeated items",
+    }
+    text = words.get(v, lambda: error.message)()
+    description = error.schema.get("description")
+    return f"{text} ({description})" if description else text
+
+
+def format_error(error: jsonschema.ValidationError) -> str:
+    """One line: the key, the bad value and what is allowed."""
+    path = list(error.absolute_path)
+    if error.validator == "additionalProperties":
+        known = sorted(error.schema.get("properties", {}))
+        unknown = sorted(set(error.instance) - set(known))
+        keys = ", ".join(_key([*path, k]) for k in unknown)
+        return f"config error: unknown key {keys}: allowed keys here are {', '.join(known)}"
+    if error.validator == "required":
+        missing = error.message.split("'")[1]
+        return f"config error: {_key([*path, missing])} is missing: it is required"
+    value = json.dumps(error.instance) if not isinstance(error.instance, dict) else "{...}"
+    return f"config error: {_key(path)} = {value} is not allowed: must be {_allowed(error)}"
+
+
+def _range_checks(config: dict) -> list[str]:
+    """Checks a JSON schema cannot express."""
+    problems = []
+    for key in ("restitution_range", "friction_range"):
+        low, high = config["tube"][key]
+        if low > high:
+            problems.append(
+                f"config error: tube.{key} = [{low}, {high}] is not allowed: "
+                "must be [low, high] with low <= high"
+            )
+    return problems
+
+
+def validate_config(config: dict, schema_path: str | Path) -> dict:
+    """Validate `config` in place (defaults filled) or raise ConfigError, one line per problem."""
+    schema = yaml.safe_load(Path(schema_path).read_text())
+    validator = jsonschema.Draft7Validator(schema)
+    errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
+    problems = [format_error(e) for e in errors] or _range_checks(config)
+    if problems:
+        raise ConfigError("\n".join(problems))
+    from snakemake.utils import validate  # the workflow's own validator fills defaults
+
+    validate(config, str(schema_path))
+    return config
+
+
+def preset(config: dict) -> dict:
+    """The cost factors of the fidelity in force."""
+    return dict(config["presets"][config["fidelity"]], fidelity=config["fidelity"])
+
+
+def section_sha256(section: Any) -> str:
+    """Stable checksum of a config slice (recorded in outputs as provenance)."""
+    text = json.dumps(section, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()

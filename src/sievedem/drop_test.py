@@ -1,0 +1,86 @@
+"""Virtual drop test (Section 2.4.1.1, Eq. 8): a sphere dropped onto a steel plane in LIGGGHTS.
+
+The restitution set in LIGGGHTS is measured back from the rebound height, as the thesis measured
+the pellets: it checks the contact model and the runner with the real simulator.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from sievedem import liggghts, theory
+from sievedem.io import write_table
+
+TRACE = "drop_trace.txt"
+
+
+def case_params(particle: dict, drop: dict, materials: dict) -> dict:
+    """Template parameters of one drop (SI units)."""
+    radius = particle["diameter_mm"] / 2000
+    drop_height = drop["drop_height_mm"] / 1000
+    return {
+        "youngs_modulus_pa": float(materials["youngs_modulus_pa"]),
+        "particle_poisson_ratio": float(particle["poisson_ratio"]),
+        "plate_poisson_ratio": float(drop["plate_poisson_ratio"]),
+        "restitution": float(particle["restitution_measured"]),
+        "friction": float(particle["friction_measured"]),
+        "gravity_m_s2": float(materials["gravity_m_s2"]),
+        "diameter_m": 2 * radius,
+        "density_kg_m3": float(particle["density_kg_m3"]),
+        "start_z_m": drop_height + radius,
+        "box_half_width_m": 4 * radius,
+        "box_top_m": 2 * (drop_height + radius),
+        "timestep_s": float(drop["timestep_s"]),
+        "n_steps": int(round(drop["simulated_time_s"] / drop["timestep_s"])),
+        "trace_file": TRACE,
+    }
+
+
+def rebound_height(trace: pd.DataFrame, radius_m: float) -> float:
+    """Highest point of the sphere's bottom after its first bounce, in metres."""
+    rising = np.flatnonzero(trace.vz_m_s.to_numpy() > 0)
+    if rising.size == 0:
+        raise ValueError("the sphere never rebounded: no upward velocity in the trace")
+    after = trace.z_m.to_numpy()[rising[0] :]
+    falling = np.flatnonzero(np.diff(after) < 0)
+    if falling.size == 0:
+        raise ValueError("the trace ends before the rebound apex: simulate longer")
+    return float(after[: falling[0] + 1].max() - radius_m)
+
+
+def run(particle_type: str, params: dict, template: str, case_dir: str, out_csv: str,
+        stdout_log: str, fidelity: str) -> dict:
+    """Run one drop in LIGGGHTS and write its one-row result table."""
+    case = f"drop_test/{particle_type}"
+    script = liggghts.render(Path(template).read_text(), params, case)
+    result = liggghts.run_case(case, case_dir, script, outputs=[TRACE], stdout_log=stdout_log,
+                               expected_atoms=1)
+    trace = pd.read_csv(Path(case_dir) / TRACE, sep=r"\s+")
+    radius = params["diameter_m"] / 2
+    drop_h = params["start_z_m"] - radius
+    rebound_h = rebound_height(trace, radius)
+    row = {
+        "particle_type": particle_type,
+        "restitution_set": params["restitution"],
+        "drop_height_mm": 1000 * drop_h,
+        "rebound_height_mm": 1000 * rebound_h,
+        "restitution_measured": theory.restitution_from_heights(drop_h, rebound_h),
+        "wall_time_s": result.wall_time_s,
+        "liggghts_version": result.liggghts_version,
+    }
+    write_table(pd.DataFrame([row]), out_csv, fidelity)
+    return row
+
+
+COLUMNS = ["particle_type", "restitution_set", "drop_height_mm", "rebound_height_mm",
+           "restitution_measured"]
+
+
+def collect(case_csvs: list[str], out_csv: str, fidelity: str) -> pd.DataFrame:
+    """Assemble `results/tables/virtual_drop_test.csv` from the per-case rows."""
+    table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)[COLUMNS]
+    write_table(table, out_csv, fidelity)
+    return table

@@ -1,0 +1,179 @@
+"""Render LIGGGHTS input scripts from templates and run them, checked.
+
+A run happens in a scratch folder inside the case folder; only when LIGGGHTS exited 0, no
+particle was lost and every expected file exists are the files moved into the case folder.
+So an interrupted or failed run never leaves a file that Snakemake would accept as finished.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import time
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+PLACEHOLDER = re.compile(r"\{\{\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}\}")
+INPUT_NAME = "in.liggghts"
+LOG_NAME = "log.liggghts"
+
+
+class LiggghtsError(RuntimeError):
+    """A LIGGGHTS case failed; the message names the case and the cause."""
+
+
+def _format(value) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, list | tuple):
+        return " ".join(_format(v) for v in value)
+    return str(value)
+
+
+def render(template: str, params: Mapping[str, object], case: str = "?") -> str:
+    """Fill `{{name}}` placeholders; a missing or an unused parameter is an error."""
+    names = set(PLACEHOLDER.findall(template))
+    missing = sorted(names - set(params))
+    unused = sorted(set(params) - names)
+    if missing or unused:
+        raise LiggghtsError(
+            f"case {case}: template and parameters disagree: "
+            f"missing {missing or 'none'}, unused {unused or 'none'}"
+        )
+    return PLACEHOLDER.sub(lambda m: _format(params[m.group(1)]), template)
+
+
+@dataclass
+class RunResult:
+    case: str
+    wall_time_s: float
+    steps: int
+    atoms_initial: int | None
+    atoms_final: int | None
+    liggghts_version: str
+    input_sha256: str
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def steps_per_s(self) -> float:
+        return self.steps / self.wall_time_s if self.wall_time_s > 0 else float("nan")
+
+
+def parse_thermo(text: str) -> list[dict[str, float]]:
+    """All thermo rows of a LIGGGHTS log, as dicts keyed by column name."""
+    rows, header = [], None
+    for line in text.splitlines():
+        words = line.split()
+        if words[:1] == ["Step"]:
+            header = words
+            continue
+        if header is None:
+            continue
+        if len(words) == len(header):
+            try:
+                rows.append(dict(zip(header, map(float, words), strict=True)))
+                continue
+            except ValueError:
+                pass
+        header = None
+    return rows
+
+
+def _version(text: str) -> str:
+    m = re.search(r"LIGGGHTS \(Version ([^,)]+)", text)
+    return m.group(1).strip() if m else "unknown"
+
+
+def _error_line(text: str) -> str:
+    for line in text.splitlines():
+        if "ERROR" in line:
+            return line.strip()
+    tail = [line.strip() for line in text.splitlines() if line.strip()]
+    return tail[-1] if tail else "no output"
+
+
+def _steps(rows: list[dict[str, float]]) -> int:
+    return int(rows[-1]["Step"] - rows[0]["Step"]) if rows else 0
+
+
+def run_case(
+    case: str,
+    case_dir: str | Path,
+    script: str,
+    outputs: Iterable[str] = (),
+    stdout_log: str | Path | None = None,
+    expected_atoms: int | None = None,
+    allow_deletion: bool = False,
+    extra_files: Mapping[str, str | Path] | None = None,
+    executable: str = "liggghts",
+) -> RunResult:
+    """Run `script` for `case` in `case_dir`; move `outputs` (file names) into place on success.
+
+    `extra_files` are copied (name -> source) into the scratch folder first (meshes, templates).
+    The atom count in thermo output must never fall (particles lost; `thermo_modify lost ignore`
+    hides it) unless `allow_deletion`, and must end at `expected_atoms` when given.
+    """
+    case_dir = Path(case_dir)
+    work = case_dir / ".work"
+    if work.exists():
+        shutil.rmtree(work)
+    work.mkdir(parents=True)
+    (work / INPUT_NAME).write_text(script)
+    for name, source in (extra_files or {}).items():
+        shutil.copyfile(source, work / name)
+
+    cmd = [executable, "-in", INPUT_NAME, "-log", LOG_NAME]
+    if shutil.which("stdbuf"):  # line-buffer: some fatal errors reach stdout only
+        cmd = ["stdbuf", "-oL", "-eL", *cmd]
+    start = time.perf_counter()
+    try:
+        proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+    except FileNotFoundError as exc:
+        raise LiggghtsError(f"case {case}: cannot start LIGGGHTS ({exc}); run ./setup.sh") from exc
+    wall = time.perf_counter() - start
+    stdout = proc.stdout + proc.stderr
+    if stdout_log is not None:
+        Path(stdout_log).parent.mkdir(parents=True, exist_ok=True)
+        Path(stdout_log).write_text(stdout)
+
+    if proc.returncode != 0:
+        raise LiggghtsError(
+            f"case {case}: LIGGGHTS exited with status {proc.returncode}: {_error_line(stdout)}"
+        )
+    rows = parse_thermo(stdout)
+    atoms = [int(r["Atoms"]) for r in rows if "Atoms" in r]
+    if (expected_atoms is not None or not allow_deletion) and not atoms and rows:
+        raise LiggghtsError(f"case {case}: thermo output has no Atoms column to check losses")
+    lost = sum(a - b for a, b in zip(atoms, atoms[1:]) if b < a)
+    if lost and not allow_deletion:
+        raise LiggghtsError(
+            f"case {case}: {lost} particle(s) lost from the domain "
+            f"(atom count fell to {atoms[-1]} from a peak of {max(atoms)})"
+        )
+    if expected_atoms is not None and (not atoms or atoms[-1] != expected_atoms):
+        found = atoms[-1] if atoms else "none"
+        raise LiggghtsError(f"case {case}: expected {expected_atoms} particles, found {found}")
+    missing = [name for name in outputs if not (work / name).is_file()]
+    if missing:
+        raise LiggghtsError(f"case {case}: LIGGGHTS wrote no {', '.join(missing)}")
+
+    for name in [INPUT_NAME, LOG_NAME, *outputs]:
+        if (work / name).exists():
+            os.replace(work / name, case_dir / name)
+    shutil.rmtree(work)
+    return RunResult(
+        case=case,
+        wall_time_s=wall,
+        steps=_steps(rows),
+        atoms_initial=atoms[0] if atoms else None,
+        atoms_final=atoms[-1] if atoms else None,
+        liggghts_version=_version(stdout),
+        input_sha256=hashlib.sha256(script.encode()).hexdigest(),
+        warnings=sorted({ln.strip() for ln in stdout.splitlines() if "WARNING" in ln}),
+    )
