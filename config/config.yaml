@@ -2,8 +2,7 @@
 # Every value names the thesis section or table it comes from. config/README.md explains each key.
 # SI units inside the simulations; the unit of each value is in its name.
 
-# Cost preset (see `presets` below): thesis | demo | smoke.
-fidelity: thesis
+fidelity: thesis                   # thesis | demo | smoke: cost preset, see `presets` below
 
 # What a preset may change: cost only, never physics (config/README.md, "Fidelity presets").
 presets:
@@ -67,9 +66,9 @@ theory:
   # Equation 10 inputs.
   rayleigh:
     shear_modulus_pa: 2.0e+6       # Sections 2.2.4 and 2.4.1.5: G_p = 2 MPa
-    preliminary_sphere:            # Section 2.2.4: the smallest preliminary sphere
-      diameter_mm: 2.0
-      density_kg_m3: 2500
+    preliminary_sphere:            # the smallest preliminary sphere
+      diameter_mm: 2.0             # Section 2.2.4: d_p = 0.002 m
+      density_kg_m3: 2500          # Section 2.2.4, Table 4
       poisson_ratio: 0.25          # Section 2.2.4 uses 0.25 in Eq. 10 (Table 4 lists 0.45)
 
 # Virtual drop test (Section 2.4.1.1, Eq. 8): a single sphere dropped on a steel plane.

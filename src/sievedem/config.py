@@ -16,7 +16,11 @@ class ConfigError(ValueError):
 
 
 def _key(path) -> str:
-    return ".".join(str(p) for p in path) or "<top level>"
+    """`a.b[2].c` for the path of a value in the config."""
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else f".{part}"
+    return text.lstrip(".") or "<top level>"
 
 
 def _allowed(error: jsonschema.ValidationError) -> str:

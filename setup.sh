@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Set-up for a fresh Debian/Ubuntu machine; safe to run again (it only adds what is missing).
+#  1. LIGGGHTS 3.8.0 from Debian's packages `liggghts` and `liggghts-doc`, unless already there;
+#  2. a virtual environment (.venv, or $SIEVEDEM_VENV), created once and then reused;
+#  3. the sievedem package with its test tools, installed into it (editable).
+set -euo pipefail
+cd "$(dirname "$0")"
+VENV=${SIEVEDEM_VENV:-.venv}
+PYTHON=${PYTHON:-python3}
+
+say() { echo "setup: $*"; }
+fail() { echo "setup: ERROR: $*" >&2; exit 1; }
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"
+  elif command -v sudo >/dev/null; then sudo "$@"
+  else fail "need root (or sudo) to run: $*"; fi
+}
+
+missing_debs=()
+command -v liggghts >/dev/null || missing_debs+=(liggghts)
+[ -d /usr/share/doc/liggghts/doc ] || missing_debs+=(liggghts-doc)
+if [ ${#missing_debs[@]} -gt 0 ]; then
+  command -v apt-get >/dev/null \
+    || fail "missing ${missing_debs[*]} and no apt-get: install LIGGGHTS 3.8.0 so 'liggghts' is on PATH"
+  say "installing Debian packages: ${missing_debs[*]}"
+  as_root apt-get update -qq || fail "apt-get update failed (no access to the package registry?)"
+  DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq "${missing_debs[@]}" >/dev/null \
+    || fail "apt-get install ${missing_debs[*]} failed"
+fi
+command -v liggghts >/dev/null || fail "'liggghts' is still not on PATH after installing"
+say "LIGGGHTS: $(command -v liggghts) ($(echo | liggghts 2>/dev/null | head -n 1))"
+
+"$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
+  || fail "$PYTHON is $("$PYTHON" --version 2>&1); sievedem needs Python >= 3.11 (set PYTHON=...)"
+if [ -x "$VENV/bin/python" ]; then
+  say "reusing virtual environment $VENV"
+else
+  say "creating virtual environment $VENV"
+  "$PYTHON" -m venv "$VENV" || fail "could not create a virtual environment in $VENV"
+fi
+say "installing sievedem and its dependencies into $VENV"
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check -e '.[test]' \
+  || fail "pip could not install sievedem (see the messages above)"
+say "done: snakemake $("$VENV/bin/snakemake" --version), sievedem $("$VENV/bin/python" -c 'import sievedem; print(sievedem.__version__)')"

@@ -1,0 +1,51 @@
+"""Shared fixtures: the repository, a throw-away copy of the workflow, the snakemake command."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+WORKFLOW_PARTS = ["Snakefile", "workflow", "config", "resources", "profiles"]
+
+
+@pytest.fixture(scope="session")
+def repo() -> Path:
+    return REPO
+
+
+def copy_workflow(dest: Path) -> Path:
+    """The workflow's own files in `dest`, so runs never touch the repository's results/."""
+    dest.mkdir(parents=True)
+    for part in WORKFLOW_PARTS:
+        src = REPO / part
+        if src.is_dir():
+            shutil.copytree(src, dest / part)
+        else:
+            shutil.copy2(src, dest / part)
+    return dest
+
+
+@pytest.fixture
+def workdir(tmp_path) -> Path:
+    return copy_workflow(tmp_path / "wf")
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory) -> Path:
+    """One real `snakemake -j2 --config fidelity=smoke` of the whole DAG, shared by tests."""
+    wf = copy_workflow(tmp_path_factory.mktemp("smoke") / "wf")
+    proc = snakemake(wf, "-j2", "--config", "fidelity=smoke")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return wf
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 1800) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True, timeout=timeout
+    )

@@ -1,0 +1,106 @@
+"""A bad config stops `snakemake -n` before any job, with one line naming key, value and rule."""
+
+import pytest
+import yaml
+
+from conftest import snakemake
+from sievedem.config import ConfigError, preset, validate_config
+
+SCHEMA = "workflow/schemas/config.schema.yaml"
+
+# (override as YAML, text the one error line must contain)
+BAD_CONFIGS = [
+    ({"preliminary": {"restitution": 1.5}}, ["preliminary.restitution = 1.5", "<= 1"]),
+    ({"preliminary": {"restitution": 0}}, ["preliminary.restitution = 0", "> 0"]),
+    ({"preliminary": {"friction": -0.1}}, ["preliminary.friction = -0.1", ">= 0"]),
+    ({"preliminary": {"particle_counts": [200, 0]}},
+     ["preliminary.particle_counts[1] = 0", ">= 1"]),
+    ({"preliminary": {"stroke_angles_deg": [0, 95]}},
+     ["preliminary.stroke_angles_deg[1] = 95", "<= 90"]),
+    ({"preliminary": {"stroke_angles_deg": [-15]}},
+     ["preliminary.stroke_angles_deg[0] = -15", ">= 0"]),
+    ({"preliminary": {"timestep_s": 0}}, ["preliminary.timestep_s = 0", "> 0"]),
+    ({"preliminary": {"shapes": ["square", "hexagon"]}},
+     ['preliminary.shapes[1] = "hexagon"', "square, rectangular, circular, oval"]),
+    ({"preliminary": {"sieve_configs": ["woven"]}},
+     ['preliminary.sieve_configs[0] = "woven"', "flat, extruded"]),
+    ({"drop_test": {"particle_types": ["red_pellet"]}},
+     ['drop_test.particle_types[0] = "red_pellet"', "yellow_pellet, white_pellet"]),
+    ({"fidelity": "fast"}, ['fidelity = "fast"', "thesis, demo, smoke"]),
+    ({"particle_types": {"iron_ore": {"diameter_mm": -1}}},
+     ["particle_types.iron_ore.diameter_mm = -1", "> 0"]),
+    ({"tube": {"timestep_s": -1.0e-5}}, ["tube.timestep_s = -1e-05", "> 0"]),
+    ({"preliminary": {"restitutoin": 0.3}}, ["unknown key preliminary.restitutoin"]),
+    ({"materials": {"youngs_modulus_pa": "soft"}},
+     ['materials.youngs_modulus_pa = "soft"', "number"]),
+    ({"presets": {"demo": {"replicates": 0}}}, ["presets.demo.replicates = 0", ">= 1"]),
+    ({"tube": {"restitution_range": [0.9, 0.1]}}, ["tube.restitution_range", "low <= high"]),
+    ({"space": {"parameters": "measured"}},
+     ['space.parameters = "measured"', "thesis, calibrated"]),
+]
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("override, expected", BAD_CONFIGS,
+                         ids=[str(i) for i in range(len(BAD_CONFIGS))])
+def test_bad_config_stops_the_dry_run(workdir, override, expected):
+    (workdir / "bad.yaml").write_text(yaml.safe_dump(override))
+    proc = snakemake(workdir, "-n", "--configfile", "bad.yaml")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0, out
+    lines = [line for line in out.splitlines() if line.startswith("config error:")]
+    assert len(lines) == 1, out
+    for text in expected:
+        assert text in lines[0], lines[0]
+    assert "Job stats" not in out and "rule " not in out
+
+
+@pytest.mark.workflow
+def test_the_demo_fidelity_plans(workdir):
+    proc = snakemake(workdir, "-n", "--config", "fidelity=demo")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "drop_test_case" in proc.stdout
+
+
+def test_the_shipped_config_is_valid_and_thesis_by_default(repo):
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    validate_config(config, repo / SCHEMA)
+    assert preset(config) == dict(config["presets"]["thesis"], fidelity="thesis")
+    assert config["presets"]["thesis"]["particle_count_scale"] == 1.0
+
+
+def test_every_config_value_names_its_source(repo):
+    """Each value line of config.yaml carries a comment naming its thesis section or table."""
+    block = []  # the keys above the current line, by indentation
+    for line in (repo / "config/config.yaml").read_text().splitlines():
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        depth = (len(line) - len(line.lstrip())) // 2
+        key, _, value = line.strip().partition(":")
+        block = [*block[:depth], key]
+        cost_only = block[0] == "presets" and block[1:2] != ["thesis"]
+        if value.split("#")[0].strip() and not cost_only:
+            assert "#" in value, line
+
+
+def test_readme_explains_every_key(repo):
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    readme = (repo / "config/README.md").read_text()
+
+    def keys(d, prefix=""):
+        for k, v in d.items():
+            yield prefix + k
+            if isinstance(v, dict) and k not in ("presets", "particle_types"):
+                yield from keys(v, prefix + k + ".")
+
+    for key in keys(config):
+        assert f"`{key}`" in readme, key
+
+
+def test_validate_config_reports_all_problems_one_per_line(repo):
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    config["preliminary"]["restitution"] = 2
+    config["space"]["particle_count"] = 0
+    with pytest.raises(ConfigError) as err:
+        validate_config(config, repo / SCHEMA)
+    assert len(str(err.value).splitlines()) == 2
