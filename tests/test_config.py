@@ -13,36 +13,55 @@ BAD_CONFIGS = [
     ({"preliminary": {"restitution": 1.5}}, ["preliminary.restitution = 1.5", "<= 1"]),
     ({"preliminary": {"restitution": 0}}, ["preliminary.restitution = 0", "> 0"]),
     ({"preliminary": {"friction": -0.1}}, ["preliminary.friction = -0.1", ">= 0"]),
-    ({"preliminary": {"particle_counts": [200, 0]}},
-     ["preliminary.particle_counts[1] = 0", ">= 1"]),
-    ({"preliminary": {"stroke_angles_deg": [0, 95]}},
-     ["preliminary.stroke_angles_deg[1] = 95", "<= 90"]),
-    ({"preliminary": {"stroke_angles_deg": [-15]}},
-     ["preliminary.stroke_angles_deg[0] = -15", ">= 0"]),
+    (
+        {"preliminary": {"particle_counts": [200, 0]}},
+        ["preliminary.particle_counts[1] = 0", ">= 1"],
+    ),
+    (
+        {"preliminary": {"stroke_angles_deg": [0, 95]}},
+        ["preliminary.stroke_angles_deg[1] = 95", "<= 90"],
+    ),
+    (
+        {"preliminary": {"stroke_angles_deg": [-15]}},
+        ["preliminary.stroke_angles_deg[0] = -15", ">= 0"],
+    ),
     ({"preliminary": {"timestep_s": 0}}, ["preliminary.timestep_s = 0", "> 0"]),
-    ({"preliminary": {"shapes": ["square", "hexagon"]}},
-     ['preliminary.shapes[1] = "hexagon"', "square, rectangular, circular, oval"]),
-    ({"preliminary": {"sieve_configs": ["woven"]}},
-     ['preliminary.sieve_configs[0] = "woven"', "flat, extruded"]),
-    ({"drop_test": {"particle_types": ["red_pellet"]}},
-     ['drop_test.particle_types[0] = "red_pellet"', "yellow_pellet, white_pellet"]),
+    (
+        {"preliminary": {"shapes": ["square", "hexagon"]}},
+        ['preliminary.shapes[1] = "hexagon"', "square, rectangular, circular, oval"],
+    ),
+    (
+        {"preliminary": {"sieve_configs": ["woven"]}},
+        ['preliminary.sieve_configs[0] = "woven"', "flat, extruded"],
+    ),
+    (
+        {"drop_test": {"particle_types": ["red_pellet"]}},
+        ['drop_test.particle_types[0] = "red_pellet"', "yellow_pellet, white_pellet"],
+    ),
     ({"fidelity": "fast"}, ['fidelity = "fast"', "thesis, demo, smoke"]),
-    ({"particle_types": {"iron_ore": {"diameter_mm": -1}}},
-     ["particle_types.iron_ore.diameter_mm = -1", "> 0"]),
+    (
+        {"particle_types": {"iron_ore": {"diameter_mm": -1}}},
+        ["particle_types.iron_ore.diameter_mm = -1", "> 0"],
+    ),
     ({"tube": {"timestep_s": -1.0e-5}}, ["tube.timestep_s = -1e-05", "> 0"]),
     ({"preliminary": {"restitutoin": 0.3}}, ["unknown key preliminary.restitutoin"]),
-    ({"materials": {"youngs_modulus_pa": "soft"}},
-     ['materials.youngs_modulus_pa = "soft"', "number"]),
+    (
+        {"materials": {"youngs_modulus_pa": "soft"}},
+        ['materials.youngs_modulus_pa = "soft"', "number"],
+    ),
     ({"presets": {"demo": {"replicates": 0}}}, ["presets.demo.replicates = 0", ">= 1"]),
     ({"tube": {"restitution_range": [0.9, 0.1]}}, ["tube.restitution_range", "low <= high"]),
-    ({"space": {"parameters": "measured"}},
-     ['space.parameters = "measured"', "thesis, calibrated"]),
+    (
+        {"space": {"parameters": "measured"}},
+        ['space.parameters = "measured"', "thesis, calibrated"],
+    ),
 ]
 
 
 @pytest.mark.workflow
-@pytest.mark.parametrize("override, expected", BAD_CONFIGS,
-                         ids=[str(i) for i in range(len(BAD_CONFIGS))])
+@pytest.mark.parametrize(
+    "override, expected", BAD_CONFIGS, ids=[str(i) for i in range(len(BAD_CONFIGS))]
+)
 def test_bad_config_stops_the_dry_run(workdir, override, expected):
     (workdir / "bad.yaml").write_text(yaml.safe_dump(override))
     proc = snakemake(workdir, "-n", "--configfile", "bad.yaml")

@@ -51,8 +51,9 @@ def test_table22_repeats_the_batch_means_and_table18(repo):
         assert r.difference_pp == abs(r.experiment_pct - r.dem_pct)
 
 
-@pytest.mark.parametrize("name, column", [("appendix_e_passed", "passed_pct"),
-                                          ("appendix_e_retained", "retained_pct")])
+@pytest.mark.parametrize(
+    "name, column", [("appendix_e_passed", "passed_pct"), ("appendix_e_retained", "retained_pct")]
+)
 def test_appendix_e_is_the_full_168_case_grid(repo, name, column):
     table = read(repo, name)
     assert len(table) == 168
@@ -93,8 +94,9 @@ def test_table19_scaled_diameters_are_scale_one_times_scale(repo):
     spheres = theory.thesis_bounding_spheres(t19)
     assert (spheres.max_sphere_mm - t19.max_sphere_mm).abs().max() <= 0.005 + 1e-9
     assert (spheres.min_sphere_mm - t19.min_sphere_mm).abs().max() <= 0.005 + 1e-9
-    assert spheres.loc[(t19.particle == 1) & (t19.scale == 1.25), "max_sphere_mm"].item() == \
-        pytest.approx(6.0875)
+    assert spheres.loc[
+        (t19.particle == 1) & (t19.scale == 1.25), "max_sphere_mm"
+    ].item() == pytest.approx(6.0875)
 
 
 def test_table_18_and_21_calculated_row_is_section_2_3_5(repo):

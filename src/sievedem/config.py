@@ -73,7 +73,7 @@ def _range_checks(config: dict) -> list[str]:
 def validate_config(config: dict, schema_path: str | Path) -> dict:
     """Validate `config` in place (defaults filled) or raise ConfigError, one line per problem."""
     schema = yaml.safe_load(Path(schema_path).read_text())
-    validator = jsonschema.Draft7Validator(schema)
+    validator = jsonschema.validators.validator_for(schema)(schema)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
     problems = [format_error(e) for e in errors] or _range_checks(config)
     if problems:
@@ -93,3 +93,16 @@ def section_sha256(section: Any) -> str:
     """Stable checksum of a config slice (recorded in outputs as provenance)."""
     text = json.dumps(section, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def canonical(section: Any) -> Any:
+    """A copy with every mapping's keys sorted.
+
+    Snakemake compares a rule's params as text; merging a `--configfile` reorders keys, which
+    would otherwise look like a change and rerun jobs whose values did not change.
+    """
+    if isinstance(section, dict):
+        return {k: canonical(section[k]) for k in sorted(section)}
+    if isinstance(section, list | tuple):
+        return [canonical(v) for v in section]
+    return section

@@ -51,13 +51,21 @@ def rebound_height(trace: pd.DataFrame, radius_m: float) -> float:
     return float(after[: falling[0] + 1].max() - radius_m)
 
 
-def run(particle_type: str, params: dict, template: str, case_dir: str, out_csv: str,
-        stdout_log: str, fidelity: str) -> dict:
+def run(
+    particle_type: str,
+    params: dict,
+    template: str,
+    case_dir: str,
+    out_csv: str,
+    stdout_log: str,
+    fidelity: str,
+) -> dict:
     """Run one drop in LIGGGHTS and write its one-row result table."""
     case = f"drop_test/{particle_type}"
     script = liggghts.render(Path(template).read_text(), params, case)
-    result = liggghts.run_case(case, case_dir, script, outputs=[TRACE], stdout_log=stdout_log,
-                               expected_atoms=1)
+    result = liggghts.run_case(
+        case, case_dir, script, outputs=[TRACE], stdout_log=stdout_log, expected_atoms=1
+    )
     trace = pd.read_csv(Path(case_dir) / TRACE, sep=r"\s+")
     radius = params["diameter_m"] / 2
     drop_h = params["start_z_m"] - radius
@@ -75,12 +83,17 @@ def run(particle_type: str, params: dict, template: str, case_dir: str, out_csv:
     return row
 
 
-COLUMNS = ["particle_type", "restitution_set", "drop_height_mm", "rebound_height_mm",
-           "restitution_measured"]
+COLUMNS = [
+    "particle_type",
+    "restitution_set",
+    "drop_height_mm",
+    "rebound_height_mm",
+    "restitution_measured",
+]
 
 
-def collect(case_csvs: list[str], out_csv: str, fidelity: str) -> pd.DataFrame:
+def collect(case_csvs: list[str], out_csv: str, fidelity: str, log: str | None = None):
     """Assemble `results/tables/virtual_drop_test.csv` from the per-case rows."""
     table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)[COLUMNS]
-    write_table(table, out_csv, fidelity)
+    write_table(table, out_csv, fidelity, log)
     return table

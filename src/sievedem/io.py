@@ -25,10 +25,22 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
         tmp.unlink(missing_ok=True)
 
 
-def write_table(table: pd.DataFrame, path: str | Path, fidelity: str) -> None:
+def write_table(
+    table: pd.DataFrame, path: str | Path, fidelity: str, log: str | Path | None = None
+) -> None:
     """Write a CSV table, the fidelity it was made at as its last column."""
     with atomic_path(path) as tmp:
         table.assign(fidelity=fidelity).to_csv(tmp, index=False, float_format="%.6g")
+    if log is not None:
+        stage_logger("tables", log).info(
+            "wrote %d rows to %s (fidelity %s)", len(table), path, fidelity
+        )
+
+
+def write_tables(tables, paths, fidelity: str, log: str | Path | None = None) -> None:
+    """`write_table` for matching sequences of tables and paths."""
+    for table, path in zip(tables, paths, strict=True):
+        write_table(table, path, fidelity, log)
 
 
 def stage_logger(name: str, log_path: str | Path | None) -> logging.Logger:
@@ -40,7 +52,7 @@ def stage_logger(name: str, log_path: str | Path | None) -> logging.Logger:
     handlers: list[logging.Handler] = [logging.StreamHandler(sys.stderr)]
     if log_path is not None:
         Path(log_path).parent.mkdir(parents=True, exist_ok=True)
-        handlers.append(logging.FileHandler(log_path, mode="w"))
+        handlers.append(logging.FileHandler(log_path, mode="a"))
     for handler in handlers:
         handler.setFormatter(fmt)
         logger.addHandler(handler)

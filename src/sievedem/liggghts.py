@@ -15,6 +15,7 @@ import subprocess
 import time
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
+from itertools import pairwise
 from pathlib import Path
 
 PLACEHOLDER = re.compile(r"\{\{\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}\}")
@@ -133,7 +134,8 @@ def run_case(
         cmd = ["stdbuf", "-oL", "-eL", *cmd]
     start = time.perf_counter()
     try:
-        proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+        # errors="replace": this build prints stray non-UTF-8 bytes after some errors
+        proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True, errors="replace")
     except FileNotFoundError as exc:
         raise LiggghtsError(f"case {case}: cannot start LIGGGHTS ({exc}); run ./setup.sh") from exc
     wall = time.perf_counter() - start
@@ -150,7 +152,7 @@ def run_case(
     atoms = [int(r["Atoms"]) for r in rows if "Atoms" in r]
     if (expected_atoms is not None or not allow_deletion) and not atoms and rows:
         raise LiggghtsError(f"case {case}: thermo output has no Atoms column to check losses")
-    lost = sum(a - b for a, b in zip(atoms, atoms[1:]) if b < a)
+    lost = sum(a - b for a, b in pairwise(atoms) if b < a)
     if lost and not allow_deletion:
         raise LiggghtsError(
             f"case {case}: {lost} particle(s) lost from the domain "

@@ -112,6 +112,14 @@ def probability_table(p: dict) -> pd.DataFrame:
     )
 
 
+RAYLEIGH_KEYS = ("diameter_mm", "density_kg_m3", "poisson_ratio")
+
+
+def rayleigh_inputs(particle_types: dict) -> dict:
+    """The slice of `particle_types` Eq. 10 reads (so other edits never rerun its rule)."""
+    return {name: {k: c[k] for k in RAYLEIGH_KEYS} for name, c in particle_types.items()}
+
+
 def rayleigh_table(rayleigh: dict, particle_types: dict) -> pd.DataFrame:
     """Eq. 10 for the preliminary sphere (Section 2.2.4) and each particle type (Table 9)."""
     cases = {"preliminary_sphere": rayleigh["preliminary_sphere"], **particle_types}
@@ -159,6 +167,13 @@ def thesis_bounding_spheres(table19: pd.DataFrame) -> pd.DataFrame:
     for col in ("min_sphere_mm", "max_sphere_mm"):
         out[col] = base.loc[out.particle, col].to_numpy() * out.scale.to_numpy()
     return out
+
+
+def table20_from_table19(table19_csv, p: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The thesis's Table 20 (withheld in our copy) and its ranges, from its Table 19."""
+    spheres = thesis_bounding_spheres(pd.read_csv(table19_csv))
+    probabilities = bounding_sphere_probabilities(spheres, p)
+    return probabilities, bounding_sphere_ranges(probabilities)
 
 
 def bounding_sphere_ranges(probabilities: pd.DataFrame) -> pd.DataFrame:

@@ -1,4 +1,4 @@
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 title: sievedem configuration
 description: >
   The whole study's parameters. Every key has a type and a range; unknown keys are rejected.

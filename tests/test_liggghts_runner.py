@@ -1,0 +1,133 @@
+"""The LIGGGHTS runner: templates, real runs, and every way a run can fail."""
+
+import pytest
+
+from sievedem import liggghts
+from sievedem.liggghts import LiggghtsError
+
+pytestmark = pytest.mark.liggghts
+
+# A tiny real case: spheres in a closed box, gravity off; `{{speed}}` sets how they move.
+BOX = """
+atom_style sphere
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region domain block 0 0.02 0 0.02 0 0.02 units box
+create_box 1 domain
+neighbor 0.001 bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype 5e6
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-5
+create_atoms 1 single 0.005 0.01 0.01 units box
+create_atoms 1 single 0.015 0.01 0.01 units box
+set group all diameter 0.002 density 2500
+velocity all set {{speed}} 0 0
+fix integrate all nve/sphere
+{{extra}}
+thermo_style custom step atoms ke
+thermo 100
+thermo_modify lost ignore norm no
+run {{steps}}
+write_dump all custom final.dump id x y z
+"""
+
+
+def params(**kw):
+    return {"speed": 0.0, "extra": "", "steps": 500} | kw
+
+
+def test_render_fills_placeholders():
+    text = liggghts.render("a {{x}} b {{ y }} c {{x}}", {"x": 1.5, "y": [1, 2]})
+    assert text == "a 1.5 b 1 2 c 1.5"
+
+
+def test_render_names_missing_and_unused_parameters():
+    with pytest.raises(LiggghtsError, match=r"case c1: .*missing \['y'\].*unused \['z'\]"):
+        liggghts.render("{{x}} {{y}}", {"x": 1, "z": 2}, case="c1")
+
+
+def test_parse_thermo_reads_every_block():
+    text = "junk\nStep Atoms KinEng\n0 2 0\n100 2 1.5\nLoop time of 1\nStep Atoms KinEng\n200 1 1\n"
+    rows = liggghts.parse_thermo(text)
+    assert [r["Atoms"] for r in rows] == [2, 2, 1]
+
+
+def test_a_good_run_moves_its_outputs_into_place(tmp_path):
+    case_dir = tmp_path / "case"
+    script = liggghts.render(BOX, params(), "good")
+    result = liggghts.run_case(
+        "good",
+        case_dir,
+        script,
+        outputs=["final.dump"],
+        stdout_log=tmp_path / "run.log",
+        expected_atoms=2,
+    )
+    assert (case_dir / "final.dump").is_file()
+    assert (case_dir / "in.liggghts").read_text() == script
+    assert not (case_dir / ".work").exists()
+    assert result.steps == 500 and result.atoms_final == 2
+    assert result.liggghts_version.startswith("LIGGGHTS-PUBLIC 3.8")
+    assert result.steps_per_s > 0
+    assert "Loop time" in (tmp_path / "run.log").read_text()
+
+
+def test_an_input_error_is_quoted_and_leaves_no_output(tmp_path):
+    case_dir = tmp_path / "case"
+    script = liggghts.render(BOX, params(extra="fix oops all no_such_style"), "bad-input")
+    with pytest.raises(LiggghtsError) as err:
+        liggghts.run_case("bad-input", case_dir, script, outputs=["final.dump"])
+    message = str(err.value)
+    assert message.startswith("case bad-input: LIGGGHTS exited with status 1")
+    assert "ERROR" in message and "no_such_style" in message
+    assert not (case_dir / "final.dump").exists()
+
+
+def test_a_missing_file_error_reaches_us_from_stdout(tmp_path):
+    # "ERROR on proc 0" errors appear on stdout only, log.liggghts stays empty
+    script = liggghts.render(
+        BOX, params(extra="fix wall all mesh/surface file none.stl type 1"), "no-mesh"
+    )
+    with pytest.raises(LiggghtsError, match=r"case no-mesh: .*ERROR"):
+        liggghts.run_case("no-mesh", tmp_path / "case", script)
+
+
+def test_lost_particles_fail_the_case(tmp_path):
+    # 10 m/s out of a 20 mm box with fixed boundaries: LIGGGHTS drops them silently
+    case_dir = tmp_path / "case"
+    script = liggghts.render(BOX, params(speed=10.0), "leaky")
+    with pytest.raises(LiggghtsError, match=r"case leaky: 2 particle\(s\) lost from the domain"):
+        liggghts.run_case("leaky", case_dir, script, outputs=["final.dump"])
+    assert not (case_dir / "final.dump").exists()
+
+
+def test_a_missing_expected_output_fails_the_case(tmp_path):
+    script = liggghts.render(BOX, params(), "no-output")
+    with pytest.raises(LiggghtsError, match="case no-output: LIGGGHTS wrote no result.txt"):
+        liggghts.run_case("no-output", tmp_path / "case", script, outputs=["result.txt"])
+
+
+def test_a_wrong_atom_count_fails_the_case(tmp_path):
+    script = liggghts.render(BOX, params(), "short")
+    with pytest.raises(LiggghtsError, match="case short: expected 3 particles, found 2"):
+        liggghts.run_case("short", tmp_path / "case", script, expected_atoms=3)
+
+
+def test_a_failed_rerun_keeps_nothing_stale(tmp_path):
+    """After a good run, a failing rerun of the same case must not leave the old output."""
+    case_dir = tmp_path / "case"
+    liggghts.run_case("c", case_dir, liggghts.render(BOX, params(), "c"), outputs=["final.dump"])
+    (case_dir / "final.dump").unlink()  # Snakemake removes outputs before rerunning a job
+    with pytest.raises(LiggghtsError):
+        liggghts.run_case(
+            "c", case_dir, liggghts.render(BOX, params(speed=10.0), "c"), outputs=["final.dump"]
+        )
+    assert not (case_dir / "final.dump").exists()

@@ -1,0 +1,148 @@
+"""The DAG end to end at smoke fidelity, with the thesis's printed numbers in its tables."""
+
+import math
+import re
+
+import pandas as pd
+import pytest
+
+from conftest import snakemake
+
+pytestmark = [pytest.mark.workflow, pytest.mark.liggghts]
+
+TABLES = {
+    "theory_probabilities.csv": [
+        "shape",
+        "aperture_mm",
+        "particle_mm",
+        "bar_mm",
+        "angle_deg",
+        "probability_pct",
+    ],
+    "rayleigh_timesteps.csv": [
+        "case",
+        "diameter_mm",
+        "density_kg_m3",
+        "shear_modulus_pa",
+        "poisson_ratio",
+        "rayleigh_dt_s",
+    ],
+    "bounding_sphere_probabilities_thesis.csv": [
+        "particle",
+        "scale",
+        "sieve",
+        "min_sphere_mm",
+        "max_sphere_mm",
+        "p_min_sphere_pct",
+        "p_max_sphere_pct",
+    ],
+    "bounding_sphere_ranges_thesis.csv": ["sieve", "range_min_pct", "range_max_pct"],
+    "experiment_efficiency.csv": [
+        "particle_type",
+        "sieve",
+        "single_drop_pct",
+        "batch_mean_pct",
+        "theory_pct",
+    ],
+    "virtual_drop_test.csv": [
+        "particle_type",
+        "restitution_set",
+        "drop_height_mm",
+        "rebound_height_mm",
+        "restitution_measured",
+    ],
+}
+
+
+def table(run, name):
+    return pd.read_csv(run / "results/tables" / name)
+
+
+@pytest.mark.parametrize("name", TABLES)
+def test_tables_have_their_columns_and_the_fidelity(smoke_run, name):
+    t = table(smoke_run, name)
+    assert list(t.columns[: len(TABLES[name])]) == TABLES[name] or set(TABLES[name]) <= set(t)
+    assert set(t.fidelity) == {"smoke"}
+    assert len(t) > 0
+
+
+def test_theory_probabilities_to_the_printed_digits(smoke_run):
+    t = table(smoke_run, "theory_probabilities.csv").set_index("shape").probability_pct
+    assert [round(t[s], 1) for s in ("square", "rectangular", "circular", "oval")] == [
+        14.1,
+        28.6,
+        11.1,
+        22.4,
+    ]
+
+
+def test_rayleigh_to_the_printed_digits(smoke_run):
+    t = table(smoke_run, "rayleigh_timesteps.csv").set_index("case").rayleigh_dt_s
+    assert f"{t['preliminary_sphere']:.3e}" == "1.211e-04"
+    assert f"{t['iron_ore']:.1e}" == "3.9e-05"
+    # the thesis: the iron ore case is the worst (smallest) time step
+    assert t.idxmin() == "iron_ore"
+
+
+def test_table20_from_table19(smoke_run):
+    t = table(smoke_run, "bounding_sphere_probabilities_thesis.csv")
+    assert len(t) == 3 * 4 * 4
+    assert (t.p_min_sphere_pct >= t.p_max_sphere_pct).all()
+    one = t.query("particle == 1 and scale == 1 and sieve == 'square'").iloc[0]
+    assert one.p_min_sphere_pct == pytest.approx(
+        100 * ((8 - 3.20 * math.cos(math.pi / 4)) / 10) ** 2, abs=1e-3
+    )
+    ranges = table(smoke_run, "bounding_sphere_ranges_thesis.csv").set_index("sieve")
+    for sieve, r in ranges.iterrows():
+        rows = t[t.sieve == sieve]
+        assert r.range_min_pct == pytest.approx(rows.p_max_sphere_pct.min(), rel=1e-5)
+        assert r.range_max_pct == pytest.approx(rows.p_min_sphere_pct.max(), rel=1e-5)
+    # the thesis's space-case iron-ore results (Table 21) lie inside these ranges (Section 4.7)
+    t21 = pd.read_csv(smoke_run / "resources/thesis/table21_space.csv").query("row == 'iron_ore'")
+    for r in t21.itertuples():
+        assert (
+            ranges.loc[r.sieve, "range_min_pct"]
+            <= r.value_pct
+            <= ranges.loc[r.sieve, "range_max_pct"]
+        )
+
+
+def test_experiment_efficiency_reproduces_the_printed_means(smoke_run):
+    t = table(smoke_run, "experiment_efficiency.csv")
+    assert len(t) == 16
+    assert ((t.batch_mean_pct + 0.5).map(math.floor) == t.thesis_batch_mean_pct).all()
+    assert (t.batch_ci_low_pct < t.batch_mean_pct).all()
+    assert (t.batch_mean_pct < t.batch_ci_high_pct).all()
+    rect = t.query("particle_type == 'white_pellet' and sieve == 'rectangular'").iloc[0]
+    assert rect.single_drop_pct == 42 and round(rect.theory_pct, 1) == 28.6
+
+
+def test_virtual_drop_test_within_3_percent(smoke_run):
+    t = table(smoke_run, "virtual_drop_test.csv")
+    assert list(t.particle_type) == ["yellow_pellet", "white_pellet", "steel_pellet"]
+    assert ((t.restitution_measured / t.restitution_set - 1).abs() < 0.03).all()
+
+
+def test_a_second_run_has_nothing_to_do(smoke_run):
+    proc = snakemake(smoke_run, "-n", "--config", "fidelity=smoke")
+    assert proc.returncode == 0
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_an_unrelated_config_edit_reruns_nothing(smoke_run):
+    """Rules see only their own config slice: the space case's count is no theory input."""
+    (smoke_run / "change.yaml").write_text("space:\n  particle_count: 50\n")
+    proc = snakemake(smoke_run, "-n", "--config", "fidelity=smoke", "--configfile", "change.yaml")
+    assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout
+
+
+def test_a_changed_restitution_reruns_only_its_drop(smoke_run):
+    (smoke_run / "change.yaml").write_text(
+        "particle_types:\n  white_pellet:\n    restitution_measured: 0.5\n"
+    )
+    proc = snakemake(smoke_run, "-n", "--config", "fidelity=smoke", "--configfile", "change.yaml")
+    out = proc.stdout
+    assert "output: results/sims/drop_test/white_pellet/rebound.csv" in out
+    assert re.search(r"^drop_test_case\s+1$", out, re.M), out  # one drop, not three
+    assert "rule theory_probabilities" not in out
+    assert "rule rayleigh_timesteps" not in out  # it reads diameters, not restitution
