@@ -19,6 +19,7 @@ except ConfigError as error:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/theory.smk"
+include: "workflow/rules/geometry.smk"
 include: "workflow/rules/drop_test.smk"
 
 
@@ -26,4 +27,5 @@ rule all:
     default_target: True
     input:
         THEORY_TABLES,
+        GEOMETRY_OUTPUTS,
         DROP_TEST_TABLE,

@@ -91,6 +91,16 @@ def rayleigh_timestep(
 # --- Tables of the theory stage (workflow/rules/theory.smk) -----------------------------------
 
 
+def probability_inputs(probability: dict, experiment_sieves: dict) -> dict:
+    """Section 2.3.5's inputs: d_p and theta from theory, L_A, d_w and aspect from the sieves."""
+    return {
+        "aperture_mm": experiment_sieves["cut_size_mm"],
+        "bar_mm": experiment_sieves["bar_mm"],
+        "aspect_ratio": experiment_sieves["aspect_ratio"],
+        **probability,
+    }
+
+
 def _probability_pct(shape: str, particle_mm: float, p: dict) -> float:
     return 100.0 * passing_probability(
         shape, p["aperture_mm"], particle_mm, p["bar_mm"], p["angle_deg"], p["aspect_ratio"]

@@ -1,6 +1,12 @@
 # Theory stage: Equations 1-10, no simulation (sievedem.theory).
 from sievedem import theory
 
+PROBABILITY = canonical(
+    theory.probability_inputs(
+        config["theory"]["probability"], config["geometry"]["experiment_sieves"]
+    )
+)
+
 THEORY_TABLES = [
     "results/tables/theory_probabilities.csv",
     "results/tables/rayleigh_timesteps.csv",
@@ -14,7 +20,7 @@ rule theory_probabilities:
     output:
         "results/tables/theory_probabilities.csv",
     params:
-        probability=slice_of("theory", "probability"),
+        probability=PROBABILITY,
         fidelity=FIDELITY,
     log:
         "results/logs/theory/theory_probabilities.log",
@@ -44,7 +50,7 @@ rule bounding_sphere_probabilities_thesis:
         probabilities="results/tables/bounding_sphere_probabilities_thesis.csv",
         ranges="results/tables/bounding_sphere_ranges_thesis.csv",
     params:
-        probability=slice_of("theory", "probability"),
+        probability=PROBABILITY,
         fidelity=FIDELITY,
     log:
         "results/logs/theory/bounding_sphere_probabilities_thesis.log",
@@ -61,7 +67,7 @@ rule experiment_efficiency:
     output:
         "results/tables/experiment_efficiency.csv",
     params:
-        probability=slice_of("theory", "probability"),
+        probability=PROBABILITY,
         fidelity=FIDELITY,
     log:
         "results/logs/theory/experiment_efficiency.log",

@@ -4,7 +4,8 @@ description: >
   The whole study's parameters. Every key has a type and a range; unknown keys are rejected.
 type: object
 additionalProperties: false
-required: [fidelity, presets, materials, particle_types, theory, drop_test, preliminary, tube, space]
+required: [fidelity, presets, materials, particle_types, theory, drop_test, preliminary, tube,
+           space, geometry]
 
 definitions:
   positive:
@@ -68,6 +69,37 @@ definitions:
         type: integer
         minimum: 2
         maximum: 9
+  length_mm:
+    type: number
+    exclusiveMinimum: 0
+    maximum: 10000
+  size2_mm:
+    description: two lengths in mm, [x, y]
+    type: array
+    minItems: 2
+    maxItems: 2
+    items: {$ref: "#/definitions/length_mm"}
+  layout:
+    type: object
+    additionalProperties: false
+    required: [pitch_mm, stagger, margin_mm]
+    properties:
+      pitch_mm: {$ref: "#/definitions/size2_mm"}
+      stagger: {type: boolean}
+      margin_mm: {$ref: "#/definitions/length_mm"}
+  layouts:
+    type: object
+    additionalProperties: false
+    required: [square, rectangular, circular, oval]
+    properties:
+      square: {$ref: "#/definitions/layout"}
+      rectangular: {$ref: "#/definitions/layout"}
+      circular: {$ref: "#/definitions/layout"}
+      oval: {$ref: "#/definitions/layout"}
+  long_axis:
+    description: the long side of rectangles and ovals, along the plate's x or y
+    type: string
+    enum: [x, y]
   particle_type:
     type: object
     additionalProperties: false
@@ -123,20 +155,13 @@ properties:
       probability:
         type: object
         additionalProperties: false
-        required: [aperture_mm, particle_mm, bar_mm, angle_deg, aspect_ratio]
+        required: [particle_mm, angle_deg]
         properties:
-          aperture_mm: {$ref: "#/definitions/positive"}
           particle_mm: {$ref: "#/definitions/positive"}
-          bar_mm:
-            type: number
-            minimum: 0
           angle_deg:
             type: number
             minimum: 0
             exclusiveMaximum: 90
-          aspect_ratio:
-            type: number
-            minimum: 1
       rayleigh:
         type: object
         additionalProperties: false
@@ -174,7 +199,7 @@ properties:
     type: object
     additionalProperties: false
     required: [shapes, sieve_configs, particle_counts, stroke_angles_deg, particle_diameters_mm,
-               aperture_mm, restitution, friction, density_kg_m3, poisson_ratio, timestep_s,
+               restitution, friction, density_kg_m3, poisson_ratio, timestep_s,
                gravity_m_s2, frequency_hz, stroke_amplitude_mm, simulated_time_s]
     properties:
       shapes:
@@ -202,7 +227,6 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {$ref: "#/definitions/positive"}
-      aperture_mm: {$ref: "#/definitions/positive"}
       restitution: {$ref: "#/definitions/restitution"}
       friction: {$ref: "#/definitions/friction"}
       density_kg_m3: {$ref: "#/definitions/positive"}
@@ -256,3 +280,141 @@ properties:
       parameters:
         type: string
         enum: [thesis, calibrated]
+
+  geometry:
+    type: object
+    additionalProperties: false
+    required: [circle_segments, ellipse_segments, preliminary_sieves, experiment_sieves,
+               space_sieves, sieve_box, tube_rig, zero_g_chamber, iron_ore]
+    properties:
+      circle_segments: &segments
+        description: polygon sides, a multiple of 4
+        type: integer
+        minimum: 8
+        maximum: 256
+        multipleOf: 4
+      ellipse_segments: *segments
+      preliminary_sieves:
+        type: object
+        additionalProperties: false
+        required: [plate_mm, cut_size_mm, aspect_ratio, long_axis, taper, layouts]
+        properties:
+          plate_mm: {$ref: "#/definitions/size2_mm"}
+          cut_size_mm: {$ref: "#/definitions/length_mm"}
+          aspect_ratio: &aspect
+            type: number
+            minimum: 1
+            maximum: 20
+          long_axis: {$ref: "#/definitions/long_axis"}
+          taper:
+            type: object
+            additionalProperties: false
+            required: [height_mm, wall_angle_deg]
+            properties:
+              height_mm: {$ref: "#/definitions/length_mm"}
+              wall_angle_deg:
+                type: number
+                minimum: 0
+                exclusiveMaximum: 90
+          layouts:
+            type: object
+            additionalProperties: false
+            required: [flat, extruded]
+            properties:
+              flat: {$ref: "#/definitions/layouts"}
+              extruded: {$ref: "#/definitions/layouts"}
+      experiment_sieves:
+        type: object
+        additionalProperties: false
+        required: [field_mm, plate_mm, cut_size_mm, bar_mm, aspect_ratio, long_axis, layouts]
+        properties:
+          field_mm: {$ref: "#/definitions/size2_mm"}
+          plate_mm: {$ref: "#/definitions/size2_mm"}
+          cut_size_mm: {$ref: "#/definitions/length_mm"}
+          bar_mm: {$ref: "#/definitions/length_mm"}
+          aspect_ratio: *aspect
+          long_axis: {$ref: "#/definitions/long_axis"}
+          layouts: {$ref: "#/definitions/layouts"}
+      space_sieves:
+        type: object
+        additionalProperties: false
+        required: [plate_mm, reference_plate_mm, cut_size_mm, bar_mm, aspect_ratio, long_axis,
+                   layouts]
+        properties:
+          plate_mm: {$ref: "#/definitions/size2_mm"}
+          reference_plate_mm: {$ref: "#/definitions/size2_mm"}
+          cut_size_mm: {$ref: "#/definitions/length_mm"}
+          bar_mm: {$ref: "#/definitions/length_mm"}
+          aspect_ratio: *aspect
+          long_axis: {$ref: "#/definitions/long_axis"}
+          layouts: {$ref: "#/definitions/layouts"}
+      sieve_box:
+        type: object
+        additionalProperties: false
+        required: [size_mm, counting_gap_mm]
+        properties:
+          size_mm:
+            type: array
+            minItems: 3
+            maxItems: 3
+            items: {$ref: "#/definitions/length_mm"}
+          counting_gap_mm: {$ref: "#/definitions/length_mm"}
+      tube_rig:
+        type: object
+        additionalProperties: false
+        required: [box_inner_mm, box_back_mm, sieve_distance_mm, tube_diameter_mm,
+                   tube_length_mm, deflector_mm, deflector_angle_deg, counting_gap_mm,
+                   catch_depth_mm]
+        properties:
+          box_inner_mm: {$ref: "#/definitions/size2_mm"}
+          box_back_mm: {$ref: "#/definitions/length_mm"}
+          sieve_distance_mm: {$ref: "#/definitions/length_mm"}
+          tube_diameter_mm: {$ref: "#/definitions/length_mm"}
+          tube_length_mm: {$ref: "#/definitions/length_mm"}
+          deflector_mm: {$ref: "#/definitions/size2_mm"}
+          deflector_angle_deg:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 90
+          counting_gap_mm: {$ref: "#/definitions/length_mm"}
+          catch_depth_mm: {$ref: "#/definitions/length_mm"}
+      zero_g_chamber:
+        type: object
+        additionalProperties: false
+        required: [cross_section_mm, sieve_start_mm, inlet_mm, inlet_depth_mm,
+                   counting_plane_mm, trap_length_mm, trap_segments]
+        properties:
+          cross_section_mm: {$ref: "#/definitions/length_mm"}
+          sieve_start_mm: {$ref: "#/definitions/length_mm"}
+          inlet_mm: {$ref: "#/definitions/size2_mm"}
+          inlet_depth_mm: {$ref: "#/definitions/length_mm"}
+          counting_plane_mm: {$ref: "#/definitions/length_mm"}
+          trap_length_mm: {$ref: "#/definitions/length_mm"}
+          trap_segments:
+            type: integer
+            minimum: 4
+            maximum: 256
+      iron_ore:
+        type: object
+        additionalProperties: false
+        required: [scales, edge_sphere_mm, templates]
+        properties:
+          scales:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {$ref: "#/definitions/positive"}
+          edge_sphere_mm: {$ref: "#/definitions/length_mm"}
+          templates:
+            type: array
+            minItems: 1
+            items:
+              type: object
+              additionalProperties: false
+              required: [length_mm, width_mm, thickness_mm, core_spheres, edge_spheres]
+              properties:
+                length_mm: {$ref: "#/definitions/length_mm"}
+                width_mm: {$ref: "#/definitions/length_mm"}
+                thickness_mm: {$ref: "#/definitions/length_mm"}
+                core_spheres: {type: integer, minimum: 1, maximum: 100}
+                edge_spheres: {type: integer, minimum: 0, maximum: 100}

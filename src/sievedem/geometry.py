@@ -1,0 +1,476 @@
+"""Sieve plates, enclosures and counting planes as triangle meshes (trimesh), in metres.
+
+Plates are zero-thickness surfaces with holes, triangulated by a constrained Delaunay
+triangulation that adds no vertices: a plate with h holes and n boundary vertices gets the
+minimum n + 2h - 2 triangles, which keeps LIGGGHTS's mesh cost low. Extruded (tapered) apertures
+add their funnel walls, two triangles per polygon side.
+
+Aperture polygons are drawn so that the cut size is exact: circles and ellipses are polygons
+whose edges touch the nominal curve (their incircle is the nominal circle), so a sphere passes
+an aperture exactly when the sieve's cut size says it should.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+import triangle
+import trimesh
+
+MM = 1e-3  # config lengths are millimetres; meshes are metres
+
+
+class GeometryError(ValueError):
+    """A geometry value that cannot make a valid mesh; the message names the item and value."""
+
+
+# --- aperture shapes --------------------------------------------------------------------------
+
+
+def aperture_polygon(shape: str, width: float, length: float, segments: int) -> np.ndarray:
+    """Counter-clockwise outline of one aperture centred at the origin, long axis along x.
+
+    `width` is the short side (the cut size), `length` the long side of rectangle and oval
+    (ignored for square and circle).
+    """
+    if shape == "square":
+        length = width
+    if shape in ("square", "rectangular"):
+        a, b = length / 2, width / 2
+        return np.array([[-a, -b], [a, -b], [a, b], [-a, b]])
+    if shape not in ("circular", "oval"):
+        raise GeometryError(f"unknown aperture shape {shape!r}")
+    if segments < 8 or segments % 4:
+        raise GeometryError(f"polygon segments = {segments}: must be a multiple of 4, >= 8")
+    a = (width if shape == "circular" else length) / 2
+    b = width / 2
+    # tangent polygon of the ellipse (affine image of a circle's circumscribed polygon): its edges
+    # touch the curve at both axis ends, so the minor axis (the cut size) is exact
+    theta = (np.arange(segments) + 0.5) * 2 * np.pi / segments
+    grow = 1 / math.cos(math.pi / segments)
+    return np.column_stack([a * grow * np.cos(theta), b * grow * np.sin(theta)])
+
+
+def polygon_area(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def polygon_inradius(poly: np.ndarray) -> float:
+    """Largest circle about the origin inside a convex polygon centred at the origin."""
+    edges = np.roll(poly, -1, axis=0) - poly
+    normals = np.column_stack([edges[:, 1], -edges[:, 0]])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return float(np.min(np.abs(np.einsum("ij,ij->i", normals, poly))))
+
+
+# --- layouts ----------------------------------------------------------------------------------
+
+
+def layout_centres(
+    field: tuple[float, float],
+    extent: tuple[float, float],
+    pitch: tuple[float, float],
+    stagger: bool,
+    margin: float,
+) -> np.ndarray:
+    """Aperture centres tiling a field (length x width, centred at 0) as densely as it fits.
+
+    Rows are `pitch[1]` apart; with `stagger` every other row is shifted by half `pitch[0]`.
+    Each aperture's bounding box (`extent`) stays `margin` inside the field.
+    """
+    (fx, fy), (ex, ey), (px, py) = field, extent, pitch
+    half_x, half_y = fx / 2 - margin - ex / 2, fy / 2 - margin - ey / 2
+    if half_x < 0 or half_y < 0:
+        raise GeometryError(f"aperture {ex} x {ey} does not fit the field {fx} x {fy}")
+    n_rows = int(math.floor(2 * half_y / py + 1e-9)) + 1
+    ys = (np.arange(n_rows) - (n_rows - 1) / 2) * py
+    n_cols = int(math.floor(2 * half_x / px + 1e-9)) + 1
+    xs = (np.arange(n_cols) - (n_cols - 1) / 2) * px
+    centres = []
+    for row, y in enumerate(ys):
+        row_x = xs
+        if stagger and row % 2:
+            row_x = np.append(xs - px / 2, xs[-1] + px / 2)
+            row_x = row_x[np.abs(row_x) <= half_x + 1e-9]
+        centres.extend((x, y) for x in row_x)
+    return np.array(centres)
+
+
+@dataclass
+class Aperture:
+    """One aperture: the outline at the plate (`top`) and, when tapered, the outlet (`bottom`)."""
+
+    top: np.ndarray
+    bottom: np.ndarray | None = None
+
+
+def aperture_set(spec: dict, segments: int) -> tuple[list[Aperture], dict]:
+    """All apertures of one sieve from its spec (millimetres), with their open areas.
+
+    spec: shape, cut_size_mm, aspect_ratio, field_mm (length, width), pitch_mm (x, y), stagger,
+    margin_mm, long_axis ("x" or "y") and, for tapered apertures, taper: {height_mm,
+    wall_angle_deg}.
+    """
+    shape, cut = spec["shape"], spec["cut_size_mm"]
+    long_side = cut * spec["aspect_ratio"] if shape in ("rectangular", "oval") else cut
+    taper = spec.get("taper")
+    grow = 2 * taper["height_mm"] * math.tan(math.radians(taper["wall_angle_deg"])) if taper else 0
+    outlet = aperture_polygon(shape, cut, long_side, segments)
+    inlet = aperture_polygon(shape, cut + grow, long_side + grow, segments)
+    if spec["long_axis"] == "y":
+        outlet, inlet = outlet[:, ::-1] * [1, -1], inlet[:, ::-1] * [1, -1]
+    extent = tuple(np.ptp(inlet, axis=0))
+    for axis, (size, step) in enumerate(zip(extent, spec["pitch_mm"], strict=True)):
+        # staggered rows may sit closer than an aperture is tall; the overlap check below decides
+        if size >= step and (axis == 0 or not spec["stagger"]):
+            raise GeometryError(
+                f"{spec['name']}: aperture {size:.3f} mm along {'xy'[axis]} is not smaller than "
+                f"its pitch {step} mm"
+            )
+    centres = layout_centres(tuple(spec["field_mm"]), extent, tuple(spec["pitch_mm"]),
+                             spec["stagger"], spec["margin_mm"])
+    apertures = [Aperture(inlet + c, outlet + c if taper else None) for c in centres]
+    inlets = shapely.union_all([shapely.Polygon(a.top) for a in apertures])
+    if not math.isclose(inlets.area, len(apertures) * polygon_area(inlet), rel_tol=1e-9):
+        raise GeometryError(f"{spec['name']}: apertures overlap at pitch {spec['pitch_mm']} mm")
+    areas = {
+        "n_apertures": len(apertures),
+        "top_area_mm2": len(apertures) * polygon_area(inlet),
+        "bottom_area_mm2": len(apertures) * polygon_area(outlet),
+        "outlet_inradius_mm": polygon_inradius(outlet),
+    }
+    return apertures, areas
+
+
+# --- meshes -----------------------------------------------------------------------------------
+
+
+def plate_with_holes(size: tuple[float, float], holes: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """2D constrained Delaunay triangulation of a rectangle (centred at 0) minus `holes`."""
+    sx, sy = size[0] / 2, size[1] / 2
+    rings = [np.array([[-sx, -sy], [sx, -sy], [sx, sy], [-sx, sy]]), *holes]
+    vertices, segments, offset = [], [], 0
+    for ring in rings:
+        n = len(ring)
+        vertices.append(ring)
+        segments.append(offset + np.column_stack([np.arange(n), (np.arange(n) + 1) % n]))
+        offset += n
+    pslg = {"vertices": np.vstack(vertices), "segments": np.vstack(segments)}
+    if holes:
+        pslg["holes"] = np.array([h.mean(axis=0) for h in holes])
+    result = triangle.triangulate(pslg, "pQ")  # p: keep segments; no quality refinement
+    if len(result["vertices"]) != len(pslg["vertices"]):
+        raise GeometryError("triangulation added vertices: holes touch or cross the plate edge")
+    return result["vertices"], result["triangles"]
+
+
+def sieve_mesh(apertures: list[Aperture], plate_mm: tuple[float, float], height_mm: float = 0.0):
+    """The sieve surface in its own frame (metres): plate at z = 0, funnel outlets at -height."""
+    verts2d, faces = plate_with_holes(plate_mm, [a.top for a in apertures])
+    verts = [np.column_stack([verts2d, np.zeros(len(verts2d))])]
+    tris = [faces]
+    n = len(verts2d)
+    for a in apertures if height_mm > 0 else []:
+        k = len(a.top)
+        top = np.column_stack([a.top, np.zeros(k)])
+        bottom = np.column_stack([a.bottom, np.full(k, -height_mm)])
+        verts.append(np.vstack([top, bottom]))
+        i = n + np.arange(k)
+        j = n + (np.arange(k) + 1) % k
+        tris.append(np.vstack([np.column_stack([i, j, j + k]), np.column_stack([i, j + k, i + k])]))
+        n += 2 * k
+    mesh = trimesh.Trimesh(np.vstack(verts) * MM, np.vstack(tris), process=True)
+    mesh.merge_vertices(digits_vertex=9)
+    trimesh.repair.fix_winding(mesh)
+    if mesh.face_normals[:, 2].sum() < 0:  # plate normals point up (+z)
+        mesh.invert()
+    return mesh
+
+
+def quad(corners: np.ndarray) -> trimesh.Trimesh:
+    """Two triangles from four corners (metres) in order around the quad."""
+    return trimesh.Trimesh(corners, [[0, 1, 2], [0, 2, 3]], process=False)
+
+
+def rectangle(centre, u, v) -> trimesh.Trimesh:
+    """A rectangle at `centre` spanned by half-edge vectors `u` and `v` (metres)."""
+    c, u, v = (np.asarray(x, float) for x in (centre, u, v))
+    return quad(np.array([c - u - v, c + u - v, c + u + v, c - u + v]))
+
+
+def box_walls(lo, hi, skip: tuple[str, ...] = ()) -> trimesh.Trimesh:
+    """The six inner faces of an axis-aligned box (metres), minus those named in `skip`."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    c, h = (lo + hi) / 2, (hi - lo) / 2
+    faces = []
+    for axis, name in enumerate("xyz"):
+        for sign, side in ((-1, "min"), (1, "max")):
+            if f"{name}{side}" in skip:
+                continue
+            u, v = np.zeros(3), np.zeros(3)
+            u[(axis + 1) % 3], v[(axis + 2) % 3] = h[(axis + 1) % 3], h[(axis + 2) % 3]
+            centre = c.copy()
+            centre[axis] += sign * h[axis]
+            faces.append(rectangle(centre, u, v))
+    return trimesh.util.concatenate(faces)
+
+
+def mesh_problems(mesh: trimesh.Trimesh, name: str) -> list[str]:
+    """What would make LIGGGHTS misbehave: degenerate or duplicate faces, mixed winding."""
+    problems = []
+    if (mesh.area_faces < 1e-14).any():
+        problems.append(f"{name}: {(mesh.area_faces < 1e-14).sum()} degenerate triangle(s)")
+    keys = np.sort(mesh.faces, axis=1)
+    if len(np.unique(keys, axis=0)) != len(keys):
+        problems.append(f"{name}: duplicate triangles")
+    if not mesh.is_winding_consistent:
+        problems.append(f"{name}: inconsistent triangle winding (normals)")
+    return problems
+
+
+def save_stl(mesh: trimesh.Trimesh, path, name: str) -> None:
+    """Check, then write an ASCII STL (LIGGGHTS reads ASCII; metres: no scale factor needed)."""
+    from sievedem.io import atomic_path
+
+    problems = mesh_problems(mesh, name)
+    if problems:
+        raise GeometryError("; ".join(problems))
+    with atomic_path(path) as tmp:
+        tmp.write_text(trimesh.exchange.stl.export_stl_ascii(mesh))
+
+
+# --- the study's sieves -----------------------------------------------------------------------
+
+FAMILIES = ("preliminary", "experiment", "space")
+SHAPES = ("square", "rectangular", "circular", "oval")
+
+
+def sieve_configs(family: str) -> tuple[str, ...]:
+    """Flat everywhere; extruded apertures only in the preliminary grid (Section 2.3.2)."""
+    return ("flat", "extruded") if family == "preliminary" else ("flat",)
+
+
+def sieve_spec(geometry: dict, family: str, shape: str, config: str) -> dict:
+    """Everything that defines one sieve, from the `geometry` config (millimetres)."""
+    fam = geometry[f"{family}_sieves"]
+    layouts = fam["layouts"][config] if family == "preliminary" else fam["layouts"]
+    plate = fam["plate_mm"]
+    return {
+        "name": f"{family}/{shape}_{config}",
+        "shape": shape,
+        "cut_size_mm": fam["cut_size_mm"],
+        "aspect_ratio": fam["aspect_ratio"],
+        "long_axis": fam["long_axis"],
+        "plate_mm": plate,
+        "field_mm": fam.get("field_mm", plate),
+        "reference_mm": fam.get("reference_plate_mm", fam.get("field_mm", plate)),
+        "bar_mm": fam.get("bar_mm"),
+        "taper": fam["taper"] if config == "extruded" else None,
+        "segments": geometry["circle_segments" if shape == "circular" else "ellipse_segments"],
+        **layouts[shape],
+    }
+
+
+def check_bars(apertures: list[Aperture], bar_mm: float, name: str) -> None:
+    """Every bar between two apertures is at least `bar_mm` wide."""
+    grown = [shapely.Polygon(a.top).buffer(bar_mm / 2 - 1e-6, join_style="mitre") for a in apertures]
+    if shapely.union_all(grown).area < sum(g.area for g in grown) * (1 - 1e-9):
+        raise GeometryError(f"{name}: a bar between apertures is narrower than {bar_mm} mm")
+
+
+def build_sieve(spec: dict) -> tuple[trimesh.Trimesh, list[dict]]:
+    """The sieve mesh in its own frame and its open-area rows (flat, or extruded top + bottom)."""
+    apertures, areas = aperture_set(spec, spec["segments"])
+    if spec["bar_mm"]:
+        check_bars(apertures, spec["bar_mm"], spec["name"])
+    height = spec["taper"]["height_mm"] if spec["taper"] else 0.0
+    mesh = sieve_mesh(apertures, tuple(spec["plate_mm"]), height)
+    reference = spec["reference_mm"][0] * spec["reference_mm"][1]
+    family, _ = spec["name"].split("/")
+    faces = [("flat", "top_area_mm2")] if not spec["taper"] else [
+        ("extruded_top", "top_area_mm2"), ("extruded_bottom", "bottom_area_mm2")]
+    rows = [
+        {
+            "family": family,
+            "shape": spec["shape"],
+            "config": face,
+            "n_apertures": areas["n_apertures"],
+            "n_triangles": len(mesh.faces),
+            "plate_area_m2": reference * MM**2,
+            "open_area_m2": areas[key] * MM**2,
+            "open_area_pct": 100 * areas[key] / reference,
+            "outlet_inradius_mm": areas["outlet_inradius_mm"],
+        }
+        for face, key in faces
+    ]
+    return mesh, rows
+
+
+def placed(mesh: trimesh.Trimesh, rotation: np.ndarray, offset_mm) -> trimesh.Trimesh:
+    """A copy of `mesh` rotated (3x3, columns = images of x, y, z) and moved by `offset_mm`."""
+    out = mesh.copy()
+    transform = np.eye(4)
+    transform[:3, :3] = rotation
+    transform[:3, 3] = np.asarray(offset_mm, float) * MM
+    out.apply_transform(transform)
+    return out
+
+
+# plate frame (u, v, normal) -> world (y, z, x): an upright plate facing along x
+UPRIGHT = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def sieve_placement(geometry: dict, family: str) -> dict:
+    """Where a family's sieve sits in its rig: box mid-height, tube-rig face, chamber start."""
+    if family == "preliminary":
+        rotation, x = np.eye(3), 0.0
+    elif family == "experiment":
+        rotation, x = UPRIGHT, geometry["tube_rig"]["sieve_distance_mm"]
+    else:
+        rotation, x = UPRIGHT, geometry["zero_g_chamber"]["sieve_start_mm"]
+    return {"rotation": rotation.tolist(), "offset_mm": [x, 0.0, 0.0]}
+
+
+# --- enclosures and planes (each a dict name -> mesh, in metres) ------------------------------
+
+
+def sieve_box(box: dict, taper_height_mm: float) -> dict[str, trimesh.Trimesh]:
+    """Section 2.2.1: the closed box (centred, sieve plane z = 0) and a counting plane per config.
+
+    The counting plane lies `counting_gap_mm` below the sieve's lowest point: below the plate
+    for flat sieves, below the funnel outlets for extruded ones.
+    """
+    lx, ly, lz = box["size_mm"]
+    walls = box_walls(np.array([-lx, -ly, -lz]) / 2 * MM, np.array([lx, ly, lz]) / 2 * MM)
+    meshes = {"box": walls}
+    for config, depth in (("flat", 0.0), ("extruded", taper_height_mm)):
+        z = -(depth + box["counting_gap_mm"]) * MM
+        meshes[f"counting_plane_{config}"] = rectangle([0, 0, z], [lx / 2 * MM, 0, 0],
+                                                       [0, ly / 2 * MM, 0])
+    return meshes
+
+
+def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
+    """Section 2.3.1, Figure 27: box, 45 deg deflector, tube stub, counting plane (metres).
+
+    Origin: the tube axis at the deflector's centre; particles fly along +x to the upright
+    sieve at x = sieve_distance. The box is closed behind the sieve (a catch box) so that no
+    particle leaves the domain.
+    """
+    wy, wz = (s / 2 for s in rig["box_inner_mm"])
+    x_sieve = rig["sieve_distance_mm"]
+    walls = box_walls(np.array([-rig["box_back_mm"], -wy, -wz]) * MM,
+                      np.array([x_sieve + rig["catch_depth_mm"], wy, wz]) * MM)
+    angle = math.radians(rig["deflector_angle_deg"])
+    half_u, half_v = (s / 2 * MM for s in rig["deflector_mm"])
+    deflector = rectangle([0, 0, 0], [0, half_u, 0],
+                          [half_v * math.cos(angle), 0, -half_v * math.sin(angle)])
+    tube = trimesh.creation.cylinder(radius=rig["tube_diameter_mm"] / 2 * MM,
+                                     height=rig["tube_length_mm"] * MM, sections=32)
+    keep = np.abs(tube.face_normals[:, 2]) < 0.5  # the open tube: drop its end caps
+    tube.update_faces(keep)
+    tube.remove_unreferenced_vertices()
+    tube.apply_translation([0, 0, (wz + rig["tube_length_mm"] / 2) * MM])
+    x_count = (x_sieve + rig["counting_gap_mm"]) * MM
+    counting = rectangle([x_count, 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
+    return {"box": walls, "deflector": deflector, "tube": tube, "counting_plane": counting}
+
+
+def zero_g_chamber(ch: dict) -> dict[str, trimesh.Trimesh]:
+    """Section 2.5.2, Figure 45: square tube along x with a side entry in its floor, a counting
+    plane ahead of the sieve's path and a curved end that traps what the sieve sweeps along."""
+    h = ch["cross_section_mm"] / 2 * MM
+    x_in0, x_in1 = (x * MM for x in ch["inlet_mm"])
+    x_end = (ch["counting_plane_mm"] + ch["trap_length_mm"]) * MM
+    depth = ch["inlet_depth_mm"] * MM
+    if not 0 < x_in0 < x_in1 < ch["counting_plane_mm"] * MM:
+        raise GeometryError("zero_g_chamber: need 0 < inlet start < inlet end < counting plane")
+    parts = [
+        rectangle([0, 0, 0], [0, h, 0], [0, 0, h]),  # closed start
+        rectangle([x_end / 2, 0, h], [x_end / 2, 0, 0], [0, h, 0]),  # ceiling
+        *(rectangle([x_end / 2, s * h, 0], [x_end / 2, 0, 0], [0, 0, h]) for s in (-1, 1)),
+        rectangle([x_in0 / 2, 0, -h], [x_in0 / 2, 0, 0], [0, h, 0]),  # floor before the inlet
+        rectangle([(x_in1 + x_end) / 2, 0, -h], [(x_end - x_in1) / 2, 0, 0], [0, h, 0]),
+        # the side-entry duct below the floor, closed at its foot
+        *(rectangle([x, 0, -h - depth / 2], [0, h, 0], [0, 0, depth / 2]) for x in (x_in0, x_in1)),
+        *(rectangle([(x_in0 + x_in1) / 2, s * h, -h - depth / 2], [(x_in1 - x_in0) / 2, 0, 0],
+                    [0, 0, depth / 2]) for s in (-1, 1)),
+        rectangle([(x_in0 + x_in1) / 2, 0, -h - depth], [(x_in1 - x_in0) / 2, 0, 0], [0, h, 0]),
+        half_cylinder_end(x_end, h, ch["trap_segments"]),
+    ]
+    # parts stay separate surfaces: where a duct wall meets the floor three faces share an edge,
+    # and no single winding could be consistent across such a T-junction
+    walls = trimesh.util.concatenate(parts)
+    face = rectangle([(x_in0 + x_in1) / 2, 0, -h - depth + 0.001], [(x_in1 - x_in0) / 2, 0, 0],
+                     [0, h, 0])
+    x_count = ch["counting_plane_mm"] * MM
+    counting = rectangle([x_count, 0, 0], [0, h, 0], [0, 0, h])
+    return {"chamber": walls, "insertion_face": face, "counting_plane": counting}
+
+
+def half_cylinder_end(x_end: float, h: float, segments: int) -> trimesh.Trimesh:
+    """The curved end: a half cylinder (axis along y) closing the tube, with its two side caps."""
+    phi = np.linspace(-np.pi / 2, np.pi / 2, segments + 1)
+    arc = np.column_stack([x_end + h * np.cos(phi), h * np.sin(phi)])  # (x, z)
+    verts, faces = [], []
+    for y in (-h, h):
+        verts.append(np.column_stack([arc[:, 0], np.full(len(arc), y), arc[:, 1]]))
+    n = len(arc)
+    i = np.arange(segments)
+    faces.append(np.column_stack([i, i + 1, i + 1 + n]))
+    faces.append(np.column_stack([i, i + 1 + n, i + n]))
+    for k, y in enumerate((-h, h)):  # side caps: fans from the axis point
+        centre = 2 * n + k
+        verts.append(np.array([[x_end, y, 0.0]]))
+        faces.append(np.column_stack([np.full(segments, centre), k * n + i, k * n + i + 1]))
+    end = trimesh.Trimesh(np.vstack(verts), np.vstack(faces), process=False)
+    trimesh.repair.fix_winding(end)
+    return end
+
+
+# --- what the rules call ----------------------------------------------------------------------
+
+
+def write_sieve(spec: dict, placement: dict, stl_path, areas_csv, fidelity: str) -> None:
+    """One sieve: its STL in its rig's frame and its open-area row(s)."""
+    import pandas as pd
+
+    from sievedem.io import write_table
+
+    mesh, rows = build_sieve(spec)
+    mesh = placed(mesh, np.asarray(placement["rotation"]), placement["offset_mm"])
+    save_stl(mesh, stl_path, spec["name"])
+    write_table(pd.DataFrame(rows), areas_csv, fidelity)
+
+
+def write_meshes(meshes: dict[str, trimesh.Trimesh], paths: dict[str, str]) -> None:
+    """Save each named mesh to the output of the same name."""
+    for name, mesh in meshes.items():
+        save_stl(mesh, paths[name], name)
+
+
+def open_area_table(area_csvs, thesis: dict) -> "pd.DataFrame":
+    """`results/tables/sieve_open_areas.csv`: ours beside Tables 2, 3, 5 and 12.
+
+    `thesis` maps table name (table02 ... table12) to its DataFrame.
+    """
+    import pandas as pd
+
+    ours = pd.concat([pd.read_csv(p) for p in area_csvs], ignore_index=True)
+    reference = pd.concat([
+        thesis["table02"].assign(family="preliminary"),
+        thesis["table03"].query("config == 'extruded_bottom'").assign(family="preliminary"),
+        thesis["table05"].assign(family="experiment", config="flat"),
+        thesis["table12"].assign(family="space", config="flat"),
+    ])[["family", "shape", "config", "open_area_pct"]]
+    table = ours.merge(reference.rename(columns={"open_area_pct": "thesis_open_area_pct"}),
+                       on=["family", "shape", "config"], how="left", validate="one_to_one")
+    table["diff_pp"] = table.open_area_pct - table.thesis_open_area_pct
+    columns = ["family", "shape", "config", "n_apertures", "n_triangles", "plate_area_m2",
+               "open_area_m2", "open_area_pct", "thesis_open_area_pct", "diff_pp",
+               "outlet_inradius_mm"]
+    return table[columns]
