@@ -55,6 +55,27 @@ BAD_CONFIGS = [
         {"space": {"parameters": "measured"}},
         ['space.parameters = "measured"', "thesis, calibrated"],
     ),
+    (
+        {"geometry": {"preliminary_sieves": {"taper": {"height_mm": -4.0, "wall_angle_deg": 10}}}},
+        ["geometry.preliminary_sieves.taper.height_mm = -4.0", "> 0"],
+    ),
+    (
+        {
+            "geometry": {
+                "experiment_sieves": {
+                    "layouts": {
+                        "square": {"pitch_mm": [7.0, 10.0], "stagger": False, "margin_mm": 11.0}
+                    }
+                }
+            }
+        },
+        [
+            "geometry.experiment_sieves.layouts.square.pitch_mm",
+            "aperture 8.000 mm along x",
+            "pitch 7.0 mm",
+        ],
+    ),
+    ({"geometry": {"circle_segments": 10}}, ["geometry.circle_segments = 10", "multiple of 4"]),
 ]
 
 
@@ -109,7 +130,7 @@ def test_readme_explains_every_key(repo):
     def keys(d, prefix=""):
         for k, v in d.items():
             yield prefix + k
-            if isinstance(v, dict) and k not in ("presets", "particle_types"):
+            if isinstance(v, dict) and k not in ("presets", "particle_types", "layouts"):
                 yield from keys(v, prefix + k + ".")
 
     for key in keys(config):

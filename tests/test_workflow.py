@@ -41,7 +41,15 @@ TABLES = {
         "particle_type",
         "sieve",
         "single_drop_pct",
+        "batch_run1_pct",
+        "batch_run2_pct",
+        "batch_run3_pct",
+        "batch_passed",
+        "batch_dropped",
         "batch_mean_pct",
+        "batch_ci_low_pct",
+        "batch_ci_high_pct",
+        "thesis_batch_mean_pct",
         "theory_pct",
     ],
     "virtual_drop_test.csv": [
@@ -50,6 +58,38 @@ TABLES = {
         "drop_height_mm",
         "rebound_height_mm",
         "restitution_measured",
+    ],
+    "sieve_open_areas.csv": [
+        "family",
+        "shape",
+        "config",
+        "n_apertures",
+        "n_triangles",
+        "plate_area_m2",
+        "open_area_m2",
+        "open_area_pct",
+        "thesis_open_area_pct",
+        "diff_pp",
+    ],
+    "iron_ore_particles.csv": [
+        "particle",
+        "scale",
+        "n_spheres",
+        "min_sphere_mm",
+        "max_sphere_mm",
+        "thesis_min_sphere_mm",
+        "thesis_max_sphere_mm",
+        "volume_mm3",
+        "aspect_ratio",
+    ],
+    "bounding_sphere_probabilities.csv": [
+        "particle",
+        "scale",
+        "sieve",
+        "min_sphere_mm",
+        "max_sphere_mm",
+        "p_min_sphere_pct",
+        "p_max_sphere_pct",
     ],
 }
 
@@ -61,7 +101,7 @@ def table(run, name):
 @pytest.mark.parametrize("name", TABLES)
 def test_tables_have_their_columns_and_the_fidelity(smoke_run, name):
     t = table(smoke_run, name)
-    assert list(t.columns[: len(TABLES[name])]) == TABLES[name] or set(TABLES[name]) <= set(t)
+    assert list(t.columns[: len(TABLES[name])]) == TABLES[name]  # the named columns lead
     assert set(t.fidelity) == {"smoke"}
     assert len(t) > 0
 
@@ -146,3 +186,20 @@ def test_a_changed_restitution_reruns_only_its_drop(smoke_run):
     assert re.search(r"^drop_test_case\s+1$", out, re.M), out  # one drop, not three
     assert "rule theory_probabilities" not in out
     assert "rule rayleigh_timesteps" not in out  # it reads diameters, not restitution
+
+
+def test_geometry_files_and_renders(smoke_run):
+    geo = smoke_run / "results/geometry"
+    assert len(list(geo.glob("*/sieve_*.stl"))) == 16
+    assert len(list((geo / "iron_ore").glob("*.multisphere"))) == 12
+    for name in (
+        "preliminary/box.stl",
+        "experiment/deflector.stl",
+        "space/chamber.stl",
+        "space/insertion_face.stl",
+        "space/counting_plane.stl",
+    ):
+        assert (geo / name).stat().st_size > 0
+    renders = list((smoke_run / "results/figures/geometry").glob("*.png"))
+    assert len(renders) == 20
+    assert min(p.stat().st_size for p in renders) > 20_000  # not blank

@@ -36,6 +36,7 @@ def _allowed(error: jsonschema.ValidationError) -> str:
         "minItems": lambda: f"a list of at least {s} item(s)",
         "maxItems": lambda: f"a list of at most {s} item(s)",
         "uniqueItems": lambda: "a list without repeated items",
+        "multipleOf": lambda: f"a multiple of {s}",
     }
     text = words.get(v, lambda: error.message)()
     description = error.schema.get("description")
@@ -67,7 +68,9 @@ def _range_checks(config: dict) -> list[str]:
                 f"config error: tube.{key} = [{low}, {high}] is not allowed: "
                 "must be [low, high] with low <= high"
             )
-    return problems
+    from sievedem.geometry import layout_problems
+
+    return problems + layout_problems(config["geometry"])
 
 
 def validate_config(config: dict, schema_path: str | Path) -> dict:

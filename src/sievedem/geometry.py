@@ -16,9 +16,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 import shapely
 import triangle
 import trimesh
+
+from sievedem.io import atomic_path, write_table
 
 MM = 1e-3  # config lengths are millimetres; meshes are metres
 
@@ -108,6 +111,48 @@ class Aperture:
     bottom: np.ndarray | None = None
 
 
+def aperture_outlines(spec: dict, segments: int) -> tuple[np.ndarray, np.ndarray]:
+    """Outlet (cut size) and inlet (top of a taper; the outlet when flat) outlines of a spec."""
+    shape, cut = spec["shape"], spec["cut_size_mm"]
+    long_side = cut * spec["aspect_ratio"] if shape in ("rectangular", "oval") else cut
+    taper = spec.get("taper")
+    grow = 2 * taper["height_mm"] * math.tan(math.radians(taper["wall_angle_deg"])) if taper else 0
+    outlet = aperture_polygon(shape, cut, long_side, segments)
+    inlet = aperture_polygon(shape, cut + grow, long_side + grow, segments)
+    if spec["long_axis"] == "y":  # a quarter turn keeps the outlines counter-clockwise
+        outlet, inlet = outlet[:, ::-1] * [1, -1], inlet[:, ::-1] * [1, -1]
+    return outlet, inlet
+
+
+def pitch_problem(spec: dict, extent: tuple[float, float]) -> str | None:
+    """Why apertures of this `extent` cannot sit at the spec's pitch, or None."""
+    for axis, (size, step) in enumerate(zip(extent, spec["pitch_mm"], strict=True)):
+        # staggered rows may sit closer than an aperture is tall; the overlap check decides
+        if size >= step and (axis == 0 or not spec["stagger"]):
+            return (
+                f"{spec['name']}: aperture {size:.3f} mm along {'xy'[axis]} is not smaller "
+                f"than its pitch {step} mm"
+            )
+    return None
+
+
+def layout_problems(geometry: dict) -> list[str]:
+    """Config-time check of every sieve layout (no meshing): apertures must fit their pitch."""
+    problems = []
+    for family in FAMILIES:
+        for shape in SHAPES:
+            for config in sieve_configs(family):
+                spec = sieve_spec(geometry, family, shape, config)
+                _, inlet = aperture_outlines(spec, spec["segments"])
+                problem = pitch_problem(spec, tuple(np.ptp(inlet, axis=0)))
+                if problem:
+                    path = f"geometry.{family}_sieves.layouts." + (
+                        f"{config}.{shape}" if family == "preliminary" else shape
+                    )
+                    problems.append(f"config error: {path}.pitch_mm is not allowed: {problem}")
+    return problems
+
+
 def aperture_set(spec: dict, segments: int) -> tuple[list[Aperture], dict]:
     """All apertures of one sieve from its spec (millimetres), with their open areas.
 
@@ -115,25 +160,16 @@ def aperture_set(spec: dict, segments: int) -> tuple[list[Aperture], dict]:
     margin_mm, long_axis ("x" or "y") and, for tapered apertures, taper: {height_mm,
     wall_angle_deg}.
     """
-    shape, cut = spec["shape"], spec["cut_size_mm"]
-    long_side = cut * spec["aspect_ratio"] if shape in ("rectangular", "oval") else cut
-    taper = spec.get("taper")
-    grow = 2 * taper["height_mm"] * math.tan(math.radians(taper["wall_angle_deg"])) if taper else 0
-    outlet = aperture_polygon(shape, cut, long_side, segments)
-    inlet = aperture_polygon(shape, cut + grow, long_side + grow, segments)
-    if spec["long_axis"] == "y":
-        outlet, inlet = outlet[:, ::-1] * [1, -1], inlet[:, ::-1] * [1, -1]
+    outlet, inlet = aperture_outlines(spec, segments)
     extent = tuple(np.ptp(inlet, axis=0))
-    for axis, (size, step) in enumerate(zip(extent, spec["pitch_mm"], strict=True)):
-        # staggered rows may sit closer than an aperture is tall; the overlap check below decides
-        if size >= step and (axis == 0 or not spec["stagger"]):
-            raise GeometryError(
-                f"{spec['name']}: aperture {size:.3f} mm along {'xy'[axis]} is not smaller than "
-                f"its pitch {step} mm"
-            )
-    centres = layout_centres(tuple(spec["field_mm"]), extent, tuple(spec["pitch_mm"]),
-                             spec["stagger"], spec["margin_mm"])
-    apertures = [Aperture(inlet + c, outlet + c if taper else None) for c in centres]
+    problem = pitch_problem(spec, extent)
+    if problem:
+        raise GeometryError(problem)
+    centres = layout_centres(
+        tuple(spec["field_mm"]), extent, tuple(spec["pitch_mm"]), spec["stagger"], spec["margin_mm"]
+    )
+    tapered = bool(spec.get("taper"))
+    apertures = [Aperture(inlet + c, outlet + c if tapered else None) for c in centres]
     inlets = shapely.union_all([shapely.Polygon(a.top) for a in apertures])
     if not math.isclose(inlets.area, len(apertures) * polygon_area(inlet), rel_tol=1e-9):
         raise GeometryError(f"{spec['name']}: apertures overlap at pitch {spec['pitch_mm']} mm")
@@ -149,7 +185,9 @@ def aperture_set(spec: dict, segments: int) -> tuple[list[Aperture], dict]:
 # --- meshes -----------------------------------------------------------------------------------
 
 
-def plate_with_holes(size: tuple[float, float], holes: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+def plate_with_holes(
+    size: tuple[float, float], holes: list[np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
     """2D constrained Delaunay triangulation of a rectangle (centred at 0) minus `holes`."""
     sx, sy = size[0] / 2, size[1] / 2
     rings = [np.array([[-sx, -sy], [sx, -sy], [sx, sy], [-sx, sy]]), *holes]
@@ -234,8 +272,6 @@ def mesh_problems(mesh: trimesh.Trimesh, name: str) -> list[str]:
 
 def save_stl(mesh: trimesh.Trimesh, path, name: str) -> None:
     """Check, then write an ASCII STL (LIGGGHTS reads ASCII; metres: no scale factor needed)."""
-    from sievedem.io import atomic_path
-
     problems = mesh_problems(mesh, name)
     if problems:
         raise GeometryError("; ".join(problems))
@@ -277,7 +313,9 @@ def sieve_spec(geometry: dict, family: str, shape: str, config: str) -> dict:
 
 def check_bars(apertures: list[Aperture], bar_mm: float, name: str) -> None:
     """Every bar between two apertures is at least `bar_mm` wide."""
-    grown = [shapely.Polygon(a.top).buffer(bar_mm / 2 - 1e-6, join_style="mitre") for a in apertures]
+    grown = [
+        shapely.Polygon(a.top).buffer(bar_mm / 2 - 1e-6, join_style="mitre") for a in apertures
+    ]
     if shapely.union_all(grown).area < sum(g.area for g in grown) * (1 - 1e-9):
         raise GeometryError(f"{name}: a bar between apertures is narrower than {bar_mm} mm")
 
@@ -291,8 +329,11 @@ def build_sieve(spec: dict) -> tuple[trimesh.Trimesh, list[dict]]:
     mesh = sieve_mesh(apertures, tuple(spec["plate_mm"]), height)
     reference = spec["reference_mm"][0] * spec["reference_mm"][1]
     family, _ = spec["name"].split("/")
-    faces = [("flat", "top_area_mm2")] if not spec["taper"] else [
-        ("extruded_top", "top_area_mm2"), ("extruded_bottom", "bottom_area_mm2")]
+    faces = (
+        [("flat", "top_area_mm2")]
+        if not spec["taper"]
+        else [("extruded_top", "top_area_mm2"), ("extruded_bottom", "bottom_area_mm2")]
+    )
     rows = [
         {
             "family": family,
@@ -349,8 +390,9 @@ def sieve_box(box: dict, taper_height_mm: float) -> dict[str, trimesh.Trimesh]:
     meshes = {"box": walls}
     for config, depth in (("flat", 0.0), ("extruded", taper_height_mm)):
         z = -(depth + box["counting_gap_mm"]) * MM
-        meshes[f"counting_plane_{config}"] = rectangle([0, 0, z], [lx / 2 * MM, 0, 0],
-                                                       [0, ly / 2 * MM, 0])
+        meshes[f"counting_plane_{config}"] = rectangle(
+            [0, 0, z], [lx / 2 * MM, 0, 0], [0, ly / 2 * MM, 0]
+        )
     return meshes
 
 
@@ -363,14 +405,18 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     """
     wy, wz = (s / 2 for s in rig["box_inner_mm"])
     x_sieve = rig["sieve_distance_mm"]
-    walls = box_walls(np.array([-rig["box_back_mm"], -wy, -wz]) * MM,
-                      np.array([x_sieve + rig["catch_depth_mm"], wy, wz]) * MM)
+    walls = box_walls(
+        np.array([-rig["box_back_mm"], -wy, -wz]) * MM,
+        np.array([x_sieve + rig["catch_depth_mm"], wy, wz]) * MM,
+    )
     angle = math.radians(rig["deflector_angle_deg"])
     half_u, half_v = (s / 2 * MM for s in rig["deflector_mm"])
-    deflector = rectangle([0, 0, 0], [0, half_u, 0],
-                          [half_v * math.cos(angle), 0, -half_v * math.sin(angle)])
-    tube = trimesh.creation.cylinder(radius=rig["tube_diameter_mm"] / 2 * MM,
-                                     height=rig["tube_length_mm"] * MM, sections=32)
+    deflector = rectangle(
+        [0, 0, 0], [0, half_u, 0], [half_v * math.cos(angle), 0, -half_v * math.sin(angle)]
+    )
+    tube = trimesh.creation.cylinder(
+        radius=rig["tube_diameter_mm"] / 2 * MM, height=rig["tube_length_mm"] * MM, sections=32
+    )
     keep = np.abs(tube.face_normals[:, 2]) < 0.5  # the open tube: drop its end caps
     tube.update_faces(keep)
     tube.remove_unreferenced_vertices()
@@ -397,16 +443,23 @@ def zero_g_chamber(ch: dict) -> dict[str, trimesh.Trimesh]:
         rectangle([(x_in1 + x_end) / 2, 0, -h], [(x_end - x_in1) / 2, 0, 0], [0, h, 0]),
         # the side-entry duct below the floor, closed at its foot
         *(rectangle([x, 0, -h - depth / 2], [0, h, 0], [0, 0, depth / 2]) for x in (x_in0, x_in1)),
-        *(rectangle([(x_in0 + x_in1) / 2, s * h, -h - depth / 2], [(x_in1 - x_in0) / 2, 0, 0],
-                    [0, 0, depth / 2]) for s in (-1, 1)),
+        *(
+            rectangle(
+                [(x_in0 + x_in1) / 2, s * h, -h - depth / 2],
+                [(x_in1 - x_in0) / 2, 0, 0],
+                [0, 0, depth / 2],
+            )
+            for s in (-1, 1)
+        ),
         rectangle([(x_in0 + x_in1) / 2, 0, -h - depth], [(x_in1 - x_in0) / 2, 0, 0], [0, h, 0]),
         half_cylinder_end(x_end, h, ch["trap_segments"]),
     ]
     # parts stay separate surfaces: where a duct wall meets the floor three faces share an edge,
     # and no single winding could be consistent across such a T-junction
     walls = trimesh.util.concatenate(parts)
-    face = rectangle([(x_in0 + x_in1) / 2, 0, -h - depth + 0.001], [(x_in1 - x_in0) / 2, 0, 0],
-                     [0, h, 0])
+    face = rectangle(
+        [(x_in0 + x_in1) / 2, 0, -h - depth + 0.001], [(x_in1 - x_in0) / 2, 0, 0], [0, h, 0]
+    )
     x_count = ch["counting_plane_mm"] * MM
     counting = rectangle([x_count, 0, 0], [0, h, 0], [0, 0, h])
     return {"chamber": walls, "insertion_face": face, "counting_plane": counting}
@@ -437,10 +490,6 @@ def half_cylinder_end(x_end: float, h: float, segments: int) -> trimesh.Trimesh:
 
 def write_sieve(spec: dict, placement: dict, stl_path, areas_csv, fidelity: str) -> None:
     """One sieve: its STL in its rig's frame and its open-area row(s)."""
-    import pandas as pd
-
-    from sievedem.io import write_table
-
     mesh, rows = build_sieve(spec)
     mesh = placed(mesh, np.asarray(placement["rotation"]), placement["offset_mm"])
     save_stl(mesh, stl_path, spec["name"])
@@ -453,24 +502,38 @@ def write_meshes(meshes: dict[str, trimesh.Trimesh], paths: dict[str, str]) -> N
         save_stl(mesh, paths[name], name)
 
 
-def open_area_table(area_csvs, thesis: dict) -> "pd.DataFrame":
+def open_area_table(area_csvs, thesis: dict) -> pd.DataFrame:
     """`results/tables/sieve_open_areas.csv`: ours beside Tables 2, 3, 5 and 12.
 
     `thesis` maps table name (table02 ... table12) to its DataFrame.
     """
-    import pandas as pd
-
     ours = pd.concat([pd.read_csv(p) for p in area_csvs], ignore_index=True)
-    reference = pd.concat([
-        thesis["table02"].assign(family="preliminary"),
-        thesis["table03"].query("config == 'extruded_bottom'").assign(family="preliminary"),
-        thesis["table05"].assign(family="experiment", config="flat"),
-        thesis["table12"].assign(family="space", config="flat"),
-    ])[["family", "shape", "config", "open_area_pct"]]
-    table = ours.merge(reference.rename(columns={"open_area_pct": "thesis_open_area_pct"}),
-                       on=["family", "shape", "config"], how="left", validate="one_to_one")
+    reference = pd.concat(
+        [
+            thesis["table02"].assign(family="preliminary"),
+            thesis["table03"].query("config == 'extruded_bottom'").assign(family="preliminary"),
+            thesis["table05"].assign(family="experiment", config="flat"),
+            thesis["table12"].assign(family="space", config="flat"),
+        ]
+    )[["family", "shape", "config", "open_area_pct"]]
+    table = ours.merge(
+        reference.rename(columns={"open_area_pct": "thesis_open_area_pct"}),
+        on=["family", "shape", "config"],
+        how="left",
+        validate="one_to_one",
+    )
     table["diff_pp"] = table.open_area_pct - table.thesis_open_area_pct
-    columns = ["family", "shape", "config", "n_apertures", "n_triangles", "plate_area_m2",
-               "open_area_m2", "open_area_pct", "thesis_open_area_pct", "diff_pp",
-               "outlet_inradius_mm"]
+    columns = [
+        "family",
+        "shape",
+        "config",
+        "n_apertures",
+        "n_triangles",
+        "plate_area_m2",
+        "open_area_m2",
+        "open_area_pct",
+        "thesis_open_area_pct",
+        "diff_pp",
+        "outlet_inradius_mm",
+    ]
     return table[columns]

@@ -31,8 +31,9 @@ def sieve(stl, path, title: str, detail_mm: float = 30.0) -> None:
     render.finish(plotter, title, "xy" if np.argmin(hi - lo) == 2 else "yz", 1.0)
     plotter.subplot(0, 1)
     render.add_parts(plotter, [(close, {"color": COLOURS["sieve"], **EDGES})])
-    render.finish(plotter, f"centre, {detail_mm:g} x {detail_mm:g} mm, with its triangles", "iso",
-                  1.0)
+    render.finish(
+        plotter, f"centre, {detail_mm:g} x {detail_mm:g} mm, with its triangles", "iso", 1.0
+    )
     render.save(plotter, path)
 
 
@@ -62,8 +63,15 @@ def particles(iron_ore_config: dict, path, title: str) -> None:
         for j, scale in enumerate(scales):
             plotter.subplot(i, j)
             scaled = spheres * scale
-            render.add_parts(plotter, [(render.spheres_polydata(scaled),
-                                        {"color": COLOURS["particle"], "smooth_shading": True})])
+            render.add_parts(
+                plotter,
+                [
+                    (
+                        render.spheres_polydata(scaled),
+                        {"color": COLOURS["particle"], "smooth_shading": True},
+                    )
+                ],
+            )
             plotter.add_text(f"#{number} x{scale:g}", font_size=10, color="black")
             plotter.set_background("white")
             plotter.view_isometric()

@@ -10,6 +10,8 @@ Bounding spheres, as this pipeline defines them (Table 19's words, made exact):
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 from scipy.optimize import minimize
@@ -26,11 +28,17 @@ def template_spheres(template: dict, edge_sphere_mm: float) -> np.ndarray:
     length, width, thick = template["length_mm"], template["width_mm"], template["thickness_mm"]
     r_core, r_edge = thick / 2, edge_sphere_mm / 2
     span = (length - thick) / 2
-    core_x = np.linspace(-span, span, template["core_spheres"]) if template["core_spheres"] > 1 \
+    core_x = (
+        np.linspace(-span, span, template["core_spheres"])
+        if template["core_spheres"] > 1
         else np.zeros(1)
+    )
     spheres = [(x, 0.0, 0.0, r_core) for x in core_x]
-    edge_x = np.linspace(-span, span, template["edge_spheres"]) if template["edge_spheres"] > 1 \
+    edge_x = (
+        np.linspace(-span, span, template["edge_spheres"])
+        if template["edge_spheres"] > 1
         else np.zeros(template["edge_spheres"])
+    )
     for side in (-1, 1):
         spheres += [(x, side * (width / 2 - r_edge), 0.0, r_edge) for x in edge_x]
     return np.array(spheres)
@@ -44,8 +52,12 @@ def enclosing_diameter(spheres: np.ndarray) -> float:
         return np.max(np.linalg.norm(centres - c, axis=1) + radii)
 
     start = centres.mean(axis=0)
-    best = minimize(reach, start, method="Nelder-Mead",
-                    options={"xatol": 1e-9, "fatol": 1e-10, "maxiter": 20000})
+    best = minimize(
+        reach,
+        start,
+        method="Nelder-Mead",
+        options={"xatol": 1e-9, "fatol": 1e-10, "maxiter": 20000},
+    )
     return 2 * float(min(best.fun, reach(start)))
 
 
@@ -68,8 +80,12 @@ def min_caliper_diameter(spheres: np.ndarray, n_directions: int = 4000) -> float
     directions = _fibonacci_directions(n_directions)
     widths = [width_along(spheres, d) for d in directions]
     best = directions[int(np.argmin(widths))]
-    refined = minimize(lambda d: width_along(spheres, d), best, method="Nelder-Mead",
-                       options={"xatol": 1e-10, "fatol": 1e-12})
+    refined = minimize(
+        lambda d: width_along(spheres, d),
+        best,
+        method="Nelder-Mead",
+        options={"xatol": 1e-10, "fatol": 1e-12},
+    )
     return min(float(refined.fun), min(widths))
 
 
@@ -91,7 +107,8 @@ def union_volume(spheres: np.ndarray, step_mm: float = 0.02) -> float:
 def aspect_ratio(spheres: np.ndarray) -> float:
     """Longest over shortest extent of the clump's bounding box (its length over thickness)."""
     extent = (spheres[:, :3] + spheres[:, 3:]).max(axis=0) - (spheres[:, :3] - spheres[:, 3:]).min(
-        axis=0)
+        axis=0
+    )
     return float(extent.max() / extent.min())
 
 
@@ -112,18 +129,20 @@ def particle_table(iron_ore: dict, table19: pd.DataFrame) -> pd.DataFrame:
         volume, ratio = union_volume(spheres), aspect_ratio(spheres)
         for scale in iron_ore["scales"]:
             thesis = printed.loc[(number, scale)] if (number, scale) in printed.index else None
-            rows.append({
-                "particle": number,
-                "scale": scale,
-                "n_spheres": len(spheres),
-                "min_sphere_mm": d_min * scale,
-                "max_sphere_mm": d_max * scale,
-                "thesis_min_sphere_mm": thesis.min_sphere_mm if thesis is not None else np.nan,
-                "thesis_max_sphere_mm": thesis.max_sphere_mm if thesis is not None else np.nan,
-                "volume_mm3": volume * scale**3,
-                "aspect_ratio": ratio,
-                "smallest_sphere_mm": 2 * spheres[:, 3].min() * scale,
-            })
+            rows.append(
+                {
+                    "particle": number,
+                    "scale": scale,
+                    "n_spheres": len(spheres),
+                    "min_sphere_mm": d_min * scale,
+                    "max_sphere_mm": d_max * scale,
+                    "thesis_min_sphere_mm": thesis.min_sphere_mm if thesis is not None else np.nan,
+                    "thesis_max_sphere_mm": thesis.max_sphere_mm if thesis is not None else np.nan,
+                    "volume_mm3": volume * scale**3,
+                    "aspect_ratio": ratio,
+                    "smallest_sphere_mm": 2 * spheres[:, 3].min() * scale,
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -134,18 +153,18 @@ def multisphere_name(particle: int, scale: float) -> str:
 def write_templates(iron_ore: dict, table19_csv, probability: dict, outputs, fidelity: str) -> None:
     """The 12 multisphere files and the particle and Table 20 analogue tables.
 
-    `outputs` (the rule's named outputs): multisphere (list, in `multisphere_name` order),
+    `outputs` (the rule's named outputs): multisphere (files named by `multisphere_name`),
     particles, probabilities, ranges.
     """
     from sievedem import theory
     from sievedem.io import write_table
 
     table = particle_table(iron_ore, pd.read_csv(table19_csv))
-    paths = iter(outputs.multisphere)
+    paths = {Path(p).name: p for p in outputs.multisphere}
     for number, template in enumerate(iron_ore["templates"], start=1):
         spheres = template_spheres(template, iron_ore["edge_sphere_mm"])
         for scale in iron_ore["scales"]:
-            write_multisphere(spheres, scale, next(paths))
+            write_multisphere(spheres, scale, paths[multisphere_name(number, scale)])
     probabilities = theory.bounding_sphere_probabilities(table, probability)
     write_table(table, outputs.particles, fidelity)
     write_table(probabilities, outputs.probabilities, fidelity)

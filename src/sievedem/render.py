@@ -34,13 +34,18 @@ def to_polydata(mesh) -> pv.PolyData:
 
 def spheres_polydata(spheres: np.ndarray, resolution: int = 24) -> pv.PolyData:
     """One mesh for a set of spheres (n x 4: x, y, z, r)."""
-    parts = [pv.Sphere(radius=r, center=(x, y, z), theta_resolution=resolution,
-                       phi_resolution=resolution) for x, y, z, r in spheres]
+    parts = [
+        pv.Sphere(
+            radius=r, center=(x, y, z), theta_resolution=resolution, phi_resolution=resolution
+        )
+        for x, y, z, r in spheres
+    ]
     return parts[0].merge(parts[1:]) if len(parts) > 1 else parts[0]
 
 
-def scene(parts, path, title: str, view: str = "iso", zoom: float = 1.0,
-          window=(1400, 1000)) -> None:
+def scene(
+    parts, path, title: str, view: str = "iso", zoom: float = 1.0, window=(1400, 1000)
+) -> None:
     """Render `parts` — (mesh or PolyData, style dict) pairs — to a PNG at `path`."""
     plotter = pv.Plotter(off_screen=True, window_size=window)
     add_parts(plotter, parts)
@@ -57,8 +62,12 @@ def add_parts(plotter: pv.Plotter, parts) -> None:
 def finish(plotter: pv.Plotter, title: str, view: str, zoom: float) -> None:
     plotter.set_background("white")
     plotter.add_text(title, font_size=11, color="black")
-    {"iso": plotter.view_isometric, "xy": plotter.view_xy, "yz": plotter.view_yz,
-     "xz": plotter.view_xz}[view]()
+    {
+        "iso": plotter.view_isometric,
+        "xy": plotter.view_xy,
+        "yz": plotter.view_yz,
+        "xz": plotter.view_xz,
+    }[view]()
     plotter.add_axes(color="black")
     plotter.camera.zoom(zoom)
 
