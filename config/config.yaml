@@ -122,6 +122,7 @@ space:
 geometry:
   circle_segments: 12              # sides of a circular aperture's polygon (incircle = cut size)
   ellipse_segments: 20             # sides of an oval aperture's polygon (minor axis = cut size)
+  min_triangle_angle_deg: 5.0      # LIGGGHTS refuses mesh angles below its curvature (0.256 deg)
   preliminary_sieves:              # Section 2.2.2, Figures 15-20, Tables 2 and 3
     plate_mm: [200.0, 100.0]       # Section 2.2.1: the sieve box's length x width
     cut_size_mm: 4.0               # Section 2.2.2.2: A

@@ -54,16 +54,27 @@ def test_every_sieve_is_within_2pp_of_the_thesis(open_areas):
     ]
 
 
-def test_flat_plates_use_the_fewest_triangles_a_conforming_mesh_allows(sieves):
+def triangle_angles_deg(mesh):
+    a, b, c = (mesh.vertices[mesh.faces[:, k]] for k in range(3))
+
+    def angle(p, q, r):
+        u, w = q - p, r - p
+        cos = (u * w).sum(1) / np.linalg.norm(u, axis=1) / np.linalg.norm(w, axis=1)
+        return np.degrees(np.arccos(np.clip(cos, -1, 1)))
+
+    return np.column_stack([angle(a, b, c), angle(b, c, a), angle(c, a, b)])
+
+
+def test_plates_are_near_the_fewest_triangles_and_never_sharp(sieves, geo):
     for (family, shape, config), (mesh, rows, spec) in sieves.items():
-        if config != "flat":
-            continue
-        holes, corners = rows[0]["n_apertures"], 4
-        # a polygon with h holes and n vertices, no inner vertices: n + 2h - 2 triangles
-        assert len(mesh.faces) == len(mesh.vertices) + 2 * holes - 2, (family, shape)
-        assert len(mesh.vertices) == corners + holes * (
-            4 if shape in ("square", "rectangular") else spec["segments"]
-        )
+        holes = rows[0]["n_apertures"]
+        sides = 4 if shape in ("square", "rectangular") else spec["segments"]
+        # fewest for a plate with h holes and no added vertex: n + 2h - 2 (n = 4 + h * sides);
+        # funnel walls add 2 triangles per side; the split rim adds about 2 per rim vertex
+        fewest = 4 + holes * sides + 2 * holes - 2 + (2 * holes * sides if spec["taper"] else 0)
+        rim = len(geometry.rectangle_ring(spec["plate_mm"], min(spec["pitch_mm"])))
+        assert fewest <= len(mesh.faces) <= 1.05 * fewest + 2 * rim, (family, shape, config)
+        assert triangle_angles_deg(mesh).min() >= geo["min_triangle_angle_deg"] - 1e-6
 
 
 def test_meshes_are_clean(sieves, geo):
@@ -222,3 +233,99 @@ def test_multisphere_file_is_in_metres_with_the_scale_applied(tmp_path, geo):
     assert rows.shape == (len(spheres), 4)
     assert rows[:, 3].min() == pytest.approx(2 * 0.28e-3)
     assert 2 * rows[:, 3].max() == pytest.approx(2 * 3.20e-3)
+
+
+@pytest.mark.liggghts
+def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
+    """Each STL loads as a LIGGGHTS mesh (no sharp, duplicate or over-connected elements)."""
+    from sievedem import liggghts
+
+    meshes = {f"sieve_{f}_{s}_{c}": m for (f, s, c), (m, _, _) in sieves.items()}
+    for name, build in (
+        ("rig", geometry.tube_rig(geo["tube_rig"])),
+        ("chamber", geometry.zero_g_chamber(geo["zero_g_chamber"])),
+        ("box", geometry.sieve_box(geo["sieve_box"], 4.0)),
+    ):
+        meshes.update({f"{name}_{k}": m for k, m in build.items()})
+    lines = []
+    for name, mesh in meshes.items():
+        geometry.save_stl(mesh, tmp_path / f"{name}.stl", name)
+        lines.append(f"fix {name} all mesh/surface file {name}.stl type 1")
+    lo, hi = (
+        np.min([m.bounds[0] for m in meshes.values()], axis=0) - 0.01,
+        np.max([m.bounds[1] for m in meshes.values()], axis=0) + 0.01,
+    )
+    script = "\n".join(
+        [
+            "atom_style sphere",
+            "atom_modify map array sort 0 0",
+            "boundary f f f",
+            "newton off",
+            "communicate single vel yes",
+            "units si",
+            f"region domain block {lo[0]} {hi[0]} {lo[1]} {hi[1]} {lo[2]} {hi[2]} units box",
+            "create_box 1 domain",
+            "fix m1 all property/global youngsModulus peratomtype 5e6",
+            "fix m2 all property/global poissonsRatio peratomtype 0.3",
+            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
+            "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
+            "pair_style gran model hertz tangential history",
+            "pair_coeff * *",
+            "timestep 1e-5",
+            *lines,
+            "thermo_style custom step atoms",
+            "run 1",
+        ]
+    )
+    extra = {f"{n}.stl": tmp_path / f"{n}.stl" for n in meshes}
+    result = liggghts.run_case("all-meshes", tmp_path / "run", script, extra_files=extra)
+    assert result.steps == 1
+
+
+@pytest.mark.liggghts
+def test_liggghts_reads_the_clumps_with_our_bounding_spheres(geo, particles, tmp_path):
+    """LIGGGHTS computes each template's max bounding sphere (Table 19's source): it is ours."""
+    import re
+
+    from sievedem import liggghts
+
+    ore = geo["iron_ore"]
+    files, lines = {}, []
+    seeds = liggghts.prime_seeds(15485863, 13)
+    names = [(n, s) for n in range(1, len(ore["templates"]) + 1) for s in ore["scales"]]
+    for i, (number, scale) in enumerate(names, start=1):
+        spheres = iron_ore.template_spheres(ore["templates"][number - 1], ore["edge_sphere_mm"])
+        name = iron_ore.multisphere_name(number, scale)
+        iron_ore.write_multisphere(spheres, scale, tmp_path / name)
+        files[name] = tmp_path / name
+        lines.append(
+            f"fix pts{i} all particletemplate/multisphere {seeds[i]} atom_type {i} "
+            f"density constant 3280 nspheres {len(spheres)} ntry 200000 "
+            f"spheres file {name} scale 1.0 type {i}"
+        )
+    share = " ".join(f"pts{i} {1 / len(names):.10f}" for i in range(1, len(names) + 1))
+    script = "\n".join(
+        [
+            "atom_style sphere",
+            "atom_modify map array sort 0 0",
+            "boundary f f f",
+            "newton off",
+            "communicate single vel yes",
+            "units si",
+            "region domain block -0.1 0.1 -0.1 0.1 -0.1 0.1",
+            f"create_box {len(names)} domain",
+            *lines,
+            "fix pdd all particledistribution/discrete/numberbased "
+            f"{seeds[0]} {len(names)} {share}",
+        ]
+    )
+    stdout = tmp_path / "liggghts.log"
+    liggghts.run_case("clumps", tmp_path / "run", script, stdout_log=stdout, extra_files=files)
+    diameters = [
+        float(d)
+        for d in re.findall(r"d=([0-9.e+-]+) \(max\. bounding sphere\)", stdout.read_text())
+    ]
+    assert len(diameters) == len(names)
+    ours = particles.set_index(["particle", "scale"]).max_sphere_mm
+    for (number, scale), d in zip(names, diameters, strict=True):
+        assert d * 1e3 == pytest.approx(ours[(number, scale)], rel=0.01)

@@ -185,12 +185,34 @@ def aperture_set(spec: dict, segments: int) -> tuple[list[Aperture], dict]:
 # --- meshes -----------------------------------------------------------------------------------
 
 
-def plate_with_holes(
-    size: tuple[float, float], holes: list[np.ndarray]
-) -> tuple[np.ndarray, np.ndarray]:
-    """2D constrained Delaunay triangulation of a rectangle (centred at 0) minus `holes`."""
+def rectangle_ring(size: tuple[float, float], step: float) -> np.ndarray:
+    """A rectangle's outline (centred at 0), its edges split every `step` or less.
+
+    Short boundary edges keep the triangles near the plate's rim from becoming slivers.
+    """
     sx, sy = size[0] / 2, size[1] / 2
-    rings = [np.array([[-sx, -sy], [sx, -sy], [sx, sy], [-sx, sy]]), *holes]
+    xs = np.linspace(-sx, sx, max(1, math.ceil(size[0] / step)) + 1)
+    ys = np.linspace(-sy, sy, max(1, math.ceil(size[1] / step)) + 1)
+    return np.vstack(
+        [
+            np.column_stack([xs[:-1], np.full(len(xs) - 1, -sy)]),
+            np.column_stack([np.full(len(ys) - 1, sx), ys[:-1]]),
+            np.column_stack([xs[::-1][:-1], np.full(len(xs) - 1, sy)]),
+            np.column_stack([np.full(len(ys) - 1, -sx), ys[::-1][:-1]]),
+        ]
+    )
+
+
+def plate_with_holes(
+    size: tuple[float, float], holes: list[np.ndarray], edge_step: float, min_angle_deg: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """2D constrained Delaunay triangulation of a rectangle (centred at 0) minus `holes`.
+
+    Vertices are added only where a triangle would otherwise have an angle below
+    `min_angle_deg` (LIGGGHTS refuses elements sharper than its `curvature`, 0.256 deg), and
+    never on a hole's outline, which the funnel walls of extruded apertures share.
+    """
+    rings = [rectangle_ring(size, edge_step), *holes]
     vertices, segments, offset = [], [], 0
     for ring in rings:
         n = len(ring)
@@ -200,15 +222,24 @@ def plate_with_holes(
     pslg = {"vertices": np.vstack(vertices), "segments": np.vstack(segments)}
     if holes:
         pslg["holes"] = np.array([h.mean(axis=0) for h in holes])
-    result = triangle.triangulate(pslg, "pQ")  # p: keep segments; no quality refinement
-    if len(result["vertices"]) != len(pslg["vertices"]):
-        raise GeometryError("triangulation added vertices: holes touch or cross the plate edge")
+    # p: keep the outlines; q: minimum angle; YY: no new vertex on any outline; Q: quiet
+    result = triangle.triangulate(pslg, f"pq{min_angle_deg:g}YYQ")
+    if not np.allclose(result["vertices"][:offset], pslg["vertices"]):
+        raise GeometryError("triangulation moved the outlines: holes touch or cross the plate edge")
     return result["vertices"], result["triangles"]
 
 
-def sieve_mesh(apertures: list[Aperture], plate_mm: tuple[float, float], height_mm: float = 0.0):
+def sieve_mesh(
+    apertures: list[Aperture],
+    plate_mm: tuple[float, float],
+    edge_step_mm: float,
+    min_angle_deg: float,
+    height_mm: float = 0.0,
+):
     """The sieve surface in its own frame (metres): plate at z = 0, funnel outlets at -height."""
-    verts2d, faces = plate_with_holes(plate_mm, [a.top for a in apertures])
+    verts2d, faces = plate_with_holes(
+        plate_mm, [a.top for a in apertures], edge_step_mm, min_angle_deg
+    )
     verts = [np.column_stack([verts2d, np.zeros(len(verts2d))])]
     tris = [faces]
     n = len(verts2d)
@@ -307,6 +338,7 @@ def sieve_spec(geometry: dict, family: str, shape: str, config: str) -> dict:
         "bar_mm": fam.get("bar_mm"),
         "taper": fam["taper"] if config == "extruded" else None,
         "segments": geometry["circle_segments" if shape == "circular" else "ellipse_segments"],
+        "min_angle_deg": geometry["min_triangle_angle_deg"],
         **layouts[shape],
     }
 
@@ -326,7 +358,9 @@ def build_sieve(spec: dict) -> tuple[trimesh.Trimesh, list[dict]]:
     if spec["bar_mm"]:
         check_bars(apertures, spec["bar_mm"], spec["name"])
     height = spec["taper"]["height_mm"] if spec["taper"] else 0.0
-    mesh = sieve_mesh(apertures, tuple(spec["plate_mm"]), height)
+    mesh = sieve_mesh(
+        apertures, tuple(spec["plate_mm"]), min(spec["pitch_mm"]), spec["min_angle_deg"], height
+    )
     reference = spec["reference_mm"][0] * spec["reference_mm"][1]
     family, _ = spec["name"].split("/")
     faces = (

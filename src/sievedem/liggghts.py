@@ -179,3 +179,13 @@ def run_case(
         input_sha256=hashlib.sha256(script.encode()).hexdigest(),
         warnings=sorted({ln.strip() for ln in stdout.splitlines() if "WARNING" in ln}),
     )
+
+
+def prime_seeds(start: int, count: int) -> list[int]:
+    """`count` primes above `start`: LIGGGHTS wants a distinct prime > 10000 per random seed."""
+    seeds, n = [], max(start, 10001)
+    while len(seeds) < count:
+        n += 1
+        if n % 2 and all(n % d for d in range(3, int(n**0.5) + 1, 2)):
+            seeds.append(n)
+    return seeds

@@ -284,7 +284,8 @@ properties:
   geometry:
     type: object
     additionalProperties: false
-    required: [circle_segments, ellipse_segments, preliminary_sieves, experiment_sieves,
+    required: [circle_segments, ellipse_segments, min_triangle_angle_deg, preliminary_sieves,
+               experiment_sieves,
                space_sieves, sieve_box, tube_rig, zero_g_chamber, iron_ore]
     properties:
       circle_segments: &segments
@@ -294,6 +295,11 @@ properties:
         maximum: 256
         multipleOf: 4
       ellipse_segments: *segments
+      min_triangle_angle_deg:
+        description: quality floor of the plate triangulation (above LIGGGHTS's 0.256 deg)
+        type: number
+        minimum: 0.5
+        maximum: 20
       preliminary_sieves:
         type: object
         additionalProperties: false
