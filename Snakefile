@@ -20,6 +20,7 @@ except ConfigError as error:
 include: "workflow/rules/common.smk"
 include: "workflow/rules/theory.smk"
 include: "workflow/rules/geometry.smk"
+include: "workflow/rules/preliminary.smk"
 include: "workflow/rules/drop_test.smk"
 
 
@@ -28,4 +29,5 @@ rule all:
     input:
         THEORY_TABLES,
         GEOMETRY_OUTPUTS,
+        PRELIMINARY_OUTPUTS,
         DROP_TEST_TABLE,

@@ -13,12 +13,12 @@ presets:
     calibration_points: 9          # 0.1 ... 0.9 in steps of 0.1 (Section 2.4.1.6)
   demo:
     particle_count_scale: 0.25
-    simulated_time_scale: 0.5
-    replicates: 3
+    simulated_time_scale: 0.25
+    replicates: 1
     calibration_points: 5
   smoke:
     particle_count_scale: 0.05
-    simulated_time_scale: 0.1
+    simulated_time_scale: 0.02
     replicates: 1
     calibration_points: 3
 
@@ -93,6 +93,10 @@ preliminary:
   frequency_hz: 16.0                                     # Section 2.2.1: 8 strokes in 0.5 s
   stroke_amplitude_mm: 28.3                              # Section 2.2.1: 20 mm + 20 mm at 45 deg
   simulated_time_s: 0.5                                  # Section 2.2.1
+  insertion_velocity_m_s: [0.0, 0.0, -0.1]               # our choice: a slow drift to the sieve
+  neighbor_skin_mm: 2.0                                  # liggghts-facts: 2 mm was fastest
+  allow_invalid_cases: false                             # oversize below / lost particles fail
+  render_case: {shape: square, sieve_config: flat, n_particles: 1800, stroke_angle_deg: 45}  # Figure 22
 
 # The vertical-tube experiment in DEM (Sections 2.3, 2.4, Table 11).
 tube:

@@ -28,6 +28,8 @@ class LiggghtsError(RuntimeError):
 
 
 def _format(value) -> str:
+    if hasattr(value, "item") and not isinstance(value, list | tuple):
+        value = value.item()  # numpy scalar -> Python (numpy 2 reprs as "np.float64(...)")
     if isinstance(value, bool):
         return "yes" if value else "no"
     if isinstance(value, float):
@@ -67,22 +69,23 @@ class RunResult:
 
 
 def parse_thermo(text: str) -> list[dict[str, float]]:
-    """All thermo rows of a LIGGGHTS log, as dicts keyed by column name."""
+    """All thermo rows of a LIGGGHTS log, as dicts keyed by column name.
+
+    A block runs from its `Step ...` header to `Loop time`; other lines inside it (insertion
+    progress, warnings) are skipped.
+    """
     rows, header = [], None
     for line in text.splitlines():
         words = line.split()
         if words[:1] == ["Step"]:
             header = words
-            continue
-        if header is None:
-            continue
-        if len(words) == len(header):
+        elif line.startswith("Loop time"):
+            header = None
+        elif header is not None and len(words) == len(header):
             try:
                 rows.append(dict(zip(header, map(float, words), strict=True)))
-                continue
             except ValueError:
                 pass
-        header = None
     return rows
 
 

@@ -200,7 +200,8 @@ properties:
     additionalProperties: false
     required: [shapes, sieve_configs, particle_counts, stroke_angles_deg, particle_diameters_mm,
                restitution, friction, density_kg_m3, poisson_ratio, timestep_s,
-               gravity_m_s2, frequency_hz, stroke_amplitude_mm, simulated_time_s]
+               gravity_m_s2, frequency_hz, stroke_amplitude_mm, simulated_time_s,
+               insertion_velocity_m_s, neighbor_skin_mm, allow_invalid_cases, render_case]
     properties:
       shapes:
         type: array
@@ -238,6 +239,23 @@ properties:
       frequency_hz: {$ref: "#/definitions/positive"}
       stroke_amplitude_mm: {$ref: "#/definitions/positive"}
       simulated_time_s: {$ref: "#/definitions/positive"}
+      insertion_velocity_m_s:
+        type: array
+        minItems: 3
+        maxItems: 3
+        items: {type: number, minimum: -10, maximum: 10}
+      neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
+      allow_invalid_cases: {type: boolean}
+      render_case:
+        description: the case whose end state Figure 22 shows
+        type: object
+        additionalProperties: false
+        required: [shape, sieve_config, n_particles, stroke_angle_deg]
+        properties:
+          shape: {$ref: "#/definitions/shape"}
+          sieve_config: {$ref: "#/definitions/sieve_config"}
+          n_particles: {$ref: "#/definitions/particle_count"}
+          stroke_angle_deg: {$ref: "#/definitions/stroke_angle_deg"}
 
   tube:
     type: object

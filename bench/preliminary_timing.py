@@ -1,0 +1,98 @@
+"""Benchmark: thesis-fidelity preliminary cases (flat square sieve, 45 deg) at N = 200, 600, 1800.
+
+Prints each case's LIGGGHTS wall time, steps per second and the overhead outside LIGGGHTS
+(rendering, parsing, bookkeeping), then projects the CPU-hours of the whole 168-case grid from
+the cost per triangle-step measured here and each sieve's triangle count. Run after the
+geometry exists (`snakemake -j2 results/tables/sieve_open_areas.csv`):
+
+    .venv/bin/python bench/preliminary_timing.py [--preset thesis] [--angle 45]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from sievedem import preliminary
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--preset", default="thesis")
+    parser.add_argument("--angle", default="45")
+    parser.add_argument("--counts", default="200,600,1800")
+    args = parser.parse_args()
+    config = yaml.safe_load((REPO / "config/config.yaml").read_text())
+    preset = dict(config["presets"][args.preset], fidelity=args.preset)
+    geo = REPO / "results/geometry/preliminary"
+    areas = pd.read_csv(REPO / "results/tables/sieve_open_areas.csv")
+    triangles = areas[areas.family == "preliminary"].drop_duplicates(["shape", "n_triangles"])
+    box = {
+        "size_mm": config["geometry"]["sieve_box"]["size_mm"],
+        "counting_z_mm": -1.0,
+        "cut_size_mm": config["geometry"]["preliminary_sieves"]["cut_size_mm"],
+    }
+    meshes = {
+        "box.stl": geo / "box.stl",
+        "sieve.stl": geo / "sieve_square_flat.stl",
+        "counting_plane.stl": geo / "counting_plane_flat.stl",
+    }
+    square = int(triangles.query("shape == 'square' and config == 'flat'").n_triangles.item())
+    print(f"preset {args.preset}, flat square sieve ({square} triangles), {args.angle} deg")
+    print(f"{'N':>6} {'LIGGGHTS s':>11} {'steps/s':>9} {'overhead s':>11}")
+    per_count = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in args.counts.split(","):
+            wc = {
+                "shape": "square",
+                "sieve_config": "flat",
+                "n_particles": n,
+                "stroke_angle_deg": args.angle,
+                "replicate": "0",
+            }
+            params = preliminary.case_params(
+                config["preliminary"], config["materials"], box, preset, wc
+            )
+            start = time.perf_counter()
+            row = preliminary.run(
+                wc,
+                params,
+                REPO / "workflow/templates/preliminary.liggghts",
+                meshes,
+                Path(tmp) / n,
+                Path(tmp) / f"{n}.csv",
+                Path(tmp) / f"{n}.log",
+                args.preset,
+                allow_invalid=True,
+            )
+            total = time.perf_counter() - start
+            per_count[int(n)] = row["wall_time_s"]
+            print(
+                f"{n:>6} {row['wall_time_s']:>11.1f} {row['steps_per_s']:>9.0f} "
+                f"{total - row['wall_time_s']:>11.2f}"
+            )
+    # cost scales with triangles (the moving mesh dominates): project every sieve's 21 cases
+    angles = len(config["preliminary"]["stroke_angles_deg"])
+    hours = (
+        sum(
+            per_count[int(n)] * tri / square * angles
+            for tri in triangles.groupby(["shape", "config"]).n_triangles.first()
+            for n in args.counts.split(",")
+        )
+        / 3600
+    )
+    print(
+        f"projected CPU-hours of the grid (8 sieves x {len(per_count)} counts x {angles} angles,"
+        f" cost ~ triangles): {hours:.2f}"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,62 @@
+"""Result cubes: xarray datasets with units, long names and provenance, saved as netCDF4."""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import subprocess
+import sys
+
+import numpy as np
+import xarray as xr
+
+import sievedem
+from sievedem.config import section_sha256
+from sievedem.io import atomic_path
+
+
+def variable(data, dims, units: str, long_name: str, **attrs) -> xr.Variable:
+    return xr.Variable(dims, np.asarray(data), {"units": units, "long_name": long_name, **attrs})
+
+
+def git_state() -> str:
+    """`<commit> (clean|dirty)` of the working tree, or `unknown` outside a git checkout."""
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return f"{commit} ({'dirty' if dirty else 'clean'})"
+
+
+def provenance(title: str, fidelity: str, section: dict, liggghts_version: str) -> dict:
+    """Global attributes every cube carries (strings and numbers only; structures as JSON)."""
+    now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return {
+        "Conventions": "CF-1.10",
+        "title": title,
+        "source": f"sievedem {sievedem.__version__}",
+        "history": f"{now}: {' '.join(sys.argv)}; git {git_state()}",
+        "fidelity": fidelity,
+        "config_json": json.dumps(section, sort_keys=True),
+        "config_sha256": section_sha256(section),
+        "liggghts_version": liggghts_version,
+    }
+
+
+def write(ds: xr.Dataset, path) -> None:
+    """Save with zlib compression on every numeric variable, atomically."""
+    encoding = {
+        name: {"zlib": True, "complevel": 4}
+        for name, v in ds.data_vars.items()
+        if np.issubdtype(v.dtype, np.number)
+    }
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding)

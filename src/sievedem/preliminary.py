@@ -1,0 +1,428 @@
+"""The 168-case preliminary grid (Section 2.2): one LIGGGHTS sieve-box run per case, parsed.
+
+A case is its wildcards: shape, sieve configuration, nominal particle count, stroke angle and
+replicate. The fidelity preset scales the particle count and the simulated time, nothing else.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from sievedem import liggghts
+
+STAGE = "preliminary"
+PASSED = "passed.txt"
+FINAL = "final.dump"  # also a declared output: Figure 22's snapshot reads it
+MESHES = ("box.stl", "sieve.stl", "counting_plane.stl")
+
+
+class InvalidCase(RuntimeError):
+    """A case ran but its result breaks an invariant (oversize below the sieve, lost particles)."""
+
+
+def case_name(shape, sieve_config, n_particles, stroke_angle_deg, replicate) -> str:
+    return f"{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}"
+
+
+def case_grid(prelim: dict, replicates: int) -> list[dict]:
+    """Every case of the grid as wildcards (strings, as Snakemake sees them)."""
+    return [
+        {
+            "shape": s,
+            "sieve_config": c,
+            "n_particles": str(n),
+            "stroke_angle_deg": f"{a:g}",
+            "replicate": str(r),
+        }
+        for s in prelim["shapes"]
+        for c in prelim["sieve_configs"]
+        for n in prelim["particle_counts"]
+        for a in prelim["stroke_angles_deg"]
+        for r in range(replicates)
+    ]
+
+
+def simulated_time(prelim: dict, preset: dict) -> float:
+    """Seconds simulated: the thesis's 0.5 s (8 strokes) times the preset's time scale."""
+    return prelim["simulated_time_s"] * preset["simulated_time_scale"]
+
+
+def stroke_count(prelim: dict, preset: dict) -> int:
+    """Strokes begun within the simulated time (the last may be partial at low fidelity)."""
+    return max(1, math.ceil(simulated_time(prelim, preset) * prelim["frequency_hz"] - 1e-9))
+
+
+def inserted_count(n_nominal: int, n_sizes: int, preset: dict) -> int:
+    """Particles actually inserted: the nominal count scaled, a whole number per size class."""
+    per_size = max(1, round(n_nominal * preset["particle_count_scale"] / n_sizes))
+    return per_size * n_sizes
+
+
+def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcards: dict) -> dict:
+    """Template parameters of one case (SI).
+
+    `box`: size_mm (the sieve box), counting_z_mm (its counting plane for this sieve
+    configuration) and cut_size_mm (the sieve's).
+    """
+    angle = math.radians(float(wildcards["stroke_angle_deg"]))
+    amplitude = prelim["stroke_amplitude_mm"] * 1e-3
+    stroke = np.array([math.cos(angle), 0.0, math.sin(angle)]) * amplitude
+    half = np.asarray(box["size_mm"]) / 2 * 1e-3
+    reach = half + np.abs(stroke) + 0.005
+    diameters = np.asarray(prelim["particle_diameters_mm"]) * 1e-3
+    r_max = diameters.max() / 2
+    seeds = liggghts.prime_seeds(15485863 + 10007 * int(wildcards["replicate"]), len(diameters) + 2)
+    templates = "\n".join(
+        f"fix pts{i} all particletemplate/sphere {seeds[i]} atom_type 1 density constant "
+        f"{prelim['density_kg_m3']} radius constant {float(d) / 2!r}"
+        for i, d in enumerate(diameters, start=1)
+    )
+    share = 1.0 / len(diameters)
+    n_strokes = stroke_count(prelim, preset)
+    period = 1.0 / prelim["frequency_hz"]
+    n_steps = int(round(simulated_time(prelim, preset) / prelim["timestep_s"]))
+    feed = [
+        -half[0] + r_max,
+        half[0] - r_max,
+        -half[1] + r_max,
+        half[1] - r_max,
+        r_max + 0.001,
+        half[2] - r_max,
+    ]
+    return {
+        "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],
+        "skin_m": prelim["neighbor_skin_mm"] * 1e-3,
+        "youngs_modulus_pa": float(materials["youngs_modulus_pa"]),
+        "poisson_ratio": float(prelim["poisson_ratio"]),
+        "restitution": float(prelim["restitution"]),
+        "friction": float(prelim["friction"]),
+        "timestep_s": float(prelim["timestep_s"]),
+        "gravity_m_s2": float(prelim["gravity_m_s2"]),
+        "templates": templates,
+        "seed_distribution": seeds[0],
+        "distribution": f"{len(diameters)} "
+        + " ".join(f"pts{i} {share!r}" for i in range(1, len(diameters) + 1)),
+        "feed_region_m": feed,
+        "seed_insertion": seeds[-1],
+        "insertion_velocity_m_s": [float(v) for v in prelim["insertion_velocity_m_s"]],
+        "n_particles": inserted_count(int(wildcards["n_particles"]), len(diameters), preset),
+        "amplitude_m": stroke.tolist(),
+        "period_s": period,
+        "thermo_every": max(1, n_steps // 100),
+        "n_steps": n_steps,
+        # not in the template: what the parser needs to know
+        "_counting_z_m": box["counting_z_mm"] * 1e-3,
+        "_cut_size_m": box["cut_size_mm"] * 1e-3,
+        "_strokes": n_strokes,
+        "_diameters_m": diameters.tolist(),
+    }
+
+
+def template_params(params: dict) -> dict:
+    return {k: v for k, v in params.items() if not k.startswith("_")}
+
+
+def read_passed(path) -> pd.DataFrame:
+    """The counting plane's crossings: one row per particle (id, time, diameter, x, y, z, v)."""
+    rows = []
+    for line in Path(path).read_text().splitlines():
+        words = line.split()
+        if not words or not words[0].lstrip("-").replace(".", "", 1).isdigit():
+            continue
+        rows.append([float(w) for w in words])
+    columns = ["id", "time_s", "diameter_m", "x", "y", "z", "vx", "vy", "vz"]
+    if not rows:
+        return pd.DataFrame(columns=columns)
+    return pd.DataFrame(rows).iloc[:, : len(columns)].set_axis(columns, axis=1)
+
+
+def read_dump(path) -> pd.DataFrame:
+    """A LIGGGHTS `dump custom` / `write_dump` snapshot as a table."""
+    lines = Path(path).read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    columns = lines[start].split()[2:]
+    data = np.loadtxt(lines[start + 1 :], ndmin=2) if len(lines) > start + 1 else np.zeros((0, 0))
+    return pd.DataFrame(data.reshape(-1, len(columns)), columns=columns)
+
+
+def box_offset_z(params: dict, time_s: float) -> float:
+    """The box's vertical displacement at `time_s` (wiggle: A sin(2 pi t / T))."""
+    return params["amplitude_m"][2] * math.sin(2 * math.pi * time_s / params["period_s"])
+
+
+def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
+    """Per-case numbers: passed and retained (undersize = the 100%), by size and by stroke."""
+    diameters = np.asarray(params["_diameters_m"])
+    cut = params["_cut_size_m"]
+    end_time = params["n_steps"] * params["timestep_s"]
+
+    def size_class(diameter):
+        return np.abs(np.asarray(diameter)[:, None] - diameters[None, :]).argmin(axis=1)
+
+    undersize = diameters < cut
+    below = final.z.to_numpy() < params["_counting_z_m"] + box_offset_z(params, end_time)
+    final_size = size_class(2 * final.radius)
+    fed = np.bincount(final_size, minlength=len(diameters))
+    passed_size = size_class(passed.diameter_m) if len(passed) else np.zeros(0, int)
+    passed_by_size = np.bincount(passed_size, minlength=len(diameters))
+    stroke_index = np.minimum(
+        (passed.time_s.to_numpy() / params["period_s"]).astype(int), params["_strokes"] - 1
+    )
+    under_passed = undersize[passed_size]
+    by_stroke = np.bincount(stroke_index[under_passed], minlength=params["_strokes"])
+    retained = int((below & undersize[final_size]).sum())
+    undersize_fed = int(fed[undersize].sum())
+    return {
+        "n_inserted": int(len(final)),
+        "undersize_fed": undersize_fed,
+        "passed_count": int(under_passed.sum()),
+        "retained_count": retained,
+        "passed_pct": 100.0 * under_passed.sum() / undersize_fed,
+        "retained_pct": 100.0 * retained / undersize_fed,
+        "passed_count_by_size": passed_by_size.tolist(),
+        "fed_count_by_size": fed.tolist(),
+        "passed_count_by_stroke": by_stroke.tolist(),
+        "oversize_below_count": int((below & ~undersize[final_size]).sum() + (~under_passed).sum()),
+    }
+
+
+def check(case: str, result: dict, allow_invalid: bool) -> None:
+    if result["oversize_below_count"] and not allow_invalid:
+        raise InvalidCase(
+            f"case {case}: {result['oversize_below_count']} oversize particle(s) below the sieve "
+            "(time step too large or a hole in the mesh?); set "
+            "preliminary.allow_invalid_cases: true to keep such cases"
+        )
+
+
+def run(
+    wildcards: dict,
+    params: dict,
+    template: str,
+    meshes: dict,
+    case_dir,
+    out_csv,
+    log,
+    fidelity: str,
+    allow_invalid: bool,
+) -> dict:
+    """Run one case in LIGGGHTS; write its one-row summary (lists as JSON) to `out_csv`."""
+    from sievedem.io import write_table
+
+    case = f"{STAGE}/" + case_name(**wildcards)
+    script = liggghts.render(Path(template).read_text(), template_params(params), case)
+    result = liggghts.run_case(
+        case,
+        case_dir,
+        script,
+        outputs=[PASSED, FINAL],
+        stdout_log=log,
+        expected_atoms=None if allow_invalid else params["n_particles"],
+        allow_deletion=allow_invalid,
+        extra_files=meshes,
+    )
+    summary = summarise(
+        read_passed(Path(case_dir) / PASSED), read_dump(Path(case_dir) / FINAL), params
+    )
+    summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
+    check(case, summary, allow_invalid)
+    row = {
+        **wildcards,
+        **{k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()},
+        "wall_time_s": result.wall_time_s,
+        "steps_per_s": result.steps_per_s,
+        "steps": result.steps,
+        "input_sha256": result.input_sha256,
+        "liggghts_version": result.liggghts_version,
+    }
+    write_table(pd.DataFrame([row]), out_csv, fidelity)
+    return row
+
+
+# --- the cube ---------------------------------------------------------------------------------
+
+DIMS = ["shape", "sieve_config", "n_particles", "stroke_angle_deg"]
+
+
+def _grid(table: pd.DataFrame, column: str, coords: dict, extra: str | None = None):
+    """A case-table column as an array on DIMS (+ replicate, + one list dimension)."""
+    index = pd.MultiIndex.from_product([coords[d] for d in DIMS + ["replicate"]])
+    keyed = table.set_index(DIMS + ["replicate"])[column].reindex(index)
+    if extra is None:
+        return keyed.to_numpy().reshape([len(coords[d]) for d in DIMS + ["replicate"]])
+    values = np.array([json.loads(v) for v in keyed])
+    return values.reshape([len(coords[d]) for d in DIMS + ["replicate"]] + [len(coords[extra])])
+
+
+def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: dict, section: dict):
+    """`results/cubes/preliminary.nc` (an xarray Dataset) from the case tables and Appendix E."""
+    import xarray as xr
+
+    from sievedem import cube
+    from sievedem.stats import wilson_interval
+
+    table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
+    coords = {
+        "shape": list(prelim["shapes"]),
+        "sieve_config": list(prelim["sieve_configs"]),
+        "n_particles": [int(n) for n in prelim["particle_counts"]],
+        "stroke_angle_deg": [float(a) for a in prelim["stroke_angles_deg"]],
+        "replicate": sorted(table.replicate.unique().tolist()),
+        "stroke": list(range(1, stroke_count(prelim, preset) + 1)),
+        "particle_diameter_mm": [float(d) for d in prelim["particle_diameters_mm"]],
+    }
+    table["stroke_angle_deg"] = table.stroke_angle_deg.astype(float)
+    rdims = DIMS + ["replicate"]
+    counts = {
+        c: _grid(table, c, coords)
+        for c in (
+            "passed_count",
+            "retained_count",
+            "undersize_fed",
+            "n_inserted",
+            "oversize_below_count",
+            "lost_count",
+        )
+    }
+    fed = counts["undersize_fed"].sum(axis=-1)
+    passed, retained = counts["passed_count"].sum(axis=-1), counts["retained_count"].sum(axis=-1)
+    interval = np.vectorize(lambda k, n: wilson_interval(k, n), otypes=[float, float])
+    p_lo, p_hi = interval(passed, fed)
+    r_lo, r_hi = interval(retained, fed)
+    by_stroke = _grid(table, "passed_count_by_stroke", coords, "stroke").sum(axis=-2)
+    by_size = _grid(table, "passed_count_by_size", coords, "particle_diameter_mm").sum(axis=-2)
+    first_share = np.where(passed > 0, 100.0 * by_stroke[..., 0] / np.maximum(passed, 1), np.nan)
+
+    def thesis(path, column):
+        t = pd.read_csv(path).set_index(DIMS)[column]
+        index = pd.MultiIndex.from_product([coords[d] for d in DIMS])
+        return t.reindex(index).to_numpy().reshape([len(coords[d]) for d in DIMS])
+
+    pct = "percent"
+    data = {
+        "passed_pct": cube.variable(
+            100 * passed / fed,
+            DIMS,
+            pct,
+            "undersize particles counted through the counting plane "
+            "(efficiency, Eq. 6), pooled over replicates",
+        ),
+        "passed_pct_ci_low": cube.variable(100 * p_lo, DIMS, pct, "passed_pct, 95% Wilson low"),
+        "passed_pct_ci_high": cube.variable(100 * p_hi, DIMS, pct, "passed_pct, 95% Wilson high"),
+        "retained_pct": cube.variable(
+            100 * retained / fed, DIMS, pct, "undersize particles below the sieve at the end"
+        ),
+        "retained_pct_ci_low": cube.variable(100 * r_lo, DIMS, pct, "retained_pct, 95% Wilson low"),
+        "retained_pct_ci_high": cube.variable(
+            100 * r_hi, DIMS, pct, "retained_pct, 95% Wilson high"
+        ),
+        "passed_count_by_stroke": cube.variable(
+            by_stroke, DIMS + ["stroke"], "1", "undersize particles counted during each stroke"
+        ),
+        "passed_count_by_size": cube.variable(
+            by_size, DIMS + ["particle_diameter_mm"], "1", "particles counted, by diameter"
+        ),
+        "first_stroke_share_pct": cube.variable(
+            first_share, DIMS, pct, "share of the passed that passed in stroke 1"
+        ),
+        "passed_pct_by_replicate": cube.variable(
+            100 * counts["passed_count"] / counts["undersize_fed"],
+            rdims,
+            pct,
+            "passed_pct of each replicate",
+        ),
+        "retained_pct_by_replicate": cube.variable(
+            100 * counts["retained_count"] / counts["undersize_fed"],
+            rdims,
+            pct,
+            "retained_pct of each replicate",
+        ),
+        "undersize_fed_count": cube.variable(
+            counts["undersize_fed"], rdims, "1", "undersize particles inserted (2 and 3 mm)"
+        ),
+        "inserted_count": cube.variable(
+            counts["n_inserted"], rdims, "1", "particles inserted (the preset scales the nominal)"
+        ),
+        "oversize_below_count": cube.variable(
+            counts["oversize_below_count"],
+            rdims,
+            "1",
+            "oversize particles found below the sieve (must be 0)",
+        ),
+        "lost_count": cube.variable(
+            counts["lost_count"], rdims, "1", "particles lost from the domain (must be 0)"
+        ),
+        "wall_time_s": cube.variable(
+            _grid(table, "wall_time_s", coords), rdims, "s", "LIGGGHTS wall time"
+        ),
+        "steps_per_s": cube.variable(
+            _grid(table, "steps_per_s", coords),
+            rdims,
+            "1/s",
+            "LIGGGHTS time steps per wall-clock second",
+        ),
+        "input_sha256": xr.Variable(
+            rdims,
+            _grid(table, "input_sha256", coords).astype(str),
+            {"long_name": "SHA-256 of the rendered in.liggghts"},
+        ),
+        "thesis_passed_pct": cube.variable(
+            thesis(thesis_passed, "passed_pct"), DIMS, pct, "thesis Appendix E, first table"
+        ),
+        "thesis_retained_pct": cube.variable(
+            thesis(thesis_retained, "retained_pct"), DIMS, pct, "thesis Appendix E, second table"
+        ),
+    }
+    units = {
+        "shape": ("", "aperture shape"),
+        "sieve_config": ("", "sieve configuration"),
+        "n_particles": ("1", "nominal particle count (thesis)"),
+        "stroke_angle_deg": ("degree", "stroke angle from the sieve plane"),
+        "replicate": ("1", "replicate (insertion seed)"),
+        "stroke": ("1", "stroke number"),
+        "particle_diameter_mm": ("mm", "sphere diameter"),
+    }
+    ds_coords = {
+        k: xr.Variable(k, v, {"units": units[k][0], "long_name": units[k][1]})
+        for k, v in coords.items()
+    }
+    versions = sorted(set(table.liggghts_version))
+    ds = xr.Dataset(data, coords=ds_coords)
+    ds.attrs = cube.provenance(
+        "sievedem preliminary sieve-box grid (thesis Section 2.2)",
+        preset["fidelity"],
+        section,
+        ", ".join(versions),
+    )
+    return ds
+
+
+def snapshot(final_dump, params: dict, wildcards: dict, fidelity: str):
+    """The particles of one case at its end (Figure 22), with the box's displacement then."""
+    import xarray as xr
+
+    from sievedem import cube
+
+    final = read_dump(final_dump)
+    end = params["n_steps"] * params["timestep_s"]
+    phase = math.sin(2 * math.pi * end / params["period_s"])
+    ds = xr.Dataset(
+        {
+            "x": cube.variable(final.x, "particle", "m", "particle centre x"),
+            "y": cube.variable(final.y, "particle", "m", "particle centre y"),
+            "z": cube.variable(final.z, "particle", "m", "particle centre z"),
+            "diameter_mm": cube.variable(2000 * final.radius, "particle", "mm", "diameter"),
+        },
+        attrs={
+            "case": case_name(**wildcards),
+            "fidelity": fidelity,
+            "time_s": end,
+            "box_offset_m": json.dumps([a * phase for a in params["amplitude_m"]]),
+        },
+    )
+    return ds

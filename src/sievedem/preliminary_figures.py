@@ -1,0 +1,195 @@
+"""Figures 22-26 and the Appendix E and F tables, from the preliminary cube only."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from sievedem.io import atomic_path  # noqa: E402
+
+FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}
+COLOURS = {"flat": "tab:blue", "extruded": "tab:green"}  # the thesis's blue and green lines
+
+
+def efficiency_table(ds: xr.Dataset) -> pd.DataFrame:
+    """Appendix E, ours beside the thesis's, one row per case, differences in pp."""
+    names = [
+        "passed_pct",
+        "passed_pct_ci_low",
+        "passed_pct_ci_high",
+        "thesis_passed_pct",
+        "retained_pct",
+        "retained_pct_ci_low",
+        "retained_pct_ci_high",
+        "thesis_retained_pct",
+        "first_stroke_share_pct",
+    ]
+    table = ds[names].to_dataframe().reset_index()
+    table["passed_diff_pp"] = table.passed_pct - table.thesis_passed_pct
+    table["retained_diff_pp"] = table.retained_pct - table.thesis_retained_pct
+    return table
+
+
+def best_worst_table(ds: xr.Dataset) -> pd.DataFrame:
+    """Appendix F: the best and worst stroke angle per shape, configuration and count."""
+    rows = []
+    for source, var in (("ours", "passed_pct"), ("thesis", "thesis_passed_pct")):
+        series = ds[var]
+        best, worst = series.idxmax("stroke_angle_deg"), series.idxmin("stroke_angle_deg")
+        for key in np.ndindex(best.shape):
+            sel = {d: best[d].values[i] for d, i in zip(best.dims, key, strict=True)}
+            rows.append(
+                {
+                    **{d: v.item() if hasattr(v, "item") else v for d, v in sel.items()},
+                    "source": source,
+                    "best_angle_deg": float(best.values[key]),
+                    "best_passed_pct": float(series.sel(sel).max()),
+                    "worst_angle_deg": float(worst.values[key]),
+                    "worst_passed_pct": float(series.sel(sel).min()),
+                }
+            )
+    table = pd.DataFrame(rows)
+    keys = ["shape", "sieve_config", "n_particles"]
+    ours = table[table.source == "ours"].drop(columns="source").set_index(keys)
+    thesis = table[table.source == "thesis"].drop(columns="source").set_index(keys)
+    return ours.join(thesis.add_prefix("thesis_")).reset_index()
+
+
+def efficiency_figure(ds: xr.Dataset, shape: str, path) -> None:
+    """Figures 23-26: efficiency (top) and retained (bottom) against stroke angle."""
+    counts = ds.n_particles.values
+    fig, axes = plt.subplots(
+        2, len(counts), figsize=(4.2 * len(counts), 7.5), sharex=True, sharey=True, squeeze=False
+    )
+    angles = ds.stroke_angle_deg.values
+    for row, (var, label) in enumerate(
+        (("passed_pct", "passed (counted)"), ("retained_pct", "retained below the sieve"))
+    ):
+        for col, n in enumerate(counts):
+            ax = axes[row, col]
+            for config in ds.sieve_config.values:
+                sel = dict(shape=shape, sieve_config=config, n_particles=n)
+                ours = ds[var].sel(sel).values
+                low, high = (
+                    ds[f"{var}_ci_low"].sel(sel).values,
+                    ds[f"{var}_ci_high"].sel(sel).values,
+                )
+                colour = COLOURS.get(config, None)
+                ax.plot(angles, ours, "-o", color=colour, label=f"{config} (ours)")
+                ax.fill_between(angles, low, high, color=colour, alpha=0.15, linewidth=0)
+                ax.plot(
+                    angles,
+                    ds[f"thesis_{var}"].sel(sel).values,
+                    "s",
+                    mfc="none",
+                    color=colour,
+                    label=f"{config} (thesis)",
+                )
+            ax.set_title(f"{n} particles: {label}", fontsize=10)
+            ax.grid(alpha=0.3)
+            ax.set_ylim(0, 100)
+            ax.set_xticks(angles)
+            if row == 1:
+                ax.set_xlabel("stroke angle (deg)")
+            if col == 0:
+                ax.set_ylabel("% of undersize particles")
+    axes[0, 0].legend(fontsize=8, loc="upper left")
+    fidelity = ds.attrs.get("fidelity", "?")
+    fig.suptitle(
+        f"Figure {FIGURE_NUMBER.get(shape, '')}: {shape} sieves, efficiency against "
+        f"stroke angle (fidelity {fidelity}; band: 95% Wilson interval)"
+    )
+    fig.tight_layout()
+    save(fig, path)
+
+
+def first_stroke_figure(ds: xr.Dataset, path) -> None:
+    """Share of the screened particles that passed during stroke 1, per case."""
+    fig, axes = plt.subplots(
+        1, len(ds.shape), figsize=(4.2 * len(ds.shape), 4), sharey=True, squeeze=False
+    )
+    styles = dict(zip(ds.n_particles.values, ["-", "--", ":"], strict=False))
+    for ax, shape in zip(axes[0], ds.shape.values, strict=True):
+        for config in ds.sieve_config.values:
+            for n in ds.n_particles.values:
+                share = ds.first_stroke_share_pct.sel(
+                    shape=shape, sieve_config=config, n_particles=n
+                )
+                ax.plot(
+                    ds.stroke_angle_deg,
+                    share,
+                    styles.get(n, "-"),
+                    marker="o",
+                    color=COLOURS.get(config),
+                    label=f"{config}, {n}",
+                )
+        ax.axhspan(20, 30, color="grey", alpha=0.15, label="thesis: 20-30%")
+        ax.set_title(shape)
+        ax.set_xlabel("stroke angle (deg)")
+        ax.set_ylim(0, 100)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("% of the passed that passed in stroke 1")
+    axes[0, -1].legend(fontsize=7)
+    fig.suptitle(
+        f"First-stroke share of the screened particles (fidelity "
+        f"{ds.attrs.get('fidelity', '?')}, {len(ds.stroke)} stroke(s) simulated)"
+    )
+    fig.tight_layout()
+    save(fig, path)
+
+
+def save(fig, path) -> None:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=110)
+    plt.close(fig)
+
+
+def snapshot_figure(snapshot_nc, sieve_stl, box_stl, path) -> None:
+    """Figure 22: the particles at the end of the run, coloured by diameter, in the box."""
+    import json
+
+    import pyvista as pv
+    import trimesh
+
+    from sievedem import render
+
+    with xr.open_dataset(snapshot_nc) as ds:
+        offset = np.array(json.loads(ds.attrs["box_offset_m"]))
+        centres = np.column_stack([ds.x.values, ds.y.values, ds.z.values])
+        diameters = ds.diameter_mm.values
+        title = (
+            f"Figure 22: {ds.attrs['case']} at t = {ds.attrs['time_s']:.3f} s "
+            f"(fidelity {ds.attrs['fidelity']})"
+        )
+    cloud = pv.PolyData(centres)
+    cloud["diameter (mm)"] = diameters
+    cloud["scale"] = diameters * 1e-3
+    spheres = cloud.glyph(
+        geom=pv.Sphere(radius=0.5, theta_resolution=16, phi_resolution=16),
+        scale="scale",
+        orient=False,
+    )
+    parts = []
+    for stl, style in (
+        (sieve_stl, {"color": render.COLOURS["sieve"]}),
+        (box_stl, {"color": render.COLOURS["wall"], "opacity": 0.15}),
+    ):
+        mesh = trimesh.load_mesh(stl, process=False)
+        mesh.apply_translation(offset)
+        parts.append((mesh, style))
+    parts.append(
+        (
+            spheres,
+            {
+                "scalars": "diameter (mm)",
+                "cmap": "viridis",
+                "scalar_bar_args": {"title": "diameter (mm)", "color": "black"},
+            },
+        )
+    )
+    render.scene(parts, path, title, view="iso", zoom=1.1)

@@ -1,0 +1,292 @@
+"""The preliminary grid: case parameters, the parser on real LIGGGHTS output, guards, the cube."""
+
+import json
+import math
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+
+from sievedem import preliminary
+from sievedem.preliminary import InvalidCase
+
+
+@pytest.fixture(scope="module")
+def config(repo):
+    return yaml.safe_load((repo / "config/config.yaml").read_text())
+
+
+def box(config, sieve_config="flat"):
+    geo = config["geometry"]
+    taper = 4.0 if sieve_config == "extruded" else 0.0
+    return {
+        "size_mm": geo["sieve_box"]["size_mm"],
+        "counting_z_mm": -(taper + geo["sieve_box"]["counting_gap_mm"]),
+        "cut_size_mm": geo["preliminary_sieves"]["cut_size_mm"],
+    }
+
+
+def wildcards(shape="rectangular", sieve_config="flat", n="200", angle="90", replicate="0"):
+    return {
+        "shape": shape,
+        "sieve_config": sieve_config,
+        "n_particles": n,
+        "stroke_angle_deg": angle,
+        "replicate": replicate,
+    }
+
+
+def params(config, preset_name="thesis", **kw):
+    preset = dict(config["presets"][preset_name], fidelity=preset_name)
+    return preliminary.case_params(
+        config["preliminary"], config["materials"], box(config), preset, wildcards(**kw)
+    )
+
+
+def test_grid_is_168_cases(config):
+    assert len(preliminary.case_grid(config["preliminary"], 1)) == 168
+    assert len(preliminary.case_grid(config["preliminary"], 3)) == 504
+
+
+def test_stroke_direction_follows_the_angle(config):
+    flat = params(config, angle="0")["amplitude_m"]
+    upright = params(config, angle="90")["amplitude_m"]
+    assert flat == pytest.approx([0.0283, 0, 0], abs=1e-9)
+    assert upright == pytest.approx([0, 0, 0.0283], abs=1e-9)
+    diagonal = params(config, angle="45")["amplitude_m"]
+    assert diagonal[0] == pytest.approx(0.0200, abs=1e-4)  # "20 mm + 20 mm at 45 deg"
+    assert diagonal[2] == pytest.approx(0.0200, abs=1e-4)
+
+
+def test_thesis_counts_times_and_sizes(config):
+    p200, p1800 = params(config, n="200"), params(config, n="1800")
+    assert (p200["n_particles"], p1800["n_particles"]) == (200, 1800)
+    assert p200["n_steps"] == 100_000  # 0.5 s at 5e-6 s: 8 strokes at 16 Hz
+    assert p200["_strokes"] == 8 and p200["period_s"] == pytest.approx(1 / 16)
+    assert p200["distribution"] == "4 pts1 0.25 pts2 0.25 pts3 0.25 pts4 0.25"
+    assert "radius constant 0.001\n" in p200["templates"] + "\n"  # 2 mm spheres
+
+
+def test_render_puts_the_case_into_the_script(repo, config):
+    from sievedem import liggghts
+
+    template = (repo / "workflow/templates/preliminary.liggghts").read_text()
+    script = liggghts.render(template, preliminary.template_params(params(config, angle="0")))
+    wiggles = re.findall(r"mesh (\w+) wiggle amplitude (\S+) (\S+) (\S+) period (\S+)", script)
+    assert [w[0] for w in wiggles] == ["box", "sieve", "cplane"]  # all three move together
+    for w in wiggles:
+        assert [float(v) for v in w[1:]] == pytest.approx([0.0283, 0.0, 0.0, 0.0625])
+    assert "particles_in_region 200 " in script
+    assert "numberbased" in script and "timestep        5e-06" in script
+
+
+def test_presets_scale_cost_not_physics(config):
+    thesis, smoke = params(config), params(config, "smoke")
+    assert smoke["n_particles"] < thesis["n_particles"] and smoke["n_steps"] < thesis["n_steps"]
+    for key in (
+        "timestep_s",
+        "restitution",
+        "friction",
+        "youngs_modulus_pa",
+        "amplitude_m",
+        "period_s",
+        "_diameters_m",
+    ):
+        assert smoke[key] == thesis[key]
+
+
+def test_summary_counts_undersize_oversize_and_strokes(config):
+    p = params(config)
+    passed = pd.DataFrame(
+        {"id": [1, 2, 3], "time_s": [0.01, 0.07, 0.45], "diameter_m": [0.002, 0.003, 0.002]}
+    )
+    final = pd.DataFrame(
+        {
+            "id": [1, 2, 3, 4, 5, 6, 7, 8],
+            "radius": [0.001, 0.0015, 0.001, 0.001, 0.0015, 0.0025, 0.003, 0.003],
+            "z": [-0.05, 0.05, -0.02, 0.05, 0.05, 0.05, 0.05, 0.05],
+        }
+    )
+    s = preliminary.summarise(passed, final, p)
+    assert s["undersize_fed"] == 5 and s["passed_count"] == 3 and s["retained_count"] == 2
+    assert s["passed_pct"] == pytest.approx(60.0) and s["retained_pct"] == pytest.approx(40.0)
+    assert s["passed_count_by_stroke"] == [1, 1, 0, 0, 0, 0, 0, 1]
+    assert s["passed_count_by_size"] == [2, 1, 0, 0]
+    assert s["oversize_below_count"] == 0
+
+
+def test_an_oversize_particle_below_the_sieve_invalidates_the_case(config):
+    p = params(config)
+    final = pd.DataFrame({"id": [1, 2], "radius": [0.001, 0.003], "z": [0.05, -0.05]})
+    s = preliminary.summarise(pd.DataFrame(columns=["id", "time_s", "diameter_m"]), final, p)
+    assert s["oversize_below_count"] == 1
+    with pytest.raises(InvalidCase, match="case preliminary/x: 1 oversize particle"):
+        preliminary.check("preliminary/x", s, allow_invalid=False)
+    preliminary.check("preliminary/x", s, allow_invalid=True)
+
+
+def real_case(repo, config, tmp_path, geometry_files, preset="smoke", **kw):
+    wc = wildcards(**kw)
+    p = params(config, preset, **{k: v for k, v in kw.items()})
+    meshes = geometry_files(wc["shape"], wc["sieve_config"])
+    out = tmp_path / f"{preliminary.case_name(**wc)}.csv"
+    row = preliminary.run(
+        wc,
+        p,
+        repo / "workflow/templates/preliminary.liggghts",
+        meshes,
+        tmp_path / preliminary.case_name(**wc),
+        out,
+        tmp_path / "log.txt",
+        preset,
+        allow_invalid=False,
+    )
+    return row, p
+
+
+@pytest.fixture(scope="module")
+def geometry_files(config, tmp_path_factory):
+    from sievedem import geometry
+
+    folder = tmp_path_factory.mktemp("geo")
+    geo = config["geometry"]
+
+    def files(shape, sieve_config):
+        spec = geometry.sieve_spec(geo, "preliminary", shape, sieve_config)
+        mesh, _ = geometry.build_sieve(spec)
+        geometry.save_stl(mesh, folder / f"{shape}_{sieve_config}.stl", "sieve")
+        meshes = geometry.sieve_box(
+            geo["sieve_box"], geo["preliminary_sieves"]["taper"]["height_mm"]
+        )
+        geometry.save_stl(meshes["box"], folder / "box.stl", "box")
+        plane = meshes[f"counting_plane_{sieve_config}"]
+        geometry.save_stl(plane, folder / f"plane_{sieve_config}.stl", "plane")
+        return {
+            "box.stl": folder / "box.stl",
+            "sieve.stl": folder / f"{shape}_{sieve_config}.stl",
+            "counting_plane.stl": folder / f"plane_{sieve_config}.stl",
+        }
+
+    return files
+
+
+@pytest.mark.liggghts
+def test_a_real_case_parses_and_adds_up(repo, config, tmp_path, geometry_files):
+    row, p = real_case(repo, config, tmp_path, geometry_files, preset="demo", n="200")
+    by_size, fed = json.loads(row["passed_count_by_size"]), json.loads(row["fed_count_by_size"])
+    assert row["n_inserted"] == p["n_particles"] == 48 and row["lost_count"] == 0
+    assert row["undersize_fed"] == fed[0] + fed[1] == 24
+    assert sum(json.loads(row["passed_count_by_stroke"])) == row["passed_count"]
+    assert by_size[0] + by_size[1] == row["passed_count"] and by_size[2:] == [0, 0]
+    assert 0 < row["passed_count"] <= row["undersize_fed"]  # a 90 deg stroke screens some
+    assert row["retained_count"] <= row["passed_count"]
+    assert row["oversize_below_count"] == 0
+    assert row["steps_per_s"] > 0
+
+
+@pytest.mark.liggghts
+def test_same_seed_same_counts(repo, config, tmp_path, geometry_files):
+    first, _ = real_case(repo, config, tmp_path / "a", geometry_files, n="1800", angle="45")
+    second, _ = real_case(repo, config, tmp_path / "b", geometry_files, n="1800", angle="45")
+    other, _ = real_case(
+        repo, config, tmp_path / "c", geometry_files, n="1800", angle="45", replicate="1"
+    )
+    keys = ["passed_count", "retained_count", "passed_count_by_size", "input_sha256"]
+    assert {k: first[k] for k in keys} == {k: second[k] for k in keys}
+    assert other["input_sha256"] != first["input_sha256"]  # another replicate, another seed
+
+
+@pytest.mark.liggghts
+def test_a_too_large_time_step_fails_the_case_by_name(repo, config, tmp_path, geometry_files):
+    bad = yaml.safe_load(yaml.safe_dump(config))
+    bad["preliminary"]["timestep_s"] = 1e-3  # 200x the thesis's: particles tunnel out
+    bad["presets"]["smoke"]["simulated_time_scale"] = 0.5
+    with pytest.raises(
+        Exception,
+        match=r"case preliminary/rectangular_flat_n1800_a90_r0: .*"
+        r"(lost|oversize)",
+    ):
+        real_case(repo, bad, tmp_path, geometry_files, n="1800")
+
+
+def test_cube_dims_units_and_provenance(repo, config, tmp_path):
+    prelim = dict(
+        config["preliminary"],
+        shapes=["square"],
+        sieve_configs=["flat", "extruded"],
+        particle_counts=[200],
+        stroke_angles_deg=[0, 90],
+    )
+    preset = dict(config["presets"]["smoke"], fidelity="smoke")
+    rows = []
+    for wc in preliminary.case_grid(prelim, 2):
+        n_strokes = preliminary.stroke_count(prelim, preset)
+        rows.append(
+            {
+                **wc,
+                "n_inserted": 8,
+                "undersize_fed": 4,
+                "passed_count": 2,
+                "retained_count": 1,
+                "passed_pct": 50.0,
+                "retained_pct": 25.0,
+                "passed_count_by_size": json.dumps([1, 1, 0, 0]),
+                "fed_count_by_size": json.dumps([2, 2, 2, 2]),
+                "passed_count_by_stroke": json.dumps([2] + [0] * (n_strokes - 1)),
+                "oversize_below_count": 0,
+                "lost_count": 0,
+                "wall_time_s": 1.0,
+                "steps_per_s": 2000.0,
+                "steps": 2000,
+                "input_sha256": "ab",
+                "liggghts_version": "LIGGGHTS-PUBLIC 3.8.0",
+            }
+        )
+    paths = []
+    for i, row in enumerate(rows):
+        paths.append(tmp_path / f"{i}.csv")
+        pd.DataFrame([row]).to_csv(paths[-1], index=False)
+    ds = preliminary.assemble(
+        paths,
+        repo / "resources/thesis/appendix_e_passed.csv",
+        repo / "resources/thesis/appendix_e_retained.csv",
+        prelim,
+        preset,
+        prelim,
+    )
+    from sievedem import cube
+
+    cube.write(ds, tmp_path / "preliminary.nc")
+    with xr.open_dataset(tmp_path / "preliminary.nc") as back:
+        assert dict(back.sizes) == {
+            "shape": 1,
+            "sieve_config": 2,
+            "n_particles": 1,
+            "stroke_angle_deg": 2,
+            "replicate": 2,
+            "stroke": 1,
+            "particle_diameter_mm": 4,
+        }
+        for name, var in back.data_vars.items():
+            assert "long_name" in var.attrs, name
+            assert "units" in var.attrs or name == "input_sha256", name
+        assert back.passed_pct.sel(
+            shape="square", sieve_config="flat", n_particles=200, stroke_angle_deg=90.0
+        ).item() == pytest.approx(50.0)
+        assert (
+            back.thesis_passed_pct.sel(
+                shape="square", sieve_config="extruded", n_particles=200, stroke_angle_deg=90.0
+            ).item()
+            == 81.0
+        )
+        low = back.passed_pct_ci_low.values
+        assert (low < 50).all() and (back.passed_pct_ci_high.values > 50).all()
+        assert back.attrs["fidelity"] == "smoke"
+        assert json.loads(back.attrs["config_json"])["restitution"] == 0.3
+        assert back.attrs["liggghts_version"] == "LIGGGHTS-PUBLIC 3.8.0"
+        assert back.passed_pct.encoding.get("zlib") is True
+        assert math.isclose(back.first_stroke_share_pct.values.max(), 100.0)
+    assert np.isfinite(ds.passed_pct.values).all()

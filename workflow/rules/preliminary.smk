@@ -1,0 +1,136 @@
+# Preliminary stage (Section 2.2): the 168-case sieve-box grid in LIGGGHTS (sievedem.preliminary).
+from sievedem import preliminary
+
+PRELIM = config["preliminary"]
+PRELIM_CASES = preliminary.case_grid(PRELIM, PRESET["replicates"])
+PRELIM_CASE_DIR = (
+    "results/sims/preliminary/"
+    "{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}"
+)
+FIGURE_NUMBERS = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}
+PRELIM_SHAPES = [s for s in FIGURE_NUMBERS if s in PRELIM["shapes"]]
+PRELIM_FIGURES = [f"results/figures/fig{FIGURE_NUMBERS[s]}_{s}.png" for s in PRELIM_SHAPES]
+RENDER_CASE = {k: f"{v:g}" if isinstance(v, float) else str(v)
+               for k, v in PRELIM["render_case"].items()} | {"replicate": "0"}
+PRELIMINARY_OUTPUTS = [
+    "results/cubes/preliminary.nc",
+    "results/tables/preliminary_efficiency.csv",
+    "results/tables/preliminary_best_worst.csv",
+    *PRELIM_FIGURES,
+    "results/figures/preliminary_first_stroke.png",
+    "results/figures/fig22_snapshot.png",
+]
+# the slice of config a preliminary case reads (so other edits never rerun the grid)
+PRELIM_PHYSICS = canonical({k: v for k, v in PRELIM.items() if k != "render_case"})
+
+
+def prelim_case_params(wildcards):
+    wc = dict(wildcards)
+    geo = config["geometry"]
+    extruded = wc["sieve_config"] == "extruded"
+    taper = geo["preliminary_sieves"]["taper"]["height_mm"] if extruded else 0.0
+    box = {
+        "size_mm": geo["sieve_box"]["size_mm"],
+        "counting_z_mm": -(taper + geo["sieve_box"]["counting_gap_mm"]),
+        "cut_size_mm": geo["preliminary_sieves"]["cut_size_mm"],
+    }
+    return canonical(
+        preliminary.case_params(PRELIM_PHYSICS, config["materials"], box, PRESET, wc)
+    )
+
+
+rule preliminary_case:
+    input:
+        template="workflow/templates/preliminary.liggghts",
+        box=f"{GEO}/preliminary/box.stl",
+        sieve=f"{GEO}/preliminary/sieve_{{shape}}_{{sieve_config}}.stl",
+        counting_plane=f"{GEO}/preliminary/counting_plane_{{sieve_config}}.stl",
+    output:
+        summary=PRELIM_CASE_DIR + "/case.csv",
+        dump=PRELIM_CASE_DIR + "/final.dump",
+    params:
+        case=prelim_case_params,
+        case_dir=lambda wc: PRELIM_CASE_DIR.format(**wc),
+        allow_invalid=PRELIM["allow_invalid_cases"],
+        fidelity=FIDELITY,
+    log:
+        "results/logs/preliminary/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}.log",
+    benchmark:
+        "results/benchmarks/preliminary/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}.tsv"
+    wildcard_constraints:
+        n_particles=r"\d+",
+        stroke_angle_deg=r"[0-9.]+",
+        replicate=r"\d+",
+    script:
+        "../scripts/preliminary.py"
+
+
+rule preliminary_cube:
+    input:
+        cases=[PRELIM_CASE_DIR.format(**c) + "/case.csv" for c in PRELIM_CASES],
+        thesis_passed=thesis_data("appendix_e_passed"),
+        thesis_retained=thesis_data("appendix_e_retained"),
+    output:
+        "results/cubes/preliminary.nc",
+    params:
+        preliminary=PRELIM_PHYSICS,
+        preset=PRESET,
+        section=PRELIM_PHYSICS,
+    log:
+        "results/logs/preliminary/cube.log",
+    script:
+        "../scripts/preliminary.py"
+
+
+rule preliminary_snapshot:
+    input:
+        dump=PRELIM_CASE_DIR.format(**RENDER_CASE) + "/final.dump",
+    output:
+        "results/cubes/preliminary_snapshot.nc",
+    params:
+        case=prelim_case_params(RENDER_CASE),
+        wildcards=RENDER_CASE,
+        fidelity=FIDELITY,
+    log:
+        "results/logs/preliminary/snapshot.log",
+    script:
+        "../scripts/preliminary.py"
+
+
+rule preliminary_tables:
+    input:
+        "results/cubes/preliminary.nc",
+    output:
+        efficiency="results/tables/preliminary_efficiency.csv",
+        best_worst="results/tables/preliminary_best_worst.csv",
+    log:
+        "results/logs/preliminary/tables.log",
+    script:
+        "../scripts/preliminary.py"
+
+
+rule preliminary_figures:
+    input:
+        "results/cubes/preliminary.nc",
+    output:
+        efficiency=PRELIM_FIGURES,
+        first_stroke="results/figures/preliminary_first_stroke.png",
+    params:
+        shapes=PRELIM_SHAPES,
+    log:
+        "results/logs/preliminary/figures.log",
+    script:
+        "../scripts/preliminary.py"
+
+
+rule preliminary_snapshot_figure:
+    input:
+        snapshot="results/cubes/preliminary_snapshot.nc",
+        sieve=f"{GEO}/preliminary/sieve_{RENDER_CASE['shape']}_{RENDER_CASE['sieve_config']}.stl",
+        box=f"{GEO}/preliminary/box.stl",
+    output:
+        "results/figures/fig22_snapshot.png",
+    log:
+        "results/logs/preliminary/snapshot_figure.log",
+    script:
+        "../scripts/preliminary.py"
