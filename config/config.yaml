@@ -106,8 +106,10 @@ tube:
   simulated_time_s: 0.39                                 # Section 2.4.3
   drop_height_m: 2.2                                     # Section 2.3.1
   impact_speed_m_s: 6.26                                 # Section 3.3.2
-  sieve_distance_mm: 130.0                               # Section 2.3.1: tube centre to sieve
-  deflector_angle_deg: 45.0                              # Section 2.3.1
+  min_simulated_time_s: 0.1                              # liggghts-facts: first contacts end by 0.08 s
+  release_window_s: 0.01                                 # our choice: a batch leaves the tube in 10 ms
+  release_extrude_mm: 30.0                               # insertion volume below the release face
+  neighbor_skin_mm: 2.0                                  # as the preliminary grid
   restitution_range: [0.1, 0.9]                          # Section 2.4.1.6
   friction_range: [0.1, 0.9]                             # Section 2.4.1.6
 
@@ -126,7 +128,7 @@ space:
 geometry:
   circle_segments: 12              # sides of a circular aperture's polygon (incircle = cut size)
   ellipse_segments: 20             # sides of an oval aperture's polygon (minor axis = cut size)
-  min_triangle_angle_deg: 5.0      # LIGGGHTS refuses mesh angles below its curvature (0.256 deg)
+  min_triangle_angle_deg: 5.0      # target; LIGGGHTS refuses angles below its curvature (0.256 deg)
   preliminary_sieves:              # Section 2.2.2, Figures 15-20, Tables 2 and 3
     plate_mm: [200.0, 100.0]       # Section 2.2.1: the sieve box's length x width
     cut_size_mm: 4.0               # Section 2.2.2.2: A
@@ -155,7 +157,7 @@ geometry:
     long_axis: y                   # Section 4.4: long axis vertical (y of the plate = up)
     layouts:                       # Table 5: 50.00 / 52.00 / 50.44 / 51.31 %
       square: {pitch_mm: [10.0, 10.0], stagger: false, margin_mm: 11.0}         # Appendix A: 15 x 15
-      rectangular: {pitch_mm: [12.0, 26.0], stagger: false, margin_mm: 5.0}     # Table 5
+      rectangular: {pitch_mm: [10.0, 26.0], stagger: false, margin_mm: [21.0, 8.0]}  # Table 5: 13 x 6
       circular: {pitch_mm: [10.0, 8.67], stagger: true, margin_mm: 5.0}         # Figure 30: staggered
       oval: {pitch_mm: [10.0, 26.0], stagger: false, margin_mm: 5.0}            # Figure 30: rows, columns
   space_sieves:                    # Section 2.5.3, Appendix C, Table 12
@@ -167,7 +169,7 @@ geometry:
     long_axis: y                   # as the experiment sieves
     layouts:                       # Table 12: 33.08 / 32.26 / 32.09 / 32.09 %
       square: {pitch_mm: [10.0, 10.0], stagger: false, margin_mm: 10.0}         # Table 12
-      rectangular: {pitch_mm: [12.0, 26.0], stagger: false, margin_mm: 10.0}    # Table 12
+      rectangular: {pitch_mm: [10.0, 26.0], stagger: false, margin_mm: [25.0, 5.0]}  # Table 12: 15 x 7
       circular: {pitch_mm: [10.0, 8.67], stagger: true, margin_mm: 5.0}         # Table 12
       oval: {pitch_mm: [10.0, 26.0], stagger: false, margin_mm: 5.0}            # Table 12
   sieve_box:                       # Section 2.2.1, Figures 13-14
@@ -182,6 +184,9 @@ geometry:
     deflector_mm: [100.0, 100.0]   # our choice (liggghts-facts: 100 x 100 mm)
     deflector_angle_deg: 45.0      # Section 2.3.1
     counting_gap_mm: 10.0          # counting plane this far behind the sieve
+    return_gap_mm: 12.0            # our choice: a particle back through this plane had its chance
+    release_face_mm: [20.0, 20.0]  # our choice: release jitter over the deflector (liggghts-facts)
+    release_height_mm: 70.0        # our choice: release this far above the deflector's centre
     catch_depth_mm: 100.0          # closed catch box behind the sieve (no particle leaves)
   zero_g_chamber:                  # Section 2.5.2, Figure 45
     cross_section_mm: 200.0        # Section 2.5.2: 200 x 200 mm square tube along x

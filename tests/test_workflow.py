@@ -203,3 +203,33 @@ def test_geometry_files_and_renders(smoke_run):
     renders = list((smoke_run / "results/figures/geometry").glob("*.png"))
     assert len(renders) == 20
     assert min(p.stat().st_size for p in renders) > 20_000  # not blank
+
+
+def test_preliminary_grid_end_to_end(smoke_run):
+    import xarray as xr
+
+    with xr.open_dataset(smoke_run / "results/cubes/preliminary.nc") as ds:
+        assert (
+            ds.sizes["shape"],
+            ds.sizes["sieve_config"],
+            ds.sizes["n_particles"],
+            ds.sizes["stroke_angle_deg"],
+        ) == (4, 2, 3, 7)
+        assert ds.attrs["fidelity"] == "smoke"
+        assert int(ds.oversize_below_count.sum()) == 0 and int(ds.lost_count.sum()) == 0
+        assert ds.passed_pct.notnull().all() and ds.thesis_passed_pct.notnull().all()
+        assert (ds.retained_pct <= ds.passed_pct + 1e-9).all()
+    eff = table(smoke_run, "preliminary_efficiency.csv")
+    assert len(eff) == 168 and {"passed_diff_pp", "retained_diff_pp"} <= set(eff)
+    best = table(smoke_run, "preliminary_best_worst.csv")
+    assert len(best) == 24
+    figures = smoke_run / "results/figures"
+    for name in (
+        "fig22_snapshot",
+        "fig23_square",
+        "fig24_rectangular",
+        "fig25_circular",
+        "fig26_oval",
+        "preliminary_first_stroke",
+    ):
+        assert (figures / f"{name}.png").stat().st_size > 20_000

@@ -83,10 +83,11 @@ def layout_centres(
     """Aperture centres tiling a field (length x width, centred at 0) as densely as it fits.
 
     Rows are `pitch[1]` apart; with `stagger` every other row is shifted by half `pitch[0]`.
-    Each aperture's bounding box (`extent`) stays `margin` inside the field.
+    Each aperture's bounding box (`extent`) stays `margin` (one value, or [x, y]) inside the field.
     """
     (fx, fy), (ex, ey), (px, py) = field, extent, pitch
-    half_x, half_y = fx / 2 - margin - ex / 2, fy / 2 - margin - ey / 2
+    mx, my = (margin, margin) if np.isscalar(margin) else margin
+    half_x, half_y = fx / 2 - mx - ex / 2, fy / 2 - my - ey / 2
     if half_x < 0 or half_y < 0:
         raise GeometryError(f"aperture {ex} x {ey} does not fit the field {fx} x {fy}")
     n_rows = int(math.floor(2 * half_y / py + 1e-9)) + 1
@@ -439,6 +440,8 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     """
     wy, wz = (s / 2 for s in rig["box_inner_mm"])
     x_sieve = rig["sieve_distance_mm"]
+    # closed lid: the drop itself is not simulated (particles start below it, at the impact
+    # speed), and an open tube would let rebounding particles leave the domain
     walls = box_walls(
         np.array([-rig["box_back_mm"], -wy, -wz]) * MM,
         np.array([x_sieve + rig["catch_depth_mm"], wy, wz]) * MM,
@@ -457,7 +460,18 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     tube.apply_translation([0, 0, (wz + rig["tube_length_mm"] / 2) * MM])
     x_count = (x_sieve + rig["counting_gap_mm"]) * MM
     counting = rectangle([x_count, 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
-    return {"box": walls, "deflector": deflector, "tube": tube, "counting_plane": counting}
+    x_return = (x_sieve - rig["return_gap_mm"]) * MM
+    returning = rectangle([x_return, 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
+    fx, fy = (s / 2 * MM for s in rig["release_face_mm"])
+    release = rectangle([0, 0, rig["release_height_mm"] * MM], [fx, 0, 0], [0, fy, 0])
+    return {
+        "box": walls,
+        "deflector": deflector,
+        "tube": tube,
+        "counting_plane": counting,
+        "return_plane": returning,
+        "release_face": release,
+    }
 
 
 def zero_g_chamber(ch: dict) -> dict[str, trimesh.Trimesh]:

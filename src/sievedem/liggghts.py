@@ -62,6 +62,7 @@ class RunResult:
     liggghts_version: str
     input_sha256: str
     warnings: list[str] = field(default_factory=list)
+    last_thermo: dict[str, float] = field(default_factory=dict)
 
     @property
     def steps_per_s(self) -> float:
@@ -181,7 +182,37 @@ def run_case(
         liggghts_version=_version(stdout),
         input_sha256=hashlib.sha256(script.encode()).hexdigest(),
         warnings=sorted({ln.strip() for ln in stdout.splitlines() if "WARNING" in ln}),
+        last_thermo=rows[-1] if rows else {},
     )
+
+
+def read_massflow(path):
+    """A `fix massflow/mesh ... file F writeTime` record: one row per crossing (a DataFrame of
+    id, time, diameter, position, velocity; one row per sphere for multisphere clumps)."""
+    import pandas as pd
+
+    rows = []
+    for line in Path(path).read_text().splitlines():
+        words = line.split()
+        if not words or not words[0].lstrip("-").replace(".", "", 1).isdigit():
+            continue
+        rows.append([float(w) for w in words])
+    columns = ["id", "time_s", "diameter_m", "x", "y", "z", "vx", "vy", "vz"]
+    if not rows:
+        return pd.DataFrame(columns=columns)
+    return pd.DataFrame(rows).iloc[:, : len(columns)].set_axis(columns, axis=1)
+
+
+def read_dump(path):
+    """A LIGGGHTS `dump custom` / `write_dump` snapshot as a DataFrame."""
+    import numpy as np
+    import pandas as pd
+
+    lines = Path(path).read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    columns = lines[start].split()[2:]
+    data = np.loadtxt(lines[start + 1 :], ndmin=2) if len(lines) > start + 1 else np.zeros((0, 0))
+    return pd.DataFrame(data.reshape(-1, len(columns)), columns=columns)
 
 
 def prime_seeds(start: int, count: int) -> list[int]:

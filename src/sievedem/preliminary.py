@@ -123,31 +123,26 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
     }
 
 
+def physics(prelim: dict) -> dict:
+    """The slice of `preliminary` config a case reads (Figure 22's choice is not in it)."""
+    return {k: v for k, v in prelim.items() if k != "render_case"}
+
+
+def rule_params(prelim: dict, config: dict, preset: dict, wildcards: dict) -> dict:
+    """`case_params` with the sieve box and cut size taken from the geometry config."""
+    geo = config["geometry"]
+    extruded = wildcards["sieve_config"] == "extruded"
+    taper = geo["preliminary_sieves"]["taper"]["height_mm"] if extruded else 0.0
+    box = {
+        "size_mm": geo["sieve_box"]["size_mm"],
+        "counting_z_mm": -(taper + geo["sieve_box"]["counting_gap_mm"]),
+        "cut_size_mm": geo["preliminary_sieves"]["cut_size_mm"],
+    }
+    return case_params(prelim, config["materials"], box, preset, wildcards)
+
+
 def template_params(params: dict) -> dict:
     return {k: v for k, v in params.items() if not k.startswith("_")}
-
-
-def read_passed(path) -> pd.DataFrame:
-    """The counting plane's crossings: one row per particle (id, time, diameter, x, y, z, v)."""
-    rows = []
-    for line in Path(path).read_text().splitlines():
-        words = line.split()
-        if not words or not words[0].lstrip("-").replace(".", "", 1).isdigit():
-            continue
-        rows.append([float(w) for w in words])
-    columns = ["id", "time_s", "diameter_m", "x", "y", "z", "vx", "vy", "vz"]
-    if not rows:
-        return pd.DataFrame(columns=columns)
-    return pd.DataFrame(rows).iloc[:, : len(columns)].set_axis(columns, axis=1)
-
-
-def read_dump(path) -> pd.DataFrame:
-    """A LIGGGHTS `dump custom` / `write_dump` snapshot as a table."""
-    lines = Path(path).read_text().splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    columns = lines[start].split()[2:]
-    data = np.loadtxt(lines[start + 1 :], ndmin=2) if len(lines) > start + 1 else np.zeros((0, 0))
-    return pd.DataFrame(data.reshape(-1, len(columns)), columns=columns)
 
 
 def box_offset_z(params: dict, time_s: float) -> float:
@@ -227,7 +222,9 @@ def run(
         extra_files=meshes,
     )
     summary = summarise(
-        read_passed(Path(case_dir) / PASSED), read_dump(Path(case_dir) / FINAL), params
+        liggghts.read_massflow(Path(case_dir) / PASSED),
+        liggghts.read_dump(Path(case_dir) / FINAL),
+        params,
     )
     summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
     check(case, summary, allow_invalid)
@@ -408,7 +405,7 @@ def snapshot(final_dump, params: dict, wildcards: dict, fidelity: str):
 
     from sievedem import cube
 
-    final = read_dump(final_dump)
+    final = liggghts.read_dump(final_dump)
     end = params["n_steps"] * params["timestep_s"]
     phase = math.sin(2 * math.pi * end / params["period_s"])
     ds = xr.Dataset(

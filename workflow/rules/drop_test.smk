@@ -25,9 +25,8 @@ rule drop_test_case:
         "results/benchmarks/drop_test/{particle_type}.tsv"
     wildcard_constraints:
         particle_type="|".join(config["drop_test"]["particle_types"]),
-    run:
-        drop_test.run(wildcards.particle_type, params.case, input.template, params.case_dir,
-                      output[0], log[0], params.fidelity)
+    script:
+        "../scripts/drop_test.py"
 
 
 rule drop_test_table:
@@ -42,5 +41,5 @@ rule drop_test_table:
         fidelity=FIDELITY,
     log:
         "results/logs/drop_test/table.log",
-    run:
-        drop_test.collect(list(input), output[0], params.fidelity, log[0])
+    script:
+        "../scripts/drop_test.py"

@@ -11,11 +11,12 @@ SIEVES = [
 SIEVE_BOX = {name: f"{GEO}/preliminary/{name}.stl"
              for name in ("box", "counting_plane_flat", "counting_plane_extruded")}
 TUBE_RIG = {name: f"{GEO}/experiment/{name}.stl"
-            for name in ("box", "deflector", "tube", "counting_plane")}
+            for name in ("box", "deflector", "tube", "counting_plane", "return_plane",
+                         "release_face")}
 CHAMBER = {name: f"{GEO}/space/{name}.stl"
            for name in ("chamber", "insertion_face", "counting_plane")}
 IRON_ORE = [
-    f"{GEO}/iron_ore/" + iron_ore.multisphere_name(number, scale)
+    f"{GEO}/iron_ore/{iron_ore.multisphere_name(number, scale)}"
     for number in range(1, len(config["geometry"]["iron_ore"]["templates"]) + 1)
     for scale in config["geometry"]["iron_ore"]["scales"]
 ]
@@ -32,10 +33,6 @@ GEOMETRY_OUTPUTS = [
     "results/tables/bounding_sphere_probabilities.csv",
     *GEOMETRY_RENDERS,
 ]
-
-
-def sieve_stl(family, shape, sieve_config):
-    return f"{GEO}/{family}/sieve_{shape}_{sieve_config}.stl"
 
 
 wildcard_constraints:
@@ -56,10 +53,8 @@ rule sieve:
         fidelity=FIDELITY,
     log:
         "results/logs/geometry/sieve_{family}_{shape}_{sieve_config}.log",
-    run:
-        geometry.write_sieve(params.spec, params.placement, output.stl, output.areas,
-                             params.fidelity)
-
+    script:
+        "../scripts/geometry.py"
 
 rule sieve_open_areas:
     input:
@@ -74,11 +69,8 @@ rule sieve_open_areas:
         fidelity=FIDELITY,
     log:
         "results/logs/geometry/sieve_open_areas.log",
-    run:
-        thesis = {k: pd.read_csv(v) for k, v in input.items() if k.startswith("table")}
-        table = geometry.open_area_table(input.areas, thesis)
-        io.write_table(table, output[0], params.fidelity, log[0])
-
+    script:
+        "../scripts/geometry.py"
 
 rule sieve_box:
     output:
@@ -88,9 +80,8 @@ rule sieve_box:
         taper_height_mm=config["geometry"]["preliminary_sieves"]["taper"]["height_mm"],
     log:
         "results/logs/geometry/sieve_box.log",
-    run:
-        geometry.write_meshes(geometry.sieve_box(params.box, params.taper_height_mm), output)
-
+    script:
+        "../scripts/geometry.py"
 
 rule tube_rig:
     output:
@@ -99,9 +90,8 @@ rule tube_rig:
         rig=slice_of("geometry", "tube_rig"),
     log:
         "results/logs/geometry/tube_rig.log",
-    run:
-        geometry.write_meshes(geometry.tube_rig(params.rig), output)
-
+    script:
+        "../scripts/geometry.py"
 
 rule zero_g_chamber:
     output:
@@ -110,9 +100,8 @@ rule zero_g_chamber:
         chamber=slice_of("geometry", "zero_g_chamber"),
     log:
         "results/logs/geometry/zero_g_chamber.log",
-    run:
-        geometry.write_meshes(geometry.zero_g_chamber(params.chamber), output)
-
+    script:
+        "../scripts/geometry.py"
 
 rule iron_ore_particles:
     input:
@@ -128,10 +117,8 @@ rule iron_ore_particles:
         fidelity=FIDELITY,
     log:
         "results/logs/geometry/iron_ore_particles.log",
-    run:
-        iron_ore.write_templates(params.iron_ore, input.table19, params.probability, output,
-                                 params.fidelity)
-
+    script:
+        "../scripts/geometry.py"
 
 rule render_sieve:
     input:
@@ -140,62 +127,53 @@ rule render_sieve:
         "results/figures/geometry/sieve_{family}_{shape}_{sieve_config}.png",
     log:
         "results/logs/geometry/render_sieve_{family}_{shape}_{sieve_config}.log",
-    run:
-        from sievedem import geometry_render
-
-        geometry_render.sieve(input[0], output[0], f"{wildcards.family} sieve: "
-                              f"{wildcards.shape}, {wildcards.sieve_config}")
-
+    script:
+        "../scripts/geometry.py"
 
 rule render_sieve_box:
     input:
         box=SIEVE_BOX["box"],
-        sieve=sieve_stl("preliminary", "square", "flat"),
+        sieve=f"{GEO}/preliminary/sieve_square_flat.stl",
         counting=SIEVE_BOX["counting_plane_flat"],
     output:
         "results/figures/geometry/sieve_box.png",
+    params:
+        parts=[("box", "wall"), ("sieve", "sieve"), ("counting", "counting")],
+        title="sieve box (Section 2.2.1) with the flat square sieve",
     log:
         "results/logs/geometry/render_sieve_box.log",
-    run:
-        from sievedem import geometry_render
-
-        geometry_render.assembly([(input.box, "wall"), (input.sieve, "sieve"),
-                                  (input.counting, "counting")], output[0],
-                                 "sieve box (Section 2.2.1) with the flat square sieve")
-
+    script:
+        "../scripts/geometry.py"
 
 rule render_tube_rig:
     input:
         **TUBE_RIG,
-        sieve=sieve_stl("experiment", "square", "flat"),
+        sieve=f"{GEO}/experiment/sieve_square_flat.stl",
     output:
         "results/figures/geometry/tube_rig.png",
+    params:
+        parts=[("box", "wall"), ("deflector", "deflector"), ("tube", "tube"), ("sieve", "sieve"),
+               ("counting_plane", "counting"), ("release_face", "inlet")],
+        title="vertical-tube rig (Section 2.3.1) with the square sieve",
     log:
         "results/logs/geometry/render_tube_rig.log",
-    run:
-        from sievedem import geometry_render
-
-        geometry_render.assembly([(input.box, "wall"), (input.deflector, "deflector"),
-                                  (input.tube, "tube"), (input.sieve, "sieve"),
-                                  (input.counting_plane, "counting")], output[0],
-                                 "vertical-tube rig (Section 2.3.1) with the square sieve")
-
+    script:
+        "../scripts/geometry.py"
 
 rule render_zero_g_chamber:
     input:
         **CHAMBER,
-        sieve=sieve_stl("space", "square", "flat"),
+        sieve=f"{GEO}/space/sieve_square_flat.stl",
     output:
         "results/figures/geometry/zero_g_chamber.png",
+    params:
+        parts=[("chamber", "wall"), ("insertion_face", "inlet"), ("sieve", "sieve"),
+               ("counting_plane", "counting")],
+        title="zero-g chamber (Section 2.5.2) with the square sieve",
     log:
         "results/logs/geometry/render_zero_g_chamber.log",
-    run:
-        from sievedem import geometry_render
-
-        geometry_render.assembly([(input.chamber, "wall"), (input.insertion_face, "inlet"),
-                                  (input.sieve, "sieve"), (input.counting_plane, "counting")],
-                                 output[0], "zero-g chamber (Section 2.5.2) with the square sieve")
-
+    script:
+        "../scripts/geometry.py"
 
 rule render_iron_ore:
     input:
@@ -206,7 +184,5 @@ rule render_iron_ore:
         iron_ore=slice_of("geometry", "iron_ore"),
     log:
         "results/logs/geometry/render_iron_ore.log",
-    run:
-        from sievedem import geometry_render
-
-        geometry_render.particles(params.iron_ore, output[0], "iron-ore clumps (mm)")
+    script:
+        "../scripts/geometry.py"

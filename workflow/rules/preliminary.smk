@@ -1,4 +1,6 @@
 # Preliminary stage (Section 2.2): the 168-case sieve-box grid in LIGGGHTS (sievedem.preliminary).
+import os
+
 from sievedem import preliminary
 
 PRELIM = config["preliminary"]
@@ -20,23 +22,8 @@ PRELIMINARY_OUTPUTS = [
     "results/figures/preliminary_first_stroke.png",
     "results/figures/fig22_snapshot.png",
 ]
-# the slice of config a preliminary case reads (so other edits never rerun the grid)
-PRELIM_PHYSICS = canonical({k: v for k, v in PRELIM.items() if k != "render_case"})
-
-
-def prelim_case_params(wildcards):
-    wc = dict(wildcards)
-    geo = config["geometry"]
-    extruded = wc["sieve_config"] == "extruded"
-    taper = geo["preliminary_sieves"]["taper"]["height_mm"] if extruded else 0.0
-    box = {
-        "size_mm": geo["sieve_box"]["size_mm"],
-        "counting_z_mm": -(taper + geo["sieve_box"]["counting_gap_mm"]),
-        "cut_size_mm": geo["preliminary_sieves"]["cut_size_mm"],
-    }
-    return canonical(
-        preliminary.case_params(PRELIM_PHYSICS, config["materials"], box, PRESET, wc)
-    )
+PRELIM_PHYSICS = preliminary.physics(PRELIM)
+PRELIM_CASE_FILE = os.path.join(PRELIM_CASE_DIR, "{file}")
 
 
 rule preliminary_case:
@@ -46,10 +33,10 @@ rule preliminary_case:
         sieve=f"{GEO}/preliminary/sieve_{{shape}}_{{sieve_config}}.stl",
         counting_plane=f"{GEO}/preliminary/counting_plane_{{sieve_config}}.stl",
     output:
-        summary=PRELIM_CASE_DIR + "/case.csv",
-        dump=PRELIM_CASE_DIR + "/final.dump",
+        summary=PRELIM_CASE_FILE.replace("{file}", "case.csv"),
+        dump=PRELIM_CASE_FILE.replace("{file}", "final.dump"),
     params:
-        case=prelim_case_params,
+        case=lambda wc: canonical(preliminary.rule_params(PRELIM_PHYSICS, config, PRESET, dict(wc))),
         case_dir=lambda wc: PRELIM_CASE_DIR.format(**wc),
         allow_invalid=PRELIM["allow_invalid_cases"],
         fidelity=FIDELITY,
@@ -67,7 +54,7 @@ rule preliminary_case:
 
 rule preliminary_cube:
     input:
-        cases=[PRELIM_CASE_DIR.format(**c) + "/case.csv" for c in PRELIM_CASES],
+        cases=[PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES],
         thesis_passed=thesis_data("appendix_e_passed"),
         thesis_retained=thesis_data("appendix_e_retained"),
     output:
@@ -84,11 +71,11 @@ rule preliminary_cube:
 
 rule preliminary_snapshot:
     input:
-        dump=PRELIM_CASE_DIR.format(**RENDER_CASE) + "/final.dump",
+        dump=PRELIM_CASE_FILE.format(**RENDER_CASE, file="final.dump"),
     output:
         "results/cubes/preliminary_snapshot.nc",
     params:
-        case=prelim_case_params(RENDER_CASE),
+        case=canonical(preliminary.rule_params(PRELIM_PHYSICS, config, PRESET, RENDER_CASE)),
         wildcards=RENDER_CASE,
         fidelity=FIDELITY,
     log:

@@ -24,9 +24,8 @@ rule theory_probabilities:
         fidelity=FIDELITY,
     log:
         "results/logs/theory/theory_probabilities.log",
-    run:
-        table = theory.probability_table(params.probability)
-        io.write_table(table, output[0], params.fidelity, log[0])
+    script:
+        "../scripts/theory.py"
 
 
 rule rayleigh_timesteps:
@@ -38,9 +37,8 @@ rule rayleigh_timesteps:
         fidelity=FIDELITY,
     log:
         "results/logs/theory/rayleigh_timesteps.log",
-    run:
-        table = theory.rayleigh_table(params.rayleigh, params.particle_types)
-        io.write_table(table, output[0], params.fidelity, log[0])
+    script:
+        "../scripts/theory.py"
 
 
 rule bounding_sphere_probabilities_thesis:
@@ -54,9 +52,8 @@ rule bounding_sphere_probabilities_thesis:
         fidelity=FIDELITY,
     log:
         "results/logs/theory/bounding_sphere_probabilities_thesis.log",
-    run:
-        tables = theory.table20_from_table19(input.table19, params.probability)
-        io.write_tables(tables, output, params.fidelity, log[0])
+    script:
+        "../scripts/theory.py"
 
 
 rule experiment_efficiency:
@@ -71,7 +68,5 @@ rule experiment_efficiency:
         fidelity=FIDELITY,
     log:
         "results/logs/theory/experiment_efficiency.log",
-    run:
-        tables = {name: pd.read_csv(path) for name, path in input.items()}
-        table = theory.experiment_efficiency_table(**tables, p=params.probability)
-        io.write_table(table, output[0], params.fidelity, log[0])
+    script:
+        "../scripts/theory.py"

@@ -86,7 +86,11 @@ definitions:
     properties:
       pitch_mm: {$ref: "#/definitions/size2_mm"}
       stagger: {type: boolean}
-      margin_mm: {$ref: "#/definitions/length_mm"}
+      margin_mm:
+        description: apertures stay this far inside the field, one value or [x, y]
+        oneOf:
+          - {$ref: "#/definitions/length_mm"}
+          - {$ref: "#/definitions/size2_mm"}
   layouts:
     type: object
     additionalProperties: false
@@ -261,8 +265,8 @@ properties:
     type: object
     additionalProperties: false
     required: [pellet_count, iron_ore_count, timestep_s, simulated_time_s, drop_height_m,
-               impact_speed_m_s, sieve_distance_mm, deflector_angle_deg, restitution_range,
-               friction_range]
+               impact_speed_m_s, min_simulated_time_s,
+               release_window_s, release_extrude_mm, neighbor_skin_mm, restitution_range, friction_range]
     properties:
       pellet_count: {$ref: "#/definitions/particle_count"}
       iron_ore_count: {$ref: "#/definitions/particle_count"}
@@ -275,6 +279,10 @@ properties:
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 90
+      min_simulated_time_s: {$ref: "#/definitions/positive"}
+      release_window_s: {$ref: "#/definitions/positive"}
+      release_extrude_mm: {$ref: "#/definitions/length_mm"}
+      neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
       restitution_range:
         type: array
         minItems: 2
@@ -388,7 +396,7 @@ properties:
         additionalProperties: false
         required: [box_inner_mm, box_back_mm, sieve_distance_mm, tube_diameter_mm,
                    tube_length_mm, deflector_mm, deflector_angle_deg, counting_gap_mm,
-                   catch_depth_mm]
+                   catch_depth_mm, return_gap_mm, release_face_mm, release_height_mm]
         properties:
           box_inner_mm: {$ref: "#/definitions/size2_mm"}
           box_back_mm: {$ref: "#/definitions/length_mm"}
@@ -402,6 +410,9 @@ properties:
             exclusiveMaximum: 90
           counting_gap_mm: {$ref: "#/definitions/length_mm"}
           catch_depth_mm: {$ref: "#/definitions/length_mm"}
+          return_gap_mm: {$ref: "#/definitions/length_mm"}
+          release_face_mm: {$ref: "#/definitions/size2_mm"}
+          release_height_mm: {$ref: "#/definitions/length_mm"}
       zero_g_chamber:
         type: object
         additionalProperties: false

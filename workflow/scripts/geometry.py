@@ -1,0 +1,84 @@
+"""The geometry stage's rules, each one call into sievedem (see workflow/rules/geometry.smk)."""
+
+from sievedem import geometry
+
+job = snakemake  # noqa: F821  (provided by Snakemake)
+
+
+def sieve():
+    geometry.write_sieve(
+        job.params.spec, job.params.placement, job.output.stl, job.output.areas, job.params.fidelity
+    )
+
+
+def open_areas():
+    import pandas as pd
+
+    from sievedem import io
+
+    thesis = {k: pd.read_csv(v) for k, v in job.input.items() if k.startswith("table")}
+    table = geometry.open_area_table(job.input.areas, thesis)
+    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
+
+
+def sieve_box():
+    geometry.write_meshes(
+        geometry.sieve_box(job.params.box, job.params.taper_height_mm), job.output
+    )
+
+
+def tube_rig():
+    geometry.write_meshes(geometry.tube_rig(job.params.rig), job.output)
+
+
+def chamber():
+    geometry.write_meshes(geometry.zero_g_chamber(job.params.chamber), job.output)
+
+
+def particles():
+    from sievedem import iron_ore
+
+    iron_ore.write_templates(
+        job.params.iron_ore,
+        job.input.table19,
+        job.params.probability,
+        job.output,
+        job.params.fidelity,
+    )
+
+
+def render_sieve():
+    from sievedem import geometry_render
+
+    w = job.wildcards
+    geometry_render.sieve(
+        job.input[0], job.output[0], f"{w.family} sieve: {w.shape}, {w.sieve_config}"
+    )
+
+
+def render_assembly():
+    from sievedem import geometry_render
+
+    parts = [(job.input[name], role) for name, role in job.params.parts]
+    geometry_render.assembly(parts, job.output[0], job.params.title)
+
+
+def render_iron_ore():
+    from sievedem import geometry_render
+
+    geometry_render.particles(job.params.iron_ore, job.output[0], "iron-ore clumps (mm)")
+
+
+{
+    "sieve": sieve,
+    "sieve_open_areas": open_areas,
+    "sieve_box": sieve_box,
+    "tube_rig": tube_rig,
+    "zero_g_chamber": chamber,
+    "iron_ore_particles": particles,
+    "render_sieve": render_sieve,
+    "render_sieve_box": render_assembly,
+    "render_tube_rig": render_assembly,
+    "render_zero_g_chamber": render_assembly,
+    "render_iron_ore": render_iron_ore,
+}[job.rule]()

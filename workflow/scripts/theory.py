@@ -1,0 +1,35 @@
+"""The theory stage's rules, each one call into sievedem (see workflow/rules/theory.smk)."""
+
+import pandas as pd
+
+from sievedem import io, theory
+
+job = snakemake  # noqa: F821  (provided by Snakemake)
+p, fidelity, log = getattr(job.params, "probability", None), job.params.fidelity, job.log[0]
+
+
+def probabilities():
+    io.write_table(theory.probability_table(p), job.output[0], fidelity, log)
+
+
+def rayleigh():
+    table = theory.rayleigh_table(job.params.rayleigh, job.params.particle_types)
+    io.write_table(table, job.output[0], fidelity, log)
+
+
+def bounding_spheres():
+    tables = theory.table20_from_table19(job.input.table19, p)
+    io.write_tables(tables, job.output, fidelity, log)
+
+
+def experiment():
+    tables = {name: pd.read_csv(path) for name, path in job.input.items()}
+    io.write_table(theory.experiment_efficiency_table(**tables, p=p), job.output[0], fidelity, log)
+
+
+{
+    "theory_probabilities": probabilities,
+    "rayleigh_timesteps": rayleigh,
+    "bounding_sphere_probabilities_thesis": bounding_spheres,
+    "experiment_efficiency": experiment,
+}[job.rule]()
