@@ -110,6 +110,7 @@ tube:
   release_window_s: 0.01                                 # our choice: a batch leaves the tube in 10 ms
   release_extrude_mm: 30.0                               # insertion volume below the release face
   neighbor_skin_mm: 2.0                                  # as the preliminary grid
+  track_interval_s: 0.001                                # body positions every 1 ms (one chance)
   restitution_range: [0.1, 0.9]                          # Section 2.4.1.6
   friction_range: [0.1, 0.9]                             # Section 2.4.1.6
 

@@ -266,7 +266,7 @@ properties:
     additionalProperties: false
     required: [pellet_count, iron_ore_count, timestep_s, simulated_time_s, drop_height_m,
                impact_speed_m_s, min_simulated_time_s,
-               release_window_s, release_extrude_mm, neighbor_skin_mm, restitution_range, friction_range]
+               release_window_s, release_extrude_mm, track_interval_s, neighbor_skin_mm, restitution_range, friction_range]
     properties:
       pellet_count: {$ref: "#/definitions/particle_count"}
       iron_ore_count: {$ref: "#/definitions/particle_count"}
@@ -282,6 +282,7 @@ properties:
       min_simulated_time_s: {$ref: "#/definitions/positive"}
       release_window_s: {$ref: "#/definitions/positive"}
       release_extrude_mm: {$ref: "#/definitions/length_mm"}
+      track_interval_s: {$ref: "#/definitions/positive"}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
       restitution_range:
         type: array
