@@ -131,6 +131,8 @@ def first_stroke_figure(ds: xr.Dataset, path) -> None:
         ax.axhspan(20, 30, color="grey", alpha=0.15, label="thesis: 20-30%")
         ax.set_title(shape)
         ax.set_xlabel("stroke angle (deg)")
+        ax.set_xticks(ds.stroke_angle_deg.values)
+        ax.set_xlim(ds.stroke_angle_deg.values.min() - 3, ds.stroke_angle_deg.values.max() + 3)
         ax.set_ylim(0, 100)
         ax.grid(alpha=0.3)
     axes[0, 0].set_ylabel("% of the passed that passed in stroke 1")
