@@ -21,6 +21,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/theory.smk"
 include: "workflow/rules/geometry.smk"
 include: "workflow/rules/preliminary.smk"
+include: "workflow/rules/tube.smk"
 include: "workflow/rules/drop_test.smk"
 
 
@@ -30,4 +31,5 @@ rule all:
         THEORY_TABLES,
         GEOMETRY_OUTPUTS,
         PRELIMINARY_OUTPUTS,
+        TUBE_OUTPUTS,
         DROP_TEST_TABLE,

@@ -233,3 +233,18 @@ def test_preliminary_grid_end_to_end(smoke_run):
         "preliminary_first_stroke",
     ):
         assert (figures / f"{name}.png").stat().st_size > 20_000
+
+
+def test_tube_cube_and_tables(smoke_run):
+    import xarray as xr
+
+    with xr.open_dataset(smoke_run / "results/cubes/tube.nc") as ds:
+        assert (ds.sizes["particle_type"], ds.sizes["sieve"], ds.sizes["release"]) == (4, 4, 2)
+        assert "thesis" in ds.parameter_set.values and ds.attrs["fidelity"] == "smoke"
+        # Table 10's pairs were used; experiment and theory sit beside the DEM
+        assert (
+            float(ds.restitution.sel(particle_type="iron_ore", parameter_set="thesis").max()) == 0.2
+        )
+        assert ds.experiment_passed_pct.notnull().all() and ds.theory_pct.notnull().all()
+    t22 = table(smoke_run, "table22_experiment_vs_dem.csv")
+    assert len(t22) == 16 and {"deviation_pct", "thesis_dem_pct"} <= set(t22)

@@ -197,3 +197,195 @@ def run(
     }
     write_table(pd.DataFrame([row]), out_csv, fidelity)
     return row
+
+
+def rig_params(rig: dict) -> dict:
+    """The rig numbers a case needs, from `geometry.tube_rig` (mm)."""
+    wy, wz = (v / 2 for v in rig["box_inner_mm"])
+    margin = 5.0
+    return {
+        "domain_mm": [
+            [-rig["box_back_mm"] - margin, -wy - margin, -wz - margin],
+            [rig["sieve_distance_mm"] + rig["catch_depth_mm"] + margin, wy + margin, wz + margin],
+        ],
+        "pass_x_mm": rig["sieve_distance_mm"] + rig["counting_gap_mm"],
+        "return_x_mm": rig["sieve_distance_mm"] - rig["return_gap_mm"],
+    }
+
+
+def clump_files(iron_ore_config: dict) -> list[dict]:
+    """The 12 multisphere files (name, sphere count) in template x scale order."""
+    from sievedem import iron_ore
+
+    out = []
+    for number, template in enumerate(iron_ore_config["templates"], start=1):
+        n = len(iron_ore.template_spheres(template, iron_ore_config["edge_sphere_mm"]))
+        out += [
+            {"file": iron_ore.multisphere_name(number, scale), "n_spheres": n}
+            for scale in iron_ore_config["scales"]
+        ]
+    return out
+
+
+def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
+    """`case_params` with the rig and the clumps taken from the geometry config."""
+    pt = wildcards["particle_type"]
+    geo = config["geometry"]
+    clumps = clump_files(geo["iron_ore"]) if pt == "iron_ore" else []
+    return case_params(
+        config["particle_types"][pt],
+        pt,
+        config["tube"],
+        config["materials"],
+        rig_params(geo["tube_rig"]),
+        clumps,
+        preset,
+        wildcards,
+    )
+
+
+def thesis_parameters(table10_csv) -> dict:
+    """Table 10's calibrated (restitution, friction) per particle type, as wildcard strings."""
+    import pandas as pd
+
+    t = pd.read_csv(table10_csv).set_index("particle_type")
+    return {pt: (f"{r.restitution:g}", f"{r.friction:g}") for pt, r in t.iterrows()}
+
+
+PARTICLE_TYPES = ("yellow_pellet", "white_pellet", "steel_pellet", "iron_ore")
+SIEVES = ("square", "rectangular", "circular", "oval")
+
+
+def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, section: dict):
+    """`results/cubes/tube.nc`: DEM against experiment and theory, per particle type, sieve,
+    release and parameter set. `case_sets` maps a parameter set's name (`thesis`: Table 10) to
+    its case tables; `thesis` maps table13, drops (Tables 14-17) and table18 to CSV paths. The
+    experiment's single-drop counts are Table 13's % of 50 (200 for iron ore)."""
+    import numpy as np
+    import pandas as pd
+    import xarray as xr
+
+    from sievedem import cube, theory
+    from sievedem.stats import wilson_interval
+
+    cases = pd.concat(
+        [
+            pd.read_csv(p).assign(parameter_set=name)
+            for name, paths in case_sets.items()
+            for p in paths
+        ],
+        ignore_index=True,
+    )
+    coords = {
+        "particle_type": list(PARTICLE_TYPES),
+        "sieve": list(SIEVES),
+        "release": list(RELEASES),
+        "parameter_set": sorted(cases.parameter_set.unique()),
+    }
+    shape = [len(v) for v in coords.values()]
+    dem = np.full(shape, np.nan)
+    dem_lo, dem_hi = np.full(shape, np.nan), np.full(shape, np.nan)
+    restitution, friction = np.full(shape, np.nan), np.full(shape, np.nan)
+    grouped = cases.groupby(["particle_type", "sieve", "release", "parameter_set"])
+    for key, rows in grouped:
+        i = tuple(coords[d].index(k) for d, k in zip(coords, key, strict=True))
+        k, n = rows.passed_count.sum(), rows.n_released.sum()
+        dem[i] = 100 * k / n
+        dem_lo[i], dem_hi[i] = (100 * v for v in wilson_interval(k, n))
+        restitution[i], friction[i] = rows.restitution.iloc[0], rows.friction.iloc[0]
+    single = pd.read_csv(thesis["table13"]).set_index(["particle_type", "sieve"]).passed_pct
+    drops = (
+        pd.read_csv(thesis["drops"])
+        .groupby(["particle_type", "sieve"])[["passed", "dropped"]]
+        .sum()
+    )
+    exp_shape = shape[:3]
+    exp, exp_lo, exp_hi = (np.full(exp_shape, np.nan) for _ in range(3))
+    for a, pt in enumerate(PARTICLE_TYPES):
+        for b, sieve in enumerate(SIEVES):
+            n_single = 200 if pt == "iron_ore" else 50
+            k_single = round(single[(pt, sieve)] * n_single / 100)
+            for c, (k, n) in enumerate(
+                [(k_single, n_single), tuple(drops.loc[(pt, sieve)].to_numpy())]
+            ):
+                exp[a, b, c] = 100 * k / n
+                exp_lo[a, b, c], exp_hi[a, b, c] = (100 * v for v in wilson_interval(k, n))
+    theory_pct = np.array(
+        [
+            100
+            * theory.passing_probability(
+                s,
+                probability["aperture_mm"],
+                probability["particle_mm"],
+                probability["bar_mm"],
+                probability["angle_deg"],
+                probability["aspect_ratio"],
+            )
+            for s in SIEVES
+        ]
+    )
+    t18 = pd.read_csv(thesis["table18"]).set_index(["row", "sieve"]).value_pct
+    thesis_dem = np.array([[t18[(pt, s)] for s in SIEVES] for pt in PARTICLE_TYPES])
+    deviation = 100 * np.abs(exp[..., None] - dem) / exp[..., None]
+    pct, dims = "percent", list(coords)
+    data = {
+        "dem_passed_pct": cube.variable(
+            dem, dims, pct, "DEM: particles through the sieve at their one chance"
+        ),
+        "dem_passed_pct_ci_low": cube.variable(dem_lo, dims, pct, "dem_passed_pct, 95% Wilson low"),
+        "dem_passed_pct_ci_high": cube.variable(
+            dem_hi, dims, pct, "dem_passed_pct, 95% Wilson high"
+        ),
+        "experiment_passed_pct": cube.variable(
+            exp,
+            dims[:3],
+            pct,
+            "vertical-tube experiment (Table 13 single, Tables 14-17 batch pooled)",
+        ),
+        "experiment_passed_pct_ci_low": cube.variable(
+            exp_lo, dims[:3], pct, "experiment, 95% Wilson low"
+        ),
+        "experiment_passed_pct_ci_high": cube.variable(
+            exp_hi, dims[:3], pct, "experiment, 95% Wilson high"
+        ),
+        "theory_pct": cube.variable(theory_pct, ["sieve"], pct, "Eq. 2-5 (Section 2.3.5)"),
+        "deviation_pct": cube.variable(
+            deviation, dims, pct, "Eq. 7: |experiment - DEM| / experiment"
+        ),
+        "thesis_dem_pct": cube.variable(thesis_dem, dims[:2], pct, "thesis Table 18 (its DEM)"),
+        "restitution": cube.variable(restitution, dims, "1", "coefficient of restitution used"),
+        "friction": cube.variable(friction, dims, "1", "coefficient of friction used"),
+    }
+    ds = xr.Dataset(
+        data,
+        coords={
+            k: xr.Variable(k, v, {"long_name": k.replace("_", " ")}) for k, v in coords.items()
+        },
+    )
+    ds.attrs = cube.provenance(
+        "sievedem vertical-tube experiment in DEM (thesis Sections 2.3-2.4)",
+        preset["fidelity"],
+        section,
+        ", ".join(sorted(set(cases.liggghts_version))),
+    )
+    return ds
+
+
+def comparison_tables(ds):
+    """Table 18 and Table 22 analogues: ours beside the thesis's printed values."""
+    import pandas as pd
+
+    sel = ds.sel(release="batch")
+    t18 = (
+        sel[["dem_passed_pct", "dem_passed_pct_ci_low", "dem_passed_pct_ci_high", "thesis_dem_pct"]]
+        .to_dataframe()
+        .reset_index()
+    )
+    t22 = (
+        sel[["experiment_passed_pct", "dem_passed_pct", "deviation_pct", "thesis_dem_pct"]]
+        .to_dataframe()
+        .reset_index()
+    )
+    t22["difference_pp"] = t22.dem_passed_pct - t22.experiment_passed_pct
+    t22["thesis_difference_pp"] = (t22.thesis_dem_pct - t22.experiment_passed_pct).round(0)
+    return (pd.DataFrame(t18).drop(columns="release"), pd.DataFrame(t22).drop(columns="release"))
