@@ -1,0 +1,74 @@
+"""Calibration selection and the adaptive search, on synthetic tables with a known optimum."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from sievedem import calibration
+
+EXPERIMENT = {"square": 16.0, "rectangular": 31.0, "circular": 11.0, "oval": 24.0}
+
+
+def synthetic(pairs, optimum=(0.7, 0.1)):
+    """A smooth response whose efficiencies equal the experiment's at `optimum`."""
+    rows = []
+    for e, mu in pairs:
+        distance = np.hypot(e - optimum[0], mu - optimum[1])
+        for sieve, value in EXPERIMENT.items():
+            rows.append(
+                {
+                    "restitution": e,
+                    "friction": mu,
+                    "sieve": sieve,
+                    "dem_passed_pct": value * (1 + 1.5 * distance),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+AXIS = calibration.grid_values(0.1, 0.9, 9)
+
+
+def test_grid_is_the_thesis_0_1_to_0_9():
+    assert AXIS == [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+
+
+def test_objectives_are_eq7_max_and_mean_pp():
+    runs = pd.DataFrame(
+        {
+            "restitution": 0.5,
+            "friction": 0.5,
+            "sieve": list(EXPERIMENT),
+            "dem_passed_pct": [14.0, 31.0, 11.0, 30.0],
+        }
+    )
+    row = calibration.objectives(runs, EXPERIMENT).iloc[0]
+    assert row.max_deviation_pct == pytest.approx(25.0)  # oval: |24 - 30| / 24
+    assert row.mean_abs_diff_pp == pytest.approx((2 + 0 + 0 + 6) / 4)
+
+
+def test_pairs_missing_a_sieve_are_not_ranked():
+    runs = synthetic([(0.5, 0.5)]).query("sieve != 'oval'")
+    assert calibration.objectives(runs, EXPERIMENT).empty
+
+
+def test_grid_search_finds_the_optimum():
+    pairs = [(e, mu) for e in AXIS for mu in AXIS]
+    table = calibration.objectives(synthetic(pairs), EXPERIMENT)
+    top = calibration.best(table)
+    assert (top.restitution, top.friction) == (0.7, 0.1)
+    assert top.max_deviation_pct == pytest.approx(0.0)
+
+
+@pytest.mark.parametrize("optimum", [(0.7, 0.1), (0.6, 0.6), (0.6, 0.3), (0.2, 0.7)])
+def test_adaptive_search_finds_the_grid_optimum_with_a_third_of_the_runs(optimum):
+    evaluated = None
+    runs = 0
+    for r in range(calibration.adaptive_rounds(AXIS, AXIS)):
+        pairs = calibration.adaptive_points(AXIS, AXIS, evaluated, r)
+        runs += len(pairs)
+        table = calibration.objectives(synthetic(pairs, optimum), EXPERIMENT)
+        evaluated = table if evaluated is None else pd.concat([evaluated, table])
+    top = calibration.best(evaluated)
+    assert (top.restitution, top.friction) == optimum
+    assert runs <= 81 / 3
