@@ -237,6 +237,20 @@ def test_multisphere_file_is_in_metres_with_the_scale_applied(tmp_path, geo):
     assert 2 * rows[:, 3].max() == pytest.approx(2 * 3.20e-3)
 
 
+def liggghts_preamble(domain: str, n_types: int) -> list[str]:
+    """The opening lines every tiny LIGGGHTS check script here needs."""
+    return [
+        "atom_style sphere",
+        "atom_modify map array sort 0 0",
+        "boundary f f f",
+        "newton off",
+        "communicate single vel yes",
+        "units si",
+        f"region domain block {domain} units box",
+        f"create_box {n_types} domain",
+    ]
+
+
 @pytest.mark.liggghts
 def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
     """Each STL loads as a LIGGGHTS mesh (no sharp, duplicate or over-connected elements)."""
@@ -259,14 +273,7 @@ def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
     )
     script = "\n".join(
         [
-            "atom_style sphere",
-            "atom_modify map array sort 0 0",
-            "boundary f f f",
-            "newton off",
-            "communicate single vel yes",
-            "units si",
-            f"region domain block {lo[0]} {hi[0]} {lo[1]} {hi[1]} {lo[2]} {hi[2]} units box",
-            "create_box 1 domain",
+            *liggghts_preamble(f"{lo[0]} {hi[0]} {lo[1]} {hi[1]} {lo[2]} {hi[2]}", 1),
             "fix m1 all property/global youngsModulus peratomtype 5e6",
             "fix m2 all property/global poissonsRatio peratomtype 0.3",
             "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
@@ -308,14 +315,7 @@ def test_liggghts_reads_the_clumps_with_our_bounding_spheres(geo, particles, tmp
     share = " ".join(f"pts{i} {1 / len(names):.10f}" for i in range(1, len(names) + 1))
     script = "\n".join(
         [
-            "atom_style sphere",
-            "atom_modify map array sort 0 0",
-            "boundary f f f",
-            "newton off",
-            "communicate single vel yes",
-            "units si",
-            "region domain block -0.1 0.1 -0.1 0.1 -0.1 0.1",
-            f"create_box {len(names)} domain",
+            *liggghts_preamble("-0.1 0.1 -0.1 0.1 -0.1 0.1", len(names)),
             *lines,
             "fix pdd all particledistribution/discrete/numberbased "
             f"{seeds[0]} {len(names)} {share}",

@@ -41,16 +41,7 @@ def setup(repo, tmp_path_factory):
     for name in ("box", "deflector", "release_face"):
         geometry.save_stl(rig[name], folder / f"{name}.stl", name)
         files[f"{name}.stl"] = folder / f"{name}.stl"
-    r = geo["tube_rig"]
-    wy, wz = (v / 2 for v in r["box_inner_mm"])
-    rig_params = {
-        "domain_mm": [
-            [-r["box_back_mm"] - 5, -wy - 5, -wz - 5],
-            [r["sieve_distance_mm"] + r["catch_depth_mm"] + 5, wy + 5, wz + 5],
-        ],
-        "pass_x_mm": r["sieve_distance_mm"] + r["counting_gap_mm"],
-        "return_x_mm": r["sieve_distance_mm"] - r["return_gap_mm"],
-    }
+    rig_params = tube.rig_params(geo["tube_rig"])
 
     def sieve(shape):
         spec = geometry.sieve_spec(geo, "experiment", shape, "flat")
