@@ -10,6 +10,17 @@ from conftest import snakemake
 
 pytestmark = [pytest.mark.workflow, pytest.mark.liggghts]
 
+# the Table 20 layout: the thesis's version and our templates' share it
+BOUNDING_COLUMNS = [
+    "particle",
+    "scale",
+    "sieve",
+    "min_sphere_mm",
+    "max_sphere_mm",
+    "p_min_sphere_pct",
+    "p_max_sphere_pct",
+]
+
 TABLES = {
     "theory_probabilities.csv": [
         "shape",
@@ -27,15 +38,7 @@ TABLES = {
         "poisson_ratio",
         "rayleigh_dt_s",
     ],
-    "bounding_sphere_probabilities_thesis.csv": [
-        "particle",
-        "scale",
-        "sieve",
-        "min_sphere_mm",
-        "max_sphere_mm",
-        "p_min_sphere_pct",
-        "p_max_sphere_pct",
-    ],
+    "bounding_sphere_probabilities_thesis.csv": BOUNDING_COLUMNS,
     "bounding_sphere_ranges_thesis.csv": ["sieve", "range_min_pct", "range_max_pct"],
     "experiment_efficiency.csv": [
         "particle_type",
@@ -82,15 +85,7 @@ TABLES = {
         "volume_mm3",
         "aspect_ratio",
     ],
-    "bounding_sphere_probabilities.csv": [
-        "particle",
-        "scale",
-        "sieve",
-        "min_sphere_mm",
-        "max_sphere_mm",
-        "p_min_sphere_pct",
-        "p_max_sphere_pct",
-    ],
+    "bounding_sphere_probabilities.csv": BOUNDING_COLUMNS,
 }
 
 

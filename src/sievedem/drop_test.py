@@ -76,8 +76,7 @@ def run(
         "drop_height_mm": 1000 * drop_h,
         "rebound_height_mm": 1000 * rebound_h,
         "restitution_measured": theory.restitution_from_heights(drop_h, rebound_h),
-        "wall_time_s": result.wall_time_s,
-        "liggghts_version": result.liggghts_version,
+        **result.record(),
     }
     write_table(pd.DataFrame([row]), out_csv, fidelity)
     return row

@@ -14,7 +14,7 @@ import shutil
 import subprocess
 import time
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from itertools import pairwise
 from pathlib import Path
 
@@ -57,16 +57,23 @@ class RunResult:
     case: str
     wall_time_s: float
     steps: int
-    atoms_initial: int | None
     atoms_final: int | None
     liggghts_version: str
     input_sha256: str
-    warnings: list[str] = field(default_factory=list)
-    last_thermo: dict[str, float] = field(default_factory=dict)
 
     @property
     def steps_per_s(self) -> float:
         return self.steps / self.wall_time_s if self.wall_time_s > 0 else float("nan")
+
+    def record(self) -> dict:
+        """The run's cost and provenance, as every stage's per-case table carries them."""
+        return {
+            "wall_time_s": self.wall_time_s,
+            "steps_per_s": self.steps_per_s,
+            "steps": self.steps,
+            "input_sha256": self.input_sha256,
+            "liggghts_version": self.liggghts_version,
+        }
 
 
 def parse_thermo(text: str) -> list[dict[str, float]]:
@@ -177,12 +184,9 @@ def run_case(
         case=case,
         wall_time_s=wall,
         steps=_steps(rows),
-        atoms_initial=atoms[0] if atoms else None,
         atoms_final=atoms[-1] if atoms else None,
         liggghts_version=_version(stdout),
         input_sha256=hashlib.sha256(script.encode()).hexdigest(),
-        warnings=sorted({ln.strip() for ln in stdout.splitlines() if "WARNING" in ln}),
-        last_thermo=rows[-1] if rows else {},
     )
 
 

@@ -231,11 +231,7 @@ def run(
     row = {
         **wildcards,
         **{k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()},
-        "wall_time_s": result.wall_time_s,
-        "steps_per_s": result.steps_per_s,
-        "steps": result.steps,
-        "input_sha256": result.input_sha256,
-        "liggghts_version": result.liggghts_version,
+        **result.record(),
     }
     write_table(pd.DataFrame([row]), out_csv, fidelity)
     return row

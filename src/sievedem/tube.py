@@ -190,10 +190,7 @@ def run(
         "passed_count": passed,
         "returned_count": returned,
         "passed_pct": 100.0 * passed / bodies,
-        "wall_time_s": result.wall_time_s,
-        "steps_per_s": result.steps_per_s,
-        "input_sha256": result.input_sha256,
-        "liggghts_version": result.liggghts_version,
+        **result.record(),
     }
     write_table(pd.DataFrame([row]), out_csv, fidelity)
     return row
