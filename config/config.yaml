@@ -11,16 +11,22 @@ presets:
     simulated_time_scale: 1.0      # the thesis's simulated times (Sections 2.2.1, 2.4.3)
     replicates: 1                  # the thesis ran every case once
     calibration_points: 9          # 0.1 ... 0.9 in steps of 0.1 (Section 2.4.1.6)
+    calibration_particle_types: [yellow_pellet, white_pellet, steel_pellet, iron_ore]  # Table 10
+    calibration_compare_methods: false  # calibration.method only
   demo:
     particle_count_scale: 0.25
     simulated_time_scale: 0.25
     replicates: 1
     calibration_points: 5
+    calibration_particle_types: [yellow_pellet]
+    calibration_compare_methods: true
   smoke:
     particle_count_scale: 0.05
     simulated_time_scale: 0.02
     replicates: 1
-    calibration_points: 3
+    calibration_points: 5
+    calibration_particle_types: [yellow_pellet]
+    calibration_compare_methods: true
 
 # Material constants shared by every stage.
 materials:
@@ -111,8 +117,16 @@ tube:
   release_extrude_mm: 30.0                               # insertion volume below the release face
   neighbor_skin_mm: 2.0                                  # as the preliminary grid
   track_interval_s: 0.001                                # body positions every 1 ms (one chance)
+  sieves: [square, rectangular, circular, oval]          # Section 2.3.1, Table 12
+  flight_plane_mm: 70.0                                  # our choice: flight angle taken here (x)
+
+# Calibration of restitution and friction against the tube experiment's batch drops
+# (Section 2.4.1.6, Appendix D).
+calibration:
+  method: adaptive                                       # issue: grid (reference) | adaptive
   restitution_range: [0.1, 0.9]                          # Section 2.4.1.6
   friction_range: [0.1, 0.9]                             # Section 2.4.1.6
+  adaptive_keep: 1                                       # our choice: best pairs refined per round
 
 # The zero-g space case (Section 2.5).
 space:

@@ -50,7 +50,28 @@ BAD_CONFIGS = [
         ['materials.youngs_modulus_pa = "soft"', "number"],
     ),
     ({"presets": {"demo": {"replicates": 0}}}, ["presets.demo.replicates = 0", ">= 1"]),
-    ({"tube": {"restitution_range": [0.9, 0.1]}}, ["tube.restitution_range", "low <= high"]),
+    (
+        {"calibration": {"restitution_range": [0.9, 0.1]}},
+        ["calibration.restitution_range", "low <= high"],
+    ),
+    ({"tube": {"sieves": ["square", "hexagonal"]}}, ['tube.sieves[1] = "hexagonal"', "oval"]),
+    (
+        {"particle_types": {"white_pellet": {"restitution_measured": 0}}},
+        ["particle_types.white_pellet.restitution_measured = 0", "> 0"],
+    ),
+    (
+        {"particle_types": {"steel_pellet": {"restitution_measured": 1.2}}},
+        ["particle_types.steel_pellet.restitution_measured = 1.2", "<= 1"],
+    ),
+    (
+        {"calibration": {"friction_range": [0.0, 0.9]}},
+        ["calibration.friction_range[0] = 0.0", "> 0"],
+    ),
+    (
+        {"calibration": {"restitution_range": [0.1, 1.5]}},
+        ["calibration.restitution_range[1] = 1.5", "<= 1"],
+    ),
+    ({"calibration": {"method": "bayes"}}, ['calibration.method = "bayes"', "grid, adaptive"]),
     (
         {"space": {"parameters": "measured"}},
         ['space.parameters = "measured"', "thesis, calibrated"],

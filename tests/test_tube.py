@@ -85,6 +85,7 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
         meshes,
         tmp_path / "case",
         tmp_path / "case.csv",
+        tmp_path / "flight.csv",
         tmp_path / "log.txt",
         "smoke",
     )

@@ -98,3 +98,201 @@ def adaptive_points(
 def _sub(axis: list[float], step: int) -> list[float]:
     picked = axis[::step]
     return picked if picked[-1] == axis[-1] else [*picked, axis[-1]]
+
+
+METHODS = ("grid", "adaptive")
+
+
+def n_rounds(method: str, axis_e: list[float], axis_mu: list[float]) -> int:
+    """Rounds of a method: the grid is one round of every pair."""
+    return 1 if method == "grid" else adaptive_rounds(axis_e, axis_mu)
+
+
+def plan(
+    method: str,
+    axis_e: list[float],
+    axis_mu: list[float],
+    evaluated: pd.DataFrame | None,
+    round_number: int,
+    keep: int,
+) -> pd.DataFrame:
+    """The (restitution, friction) pairs a method runs in `round_number`."""
+    if method == "grid":
+        pairs = [(e, mu) for e in axis_e for mu in axis_mu]
+    else:
+        pairs = adaptive_points(axis_e, axis_mu, evaluated, round_number, keep)
+    return pd.DataFrame(pairs, columns=["restitution", "friction"]).assign(round=round_number)
+
+
+def wildcard(value: float) -> str:
+    """A parameter as it appears in a case's name (0.1, not 0.100000)."""
+    return f"{value:g}"
+
+
+def read_plans(paths) -> pd.DataFrame:
+    """The pairs of a search's rounds so far: restitution, friction, round."""
+    columns = ["restitution", "friction", "round"]
+    return pd.concat([pd.read_csv(p)[columns] for p in paths], ignore_index=True)
+
+
+def read_runs(case_csvs) -> pd.DataFrame:
+    """Tube case tables pooled over replicates: restitution, friction, sieve, passed_count,
+    n_released, n_cases, dem_passed_pct, liggghts_version."""
+    cases = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
+    pooled = cases.groupby(["restitution", "friction", "sieve"], as_index=False).agg(
+        passed_count=("passed_count", "sum"),
+        n_released=("n_released", "sum"),
+        n_cases=("passed_count", "size"),
+        liggghts_version=("liggghts_version", "first"),
+    )
+    return pooled.assign(dem_passed_pct=100 * pooled.passed_count / pooled.n_released)
+
+
+def search_runs(method: str, particle_type: str, plans, case_csvs) -> pd.DataFrame:
+    """One search's runs, labelled with its method, particle type and the round of each pair."""
+    rounds = read_plans(plans)
+    runs = read_runs(case_csvs).merge(rounds, on=["restitution", "friction"], how="left")
+    return runs.assign(method=method, particle_type=particle_type)
+
+
+def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, section: dict):
+    """`results/cubes/calibration.nc` from every search's runs (method, particle_type, round,
+    restitution, friction, sieve, passed_count, n_released, dem_passed_pct, liggghts_version):
+    the simulated efficiency and the objective over the grid (NaN where no method ran a pair),
+    which pairs each method ran, and each method's best pair. `experiment` maps particle type to
+    {sieve: batch %}."""
+    import xarray as xr
+
+    from sievedem import cube
+
+    runs = pd.concat(searches, ignore_index=True)
+    axis_e = grid_values(*section["restitution_range"], preset["calibration_points"])
+    axis_mu = grid_values(*section["friction_range"], preset["calibration_points"])
+    types = sorted(runs.particle_type.unique())
+    methods = [m for m in METHODS if m in set(runs.method)]
+    sieves = list(next(iter(experiment.values())))
+    pct = np.full((len(types), len(sieves), len(axis_e), len(axis_mu)), np.nan)
+    objective = np.full((2, len(types), len(axis_e), len(axis_mu)), np.nan)
+    ran = np.zeros((len(methods), len(types), len(axis_e), len(axis_mu)), dtype=np.int8)
+    best_e, best_mu, best_dev, best_diff, n_runs = (
+        np.full((len(methods), len(types)), np.nan) for _ in range(5)
+    )
+    for a, pt in enumerate(types):
+        mine = runs[runs.particle_type == pt]
+        unique = mine.drop_duplicates(["restitution", "friction", "sieve"])
+        for r in unique.itertuples():
+            i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
+            pct[a, sieves.index(r.sieve), i, j] = r.dem_passed_pct
+        table = objectives(unique, experiment[pt])
+        for r in table.itertuples():
+            i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
+            objective[:, a, i, j] = r.max_deviation_pct, r.mean_abs_diff_pp
+        for m, method in enumerate(methods):
+            search = mine[mine.method == method]
+            if search.empty:
+                continue
+            for e, mu in set(zip(search.restitution, search.friction, strict=True)):
+                ran[m, a, axis_e.index(e), axis_mu.index(mu)] = 1
+            top = best(objectives(search, experiment[pt]))
+            best_e[m, a], best_mu[m, a] = top.restitution, top.friction
+            best_dev[m, a], best_diff[m, a] = top.max_deviation_pct, top.mean_abs_diff_pp
+            n_runs[m, a] = int(search.n_cases.sum())
+    exp = np.array([[experiment[pt][s] for s in sieves] for pt in types])
+    grid_dims = ["particle_type", "restitution", "friction"]
+    data = {
+        "dem_passed_pct": cube.variable(
+            pct,
+            ["particle_type", "sieve", "restitution", "friction"],
+            "percent",
+            "DEM batch efficiency (one chance per particle); NaN where not run",
+        ),
+        "experiment_passed_pct": cube.variable(
+            exp, ["particle_type", "sieve"], "percent", "experiment batch mean (Tables 14-17)"
+        ),
+        "max_deviation_pct": cube.variable(
+            objective[0], grid_dims, "percent", "objective: max over sieves of Eq. 7"
+        ),
+        "mean_abs_diff_pp": cube.variable(
+            objective[1], grid_dims, "percentage points", "mean |DEM - experiment| over sieves"
+        ),
+        "evaluated": cube.variable(
+            ran, ["search_method", *grid_dims], "1", "1 where the method ran"
+        ),
+        "best_restitution": cube.variable(
+            best_e, ["search_method", "particle_type"], "1", "best e"
+        ),
+        "best_friction": cube.variable(best_mu, ["search_method", "particle_type"], "1", "best mu"),
+        "best_max_deviation_pct": cube.variable(
+            best_dev, ["search_method", "particle_type"], "percent", "objective at the best pair"
+        ),
+        "best_mean_abs_diff_pp": cube.variable(
+            best_diff, ["search_method", "particle_type"], "percentage points", "at the best pair"
+        ),
+        "n_runs": cube.variable(
+            n_runs,
+            ["search_method", "particle_type"],
+            "1",
+            "tube cases the method ran (all sieves)",
+        ),
+    }
+    coords = {
+        "particle_type": xr.Variable("particle_type", types, {"long_name": "particle type"}),
+        "sieve": xr.Variable("sieve", sieves, {"long_name": "experiment sieve"}),
+        "restitution": xr.Variable(
+            "restitution", axis_e, {"units": "1", "long_name": "coefficient of restitution"}
+        ),
+        "friction": xr.Variable(
+            "friction", axis_mu, {"units": "1", "long_name": "coefficient of friction"}
+        ),
+        "search_method": xr.Variable(
+            "search_method", methods, {"long_name": "calibration method (grid | adaptive)"}
+        ),
+    }
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs = cube.provenance(
+        "sievedem calibration of restitution and friction (thesis Section 2.4.1.6, Appendix D)",
+        preset["fidelity"],
+        section,
+        ", ".join(sorted(set(runs.liggghts_version))),
+    )
+    return ds
+
+
+def best_table(ds, table10: pd.DataFrame) -> pd.DataFrame:
+    """`calibration_best.csv`: each method's best pair per particle type beside Table 10, and
+    whether it is the grid's optimum where both methods ran."""
+    rows = []
+    for method in ds.search_method.values:
+        for pt in ds.particle_type.values:
+            sel = ds.sel(search_method=method, particle_type=pt)
+            if np.isnan(sel.best_restitution):
+                continue
+            thesis = table10.set_index("particle_type").loc[pt]
+            row = {
+                "particle_type": pt,
+                "restitution": float(sel.best_restitution),
+                "friction": float(sel.best_friction),
+                "max_deviation_pct": float(sel.best_max_deviation_pct),
+                "mean_abs_diff_pp": float(sel.best_mean_abs_diff_pp),
+                "n_runs": int(sel.n_runs),
+                "method": str(method),
+                "thesis_restitution": float(thesis.restitution),
+                "thesis_friction": float(thesis.friction),
+            }
+            if "grid" in ds.search_method.values:
+                grid = ds.sel(search_method="grid", particle_type=pt)
+                row["finds_grid_optimum"] = bool(
+                    grid.best_restitution == sel.best_restitution
+                    and grid.best_friction == sel.best_friction
+                )
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def calibrated_pairs(best_csv, method: str) -> dict:
+    """{particle_type: (restitution, friction)} as case-name strings, for `method`."""
+    table = pd.read_csv(best_csv)
+    table = table[table.method == method]
+    return {
+        r.particle_type: (wildcard(r.restitution), wildcard(r.friction)) for r in table.itertuples()
+    }

@@ -62,10 +62,10 @@ def _range_checks(config: dict) -> list[str]:
     """Checks a JSON schema cannot express."""
     problems = []
     for key in ("restitution_range", "friction_range"):
-        low, high = config["tube"][key]
+        low, high = config["calibration"][key]
         if low > high:
             problems.append(
-                f"config error: tube.{key} = [{low}, {high}] is not allowed: "
+                f"config error: calibration.{key} = [{low}, {high}] is not allowed: "
                 "must be [low, high] with low <= high"
             )
     from sievedem.geometry import layout_problems

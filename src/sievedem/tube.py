@@ -105,17 +105,18 @@ def case_params(
         "impact_speed_m_s": float(tube["impact_speed_m_s"]),
         "extrude_m": tube["release_extrude_mm"] * 1e-3,
         "integrator": integrator,
-        "dump_columns": "id mol x vx" if iron_ore else "id x vx",
+        "dump_columns": "id mol x vx vz" if iron_ore else "id x vx vz",
         "track_every": max(1, round(tube["track_interval_s"] / tube["timestep_s"])),
         "_pass_x_m": rig["pass_x_mm"] * 1e-3,
         "_return_x_m": rig["return_x_mm"] * 1e-3,
+        "_flight_x_m": tube["flight_plane_mm"] * 1e-3,
         "thermo_every": max(1, n_steps // 50),
         "n_steps": n_steps,
     }
 
 
 def read_track(path):
-    """Body centres over time from the track dump: a table of step, body, x, vx."""
+    """Body centres over time from the track dump: a table of step, body, x, vx, vz."""
     import numpy as np
     import pandas as pd
 
@@ -133,12 +134,12 @@ def read_track(path):
             data = np.array([r.split() for r in rows], dtype=float).reshape(n, len(columns))
             t = pd.DataFrame(data, columns=columns)
             t["body"] = t["mol"] if "mol" in t else t["id"]
-            t = t.groupby("body", as_index=False)[["x", "vx"]].mean()  # a clump's spheres
+            t = t.groupby("body", as_index=False)[["x", "vx", "vz"]].mean()  # a clump's spheres
             tables.append(t.assign(step=step))
         else:
             i += 1
     if not tables:
-        return pd.DataFrame(columns=["body", "x", "vx", "step"])
+        return pd.DataFrame(columns=["body", "x", "vx", "vz", "step"])
     return pd.concat(tables, ignore_index=True)
 
 
@@ -160,10 +161,31 @@ def one_chance(track, pass_x: float, return_x: float) -> tuple[int, int, int]:
     return int(track.body.nunique()), passed, returned
 
 
+def flight_angles(track, flight_x: float):
+    """Each body's flight angle below the horizontal (deg) where it first crosses x = flight_x
+    on its way from the deflector to the sieve (Figure 46); bodies that never get there are
+    left out."""
+    import numpy as np
+    import pandas as pd
+
+    out = track[(track.x > flight_x) & (track.vx > 0)].sort_values("step").groupby("body").first()
+    angle = np.degrees(np.arctan2(-out.vz.to_numpy(float), out.vx.to_numpy(float)))
+    return pd.DataFrame({"body": out.index.astype(int), "flight_angle_deg": angle})
+
+
 def run(
-    wildcards: dict, params: dict, template, meshes: dict, case_dir, out_csv, log, fidelity: str
+    wildcards: dict,
+    params: dict,
+    template,
+    meshes: dict,
+    case_dir,
+    out_csv,
+    flight_csv,
+    log,
+    fidelity: str,
 ) -> dict:
-    """Run one tube case; write its one-row result (passed count and %) to `out_csv`."""
+    """Run one tube case; write its one-row result (passed count and %) to `out_csv` and each
+    body's flight angle to `flight_csv`."""
     import pandas as pd
 
     from sievedem.io import write_table
@@ -175,10 +197,10 @@ def run(
         case, case_dir, script, outputs=[TRACK], stdout_log=log, extra_files=meshes
     )
     track_path = Path(case_dir) / TRACK
-    bodies, passed, returned = one_chance(
-        read_track(track_path), params["_pass_x_m"], params["_return_x_m"]
-    )
-    track_path.unlink()  # large; what it says lives on in the case table
+    track = read_track(track_path)
+    bodies, passed, returned = one_chance(track, params["_pass_x_m"], params["_return_x_m"])
+    angles = flight_angles(track, params["_flight_x_m"])
+    track_path.unlink()  # large; what it says lives on in the case tables
     if bodies != params["n_particles"]:
         raise liggghts.LiggghtsError(
             f"case {case}: {bodies} of {params['n_particles']} particles were inserted "
@@ -190,8 +212,10 @@ def run(
         "passed_count": passed,
         "returned_count": returned,
         "passed_pct": 100.0 * passed / bodies,
+        "flight_angle_median_deg": float(angles.flight_angle_deg.median()),
         **result.record(),
     }
+    write_table(angles.assign(**wildcards), flight_csv, fidelity)
     write_table(pd.DataFrame([row]), out_csv, fidelity)
     return row
 
@@ -250,14 +274,39 @@ def thesis_parameters(table10_csv) -> dict:
 
 
 PARTICLE_TYPES = ("yellow_pellet", "white_pellet", "steel_pellet", "iron_ore")
-SIEVES = ("square", "rectangular", "circular", "oval")
+
+
+def experiment_counts(table13_csv, drops_csv) -> dict:
+    """The experiment's (passed, dropped) per (particle_type, sieve, release): Table 13's single
+    drops as its % of 50 (200 for iron ore), Tables 14-17's three batch drops pooled."""
+    import pandas as pd
+
+    single = pd.read_csv(table13_csv).set_index(["particle_type", "sieve"]).passed_pct
+    drops = pd.read_csv(drops_csv).groupby(["particle_type", "sieve"])[["passed", "dropped"]].sum()
+    out = {}
+    for (pt, sieve), pct in single.items():
+        n = 200 if pt == "iron_ore" else 50
+        out[(pt, sieve, "single")] = (round(pct * n / 100), n)
+    for (pt, sieve), row in drops.iterrows():
+        out[(pt, sieve, "batch")] = (int(row.passed), int(row.dropped))
+    return out
+
+
+def experiment_batch_pct(table13_csv, drops_csv, particle_type: str, sieves) -> dict:
+    """The calibration's target: the batch mean efficiency (%) per sieve of one particle type."""
+    counts = experiment_counts(table13_csv, drops_csv)
+    return {s: 100 * k / n for s in sieves for k, n in [counts[(particle_type, s, "batch")]]}
+
+
+FLIGHT_BINS_DEG = [2.5 * i for i in range(37)]  # 0 ... 90 deg
 
 
 def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, section: dict):
     """`results/cubes/tube.nc`: DEM against experiment and theory, per particle type, sieve,
-    release and parameter set. `case_sets` maps a parameter set's name (`thesis`: Table 10) to
-    its case tables; `thesis` maps table13, drops (Tables 14-17) and table18 to CSV paths. The
-    experiment's single-drop counts are Table 13's % of 50 (200 for iron ore)."""
+    release and parameter set. `case_sets` maps a parameter set's name (`thesis`: Table 10,
+    `calibrated`) to its case tables, each with its flight.csv beside it; `thesis` maps
+    table13, drops (Tables 14-17) and table18 to CSV paths. The experiment's single-drop counts
+    are Table 13's % of 50 (200 for iron ore)."""
     import numpy as np
     import pandas as pd
     import xarray as xr
@@ -265,17 +314,21 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     from sievedem import cube, theory
     from sievedem.stats import wilson_interval
 
-    cases = pd.concat(
-        [
-            pd.read_csv(p).assign(parameter_set=name)
-            for name, paths in case_sets.items()
-            for p in paths
-        ],
-        ignore_index=True,
-    )
+    def pooled(file):
+        return pd.concat(
+            [
+                pd.read_csv(Path(p).with_name(file)).assign(parameter_set=name)
+                for name, paths in case_sets.items()
+                for p in paths
+            ],
+            ignore_index=True,
+        )
+
+    cases, flights = pooled("case.csv"), pooled("flight.csv")
+    sieves = list(section["sieves"])
     coords = {
         "particle_type": list(PARTICLE_TYPES),
-        "sieve": list(SIEVES),
+        "sieve": sieves,
         "release": list(RELEASES),
         "parameter_set": sorted(cases.parameter_set.unique()),
     }
@@ -290,21 +343,19 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         dem[i] = 100 * k / n
         dem_lo[i], dem_hi[i] = (100 * v for v in wilson_interval(k, n))
         restitution[i], friction[i] = rows.restitution.iloc[0], rows.friction.iloc[0]
-    single = pd.read_csv(thesis["table13"]).set_index(["particle_type", "sieve"]).passed_pct
-    drops = (
-        pd.read_csv(thesis["drops"])
-        .groupby(["particle_type", "sieve"])[["passed", "dropped"]]
-        .sum()
-    )
+    bins = np.asarray(FLIGHT_BINS_DEG)
+    centres = (bins[:-1] + bins[1:]) / 2
+    angle_count = np.zeros((len(PARTICLE_TYPES), len(coords["parameter_set"]), len(centres)))
+    for (pt, name), rows in flights.groupby(["particle_type", "parameter_set"]):
+        counts, _ = np.histogram(rows.flight_angle_deg.clip(0, 90), bins=bins)
+        angle_count[PARTICLE_TYPES.index(pt), coords["parameter_set"].index(name)] = counts
+    counts = experiment_counts(thesis["table13"], thesis["drops"])
     exp_shape = shape[:3]
     exp, exp_lo, exp_hi = (np.full(exp_shape, np.nan) for _ in range(3))
     for a, pt in enumerate(PARTICLE_TYPES):
-        for b, sieve in enumerate(SIEVES):
-            n_single = 200 if pt == "iron_ore" else 50
-            k_single = round(single[(pt, sieve)] * n_single / 100)
-            for c, (k, n) in enumerate(
-                [(k_single, n_single), tuple(drops.loc[(pt, sieve)].to_numpy())]
-            ):
+        for b, sieve in enumerate(sieves):
+            for c, release in enumerate(RELEASES):
+                k, n = counts[(pt, sieve, release)]
                 exp[a, b, c] = 100 * k / n
                 exp_lo[a, b, c], exp_hi[a, b, c] = (100 * v for v in wilson_interval(k, n))
     theory_pct = np.array(
@@ -318,11 +369,11 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
                 probability["angle_deg"],
                 probability["aspect_ratio"],
             )
-            for s in SIEVES
+            for s in sieves
         ]
     )
     t18 = pd.read_csv(thesis["table18"]).set_index(["row", "sieve"]).value_pct
-    thesis_dem = np.array([[t18[(pt, s)] for s in SIEVES] for pt in PARTICLE_TYPES])
+    thesis_dem = np.array([[t18[(pt, s)] for s in sieves] for pt in PARTICLE_TYPES])
     deviation = 100 * np.abs(exp[..., None] - dem) / exp[..., None]
     pct, dims = "percent", list(coords)
     data = {
@@ -352,11 +403,26 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         "thesis_dem_pct": cube.variable(thesis_dem, dims[:2], pct, "thesis Table 18 (its DEM)"),
         "restitution": cube.variable(restitution, dims, "1", "coefficient of restitution used"),
         "friction": cube.variable(friction, dims, "1", "coefficient of friction used"),
+        "flight_angle_count": cube.variable(
+            angle_count,
+            ["particle_type", "parameter_set", "flight_angle_deg"],
+            "1",
+            "bodies per flight-angle bin, all sieves and releases (cf. Figure 46)",
+        ),
     }
     ds = xr.Dataset(
         data,
         coords={
-            k: xr.Variable(k, v, {"long_name": k.replace("_", " ")}) for k, v in coords.items()
+            **{k: xr.Variable(k, v, {"long_name": k.replace("_", " ")}) for k, v in coords.items()},
+            "flight_angle_deg": xr.Variable(
+                "flight_angle_deg",
+                centres,
+                {
+                    "units": "degree",
+                    "long_name": "flight angle below the horizontal, deflector to sieve",
+                    "measured_at": f"x = {section['flight_plane_mm']} mm",
+                },
+            ),
         },
     )
     ds.attrs = cube.provenance(

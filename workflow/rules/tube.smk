@@ -1,27 +1,78 @@
-# Tube stage (Sections 2.3-2.4): the vertical-tube experiment in DEM (sievedem.tube).
+# Tube stage (Sections 2.3-2.4): the vertical-tube experiment in DEM (sievedem.tube) and the
+# calibration of restitution and friction against it (sievedem.calibration).
 import os
 
-from sievedem import tube
+from sievedem import calibration, tube
 
+TUBE_SIEVES = config["tube"]["sieves"]
 TUBE_CASE_DIR = (
     "results/sims/tube/"
     "{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}"
 )
-TUBE_CASE_FILE = os.path.join(TUBE_CASE_DIR, "case.csv")
 TABLE10 = tube.thesis_parameters(thesis_data("table10_best_parameters"))
-TUBE_THESIS_CASES = [
-    TUBE_CASE_FILE.format(particle_type=pt, sieve=s, release=r, restitution=TABLE10[pt][0],
-                          friction=TABLE10[pt][1], replicate=i)
-    for pt in tube.PARTICLE_TYPES
-    for s in tube.SIEVES
-    for r in tube.RELEASES
-    for i in range(PRESET["replicates"])
-]
+CAL = config["calibration"]
+CAL_AXES = {
+    axis: calibration.grid_values(*CAL[f"{axis}_range"], PRESET["calibration_points"])
+    for axis in ("restitution", "friction")
+}
+CAL_METHODS = calibration.METHODS if PRESET["calibration_compare_methods"] else [CAL["method"]]
+CAL_TYPES = PRESET["calibration_particle_types"]
+CAL_ROUNDS = {m: calibration.n_rounds(m, *CAL_AXES.values()) for m in CAL_METHODS}
+CAL_DIR = "results/calibration/{method}/{particle_type}"
 TUBE_OUTPUTS = [
     "results/cubes/tube.nc",
     "results/tables/table18_tube_dem.csv",
     "results/tables/table22_experiment_vs_dem.csv",
+    "results/cubes/calibration.nc",
+    "results/tables/calibration_best.csv",
+    *(f"results/figures/calibration_{pt}.png" for pt in CAL_TYPES),
+    "results/figures/deflection_angles.png",
+    "results/figures/tube_comparison.png",
 ]
+
+
+def tube_cases(pairs, releases, file="case.csv"):
+    """Case files for {particle_type: (restitution, friction)} on every sieve and replicate."""
+    return [
+        os.path.join(TUBE_CASE_DIR, file).format(
+            particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=i
+        )
+        for pt, (e, mu) in pairs.items()
+        for s in TUBE_SIEVES
+        for r in releases
+        for i in range(PRESET["replicates"])
+    ]
+
+
+def calibration_plans(method, particle_type, rounds):
+    """The plan files of a search's first `rounds` rounds (each round a checkpoint)."""
+    return [
+        checkpoints.calibration_round.get(
+            method=method, particle_type=particle_type, round=str(k)
+        ).output[0]
+        for k in range(rounds)
+    ]
+
+
+def calibration_cases(method, particle_type, rounds):
+    """The batch cases the plans of a search's first `rounds` rounds ask for."""
+    plans = calibration_plans(method, particle_type, rounds)
+    if not plans:
+        return []
+    pairs = calibration.read_plans(plans)
+    return [
+        path
+        for e, mu in zip(pairs.restitution, pairs.friction)
+        for path in tube_cases(
+            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))}, ["batch"]
+        )
+    ]
+
+
+def calibrated_cases(file="case.csv"):
+    """Both releases at each calibrated pair (calibration.method's, from calibration_best)."""
+    best = checkpoints.calibration_best.get().output[0]
+    return tube_cases(calibration.calibrated_pairs(best, CAL["method"]), tube.RELEASES, file)
 
 
 rule tube_case:
@@ -33,7 +84,8 @@ rule tube_case:
         sieve=f"{GEO}/experiment/sieve_{{sieve}}_flat.stl",
         clumps=lambda wc: IRON_ORE if wc.particle_type == "iron_ore" else [],
     output:
-        TUBE_CASE_FILE,
+        case=os.path.join(TUBE_CASE_DIR, "case.csv"),
+        flight=os.path.join(TUBE_CASE_DIR, "flight.csv"),
     params:
         case=lambda wc: canonical(tube.rule_params(config, PRESET, dict(wc))),
         case_dir=lambda wc: TUBE_CASE_DIR.format(**wc),
@@ -52,9 +104,95 @@ rule tube_case:
         "../scripts/tube.py"
 
 
+checkpoint calibration_round:
+    input:
+        plans=lambda wc: calibration_plans(wc.method, wc.particle_type, int(wc.round)),
+        cases=lambda wc: calibration_cases(wc.method, wc.particle_type, int(wc.round)),
+        table13=thesis_data("table13_single_drop"),
+        drops=thesis_data("table14_17_batch_drops"),
+    output:
+        os.path.join(CAL_DIR, "round{round}.csv"),
+    params:
+        axes=CAL_AXES,
+        keep=CAL["adaptive_keep"],
+        sieves=TUBE_SIEVES,
+        fidelity=FIDELITY,
+    log:
+        os.path.join("results/logs/calibration/{method}_{particle_type}_round{round}.log"),
+    wildcard_constraints:
+        method="|".join(calibration.METHODS),
+        particle_type="|".join(tube.PARTICLE_TYPES),
+        round=r"\d+",
+    script:
+        "../scripts/tube.py"
+
+
+rule calibration_search:
+    input:
+        plans=lambda wc: calibration_plans(wc.method, wc.particle_type, CAL_ROUNDS[wc.method]),
+        cases=lambda wc: calibration_cases(wc.method, wc.particle_type, CAL_ROUNDS[wc.method]),
+    output:
+        os.path.join(CAL_DIR, "runs.csv"),
+    params:
+        fidelity=FIDELITY,
+    log:
+        "results/logs/calibration/{method}_{particle_type}_search.log",
+    wildcard_constraints:
+        method="|".join(calibration.METHODS),
+        particle_type="|".join(tube.PARTICLE_TYPES),
+    script:
+        "../scripts/tube.py"
+
+
+rule calibration_cube:
+    input:
+        searches=[CAL_DIR.format(method=m, particle_type=pt) + "/runs.csv"
+                  for m in CAL_METHODS for pt in CAL_TYPES],
+        table13=thesis_data("table13_single_drop"),
+        drops=thesis_data("table14_17_batch_drops"),
+    output:
+        "results/cubes/calibration.nc",
+    params:
+        preset=PRESET,
+        section=slice_of("calibration"),
+        sieves=TUBE_SIEVES,
+    log:
+        "results/logs/calibration/cube.log",
+    script:
+        "../scripts/tube.py"
+
+
+checkpoint calibration_best:
+    input:
+        cube="results/cubes/calibration.nc",
+        table10=thesis_data("table10_best_parameters"),
+    output:
+        "results/tables/calibration_best.csv",
+    log:
+        "results/logs/calibration/best.log",
+    script:
+        "../scripts/tube.py"
+
+
+rule calibration_figure:
+    input:
+        "results/cubes/calibration.nc",
+    output:
+        "results/figures/calibration_{particle_type}.png",
+    log:
+        "results/logs/calibration/figure_{particle_type}.log",
+    wildcard_constraints:
+        particle_type="|".join(tube.PARTICLE_TYPES),
+    script:
+        "../scripts/tube.py"
+
+
 rule tube_cube:
     input:
-        thesis_cases=TUBE_THESIS_CASES,
+        thesis_cases=tube_cases(TABLE10, tube.RELEASES),
+        thesis_flights=tube_cases(TABLE10, tube.RELEASES, "flight.csv"),
+        calibrated_cases=lambda wc: calibrated_cases(),
+        calibrated_flights=lambda wc: calibrated_cases("flight.csv"),
         table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
         table18=thesis_data("table18_dem_tube"),
@@ -78,5 +216,17 @@ rule tube_tables:
         table22="results/tables/table22_experiment_vs_dem.csv",
     log:
         "results/logs/tube/tables.log",
+    script:
+        "../scripts/tube.py"
+
+
+rule tube_figures:
+    input:
+        "results/cubes/tube.nc",
+    output:
+        angles="results/figures/deflection_angles.png",
+        comparison="results/figures/tube_comparison.png",
+    log:
+        "results/logs/tube/figures.log",
     script:
         "../scripts/tube.py"

@@ -5,7 +5,7 @@ description: >
 type: object
 additionalProperties: false
 required: [fidelity, presets, materials, particle_types, theory, drop_test, preliminary, tube,
-           space, geometry]
+           calibration, space, geometry]
 
 definitions:
   positive:
@@ -47,7 +47,8 @@ definitions:
   preset:
     type: object
     additionalProperties: false
-    required: [particle_count_scale, simulated_time_scale, replicates, calibration_points]
+    required: [particle_count_scale, simulated_time_scale, replicates, calibration_points,
+               calibration_particle_types, calibration_compare_methods]
     properties:
       particle_count_scale:
         description: factor on every particle count (cost only)
@@ -69,6 +70,20 @@ definitions:
         type: integer
         minimum: 2
         maximum: 9
+      calibration_particle_types:
+        description: particle types calibrated in this preset
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/definitions/particle_type_name"}
+      calibration_compare_methods:
+        description: also run the method calibration.method does not name, and compare
+        type: boolean
+  unit_interval:
+    description: a calibration bound, 0 < value <= 1
+    type: number
+    exclusiveMinimum: 0
+    maximum: 1
   length_mm:
     type: number
     exclusiveMinimum: 0
@@ -266,7 +281,7 @@ properties:
     additionalProperties: false
     required: [pellet_count, iron_ore_count, timestep_s, simulated_time_s, drop_height_m,
                impact_speed_m_s, min_simulated_time_s,
-               release_window_s, release_extrude_mm, track_interval_s, neighbor_skin_mm, restitution_range, friction_range]
+               release_window_s, release_extrude_mm, track_interval_s, neighbor_skin_mm, sieves, flight_plane_mm]
     properties:
       pellet_count: {$ref: "#/definitions/particle_count"}
       iron_ore_count: {$ref: "#/definitions/particle_count"}
@@ -284,16 +299,35 @@ properties:
       release_extrude_mm: {$ref: "#/definitions/length_mm"}
       track_interval_s: {$ref: "#/definitions/positive"}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
+      sieves:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/definitions/shape"}
+      flight_plane_mm: {$ref: "#/definitions/length_mm"}
+
+  calibration:
+    type: object
+    additionalProperties: false
+    required: [method, restitution_range, friction_range, adaptive_keep]
+    properties:
+      method:
+        type: string
+        enum: [grid, adaptive]
       restitution_range:
         type: array
         minItems: 2
         maxItems: 2
-        items: {$ref: "#/definitions/restitution"}
+        items: {$ref: "#/definitions/unit_interval"}
       friction_range:
         type: array
         minItems: 2
         maxItems: 2
-        items: {$ref: "#/definitions/friction"}
+        items: {$ref: "#/definitions/unit_interval"}
+      adaptive_keep:
+        type: integer
+        minimum: 1
+        maximum: 9
 
   space:
     type: object

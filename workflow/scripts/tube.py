@@ -1,6 +1,7 @@
-"""The tube stage's rules, each one call into sievedem.tube."""
+"""The tube stage's rules, each one call into sievedem.tube, sievedem.calibration or
+sievedem.tube_figures."""
 
-from sievedem import tube
+from sievedem import calibration, tube
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -15,10 +16,82 @@ def case():
         job.input.template,
         meshes,
         job.params.case_dir,
-        job.output[0],
+        job.output.case,
+        job.output.flight,
         job.log[0],
         job.params.fidelity,
     )
+
+
+def experiment(particle_type):
+    return tube.experiment_batch_pct(
+        job.input.table13, job.input.drops, particle_type, job.params.sieves
+    )
+
+
+def calibration_round():
+    from sievedem import io
+
+    wc = job.wildcards
+    evaluated = None
+    if job.input.cases:
+        evaluated = calibration.objectives(
+            calibration.read_runs(job.input.cases), experiment(wc.particle_type)
+        )
+    axes = job.params.axes
+    pairs = calibration.plan(
+        wc.method,
+        axes["restitution"],
+        axes["friction"],
+        evaluated,
+        int(wc.round),
+        job.params.keep,
+    )
+    io.write_table(pairs, job.output[0], job.params.fidelity, job.log[0])
+
+
+def calibration_search():
+    from sievedem import io
+
+    wc = job.wildcards
+    runs = calibration.search_runs(wc.method, wc.particle_type, job.input.plans, job.input.cases)
+    io.write_table(runs, job.output[0], job.params.fidelity, job.log[0])
+
+
+def calibration_cube():
+    import pandas as pd
+
+    from sievedem import cube
+
+    searches = [pd.read_csv(p) for p in job.input.searches]
+    types = sorted({pt for s in searches for pt in s.particle_type})
+    ds = calibration.assemble(
+        searches, {pt: experiment(pt) for pt in types}, job.params.preset, job.params.section
+    )
+    cube.write(ds, job.output[0])
+
+
+def calibration_best():
+    import pandas as pd
+    import xarray as xr
+
+    from sievedem import io
+
+    with xr.open_dataset(job.input.cube) as ds:
+        table = calibration.best_table(ds, pd.read_csv(job.input.table10))
+        io.write_table(table, job.output[0], ds.attrs["fidelity"], job.log[0])
+
+
+def calibration_figure():
+    import json
+
+    import xarray as xr
+
+    from sievedem import tube_figures
+
+    with xr.open_dataset(job.input[0]) as ds:
+        method = json.loads(ds.attrs["config_json"])["method"]
+        tube_figures.calibration_figure(ds, job.wildcards.particle_type, method, job.output[0])
 
 
 def assemble():
@@ -26,7 +99,7 @@ def assemble():
 
     thesis = {k: job.input[k] for k in ("table13", "drops", "table18")}
     ds = tube.assemble(
-        {"thesis": job.input.thesis_cases},
+        {"thesis": job.input.thesis_cases, "calibrated": job.input.calibrated_cases},
         thesis,
         job.params.probability,
         job.params.preset,
@@ -47,4 +120,24 @@ def tables():
         )
 
 
-{"tube_case": case, "tube_cube": assemble, "tube_tables": tables}[job.rule]()
+def figures():
+    import xarray as xr
+
+    from sievedem import tube_figures
+
+    with xr.open_dataset(job.input[0]) as ds:
+        tube_figures.deflection_figure(ds, job.output.angles)
+        tube_figures.comparison_figure(ds, job.output.comparison)
+
+
+{
+    "tube_case": case,
+    "calibration_round": calibration_round,
+    "calibration_search": calibration_search,
+    "calibration_cube": calibration_cube,
+    "calibration_best": calibration_best,
+    "calibration_figure": calibration_figure,
+    "tube_cube": assemble,
+    "tube_tables": tables,
+    "tube_figures": figures,
+}[job.rule]()

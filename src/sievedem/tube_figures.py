@@ -1,0 +1,180 @@
+"""The tube stage's figures, from its cubes only: calibration heatmaps, flight angles (the DEM
+counterpart of Figure 46) and theory / experiment / DEM per sieve (Tables 13-18, 22)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from sievedem.io import atomic_path  # noqa: E402
+
+# Figure 46's line colours: yellow, white (drawn grey), black (steel) and orange (iron ore)
+TYPE_COLOURS = {
+    "yellow_pellet": "gold",
+    "white_pellet": "silver",
+    "steel_pellet": "black",
+    "iron_ore": "darkorange",
+}
+
+
+def _save(fig, path) -> None:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=130, format="png")
+    plt.close(fig)
+
+
+def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path) -> None:
+    """Per sieve, the simulated efficiency over restitution x friction (grey: not run), the
+    experiment's value marked on each colour bar and `method`'s best pair starred; a last panel
+    shows the objective (Eq. 7 max)."""
+    sel = ds.sel(particle_type=particle_type)
+    sieves = list(ds.sieve.values)
+    e, mu = ds.restitution.values, ds.friction.values
+    fig, axes = plt.subplots(1, len(sieves) + 1, figsize=(3.6 * (len(sieves) + 1), 3.6))
+    best = sel.sel(search_method=method)
+    star = (float(best.best_friction), float(best.best_restitution))
+    extent = _extent(mu, e)
+    cmap = plt.get_cmap("viridis").copy()
+    cmap.set_bad("0.85")
+    panels = [(s, sel.dem_passed_pct.sel(sieve=s).values) for s in sieves]
+    panels.append(("objective", sel.max_deviation_pct.values))
+    for ax, (name, grid) in zip(axes, panels, strict=True):
+        image = ax.imshow(
+            np.ma.masked_invalid(grid),
+            origin="lower",
+            extent=extent,
+            aspect="auto",
+            cmap=cmap if name != "objective" else "magma_r",
+        )
+        bar = fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
+        if name == "objective":
+            ax.set_title("max deviation (Eq. 7), %")
+        else:
+            target = float(sel.experiment_passed_pct.sel(sieve=name))
+            bar.ax.axhline(target, color="red", lw=2)
+            bar.ax.text(
+                1.6,
+                target,
+                " exp.",
+                color="red",
+                va="center",
+                fontsize=8,
+                transform=bar.ax.get_yaxis_transform(),
+            )
+            ax.set_title(f"{name}: DEM passed %")
+        ax.plot(*star, marker="*", color="red", ms=14, mec="white")
+        ax.set_xlabel("friction")
+        ax.set_ylabel("restitution")
+    fig.suptitle(
+        f"Calibration of {particle_type.replace('_', ' ')} ({method}): best e = {star[1]:g}, "
+        f"mu = {star[0]:g}, max deviation {float(best.best_max_deviation_pct):.1f}% "
+        f"(red line: experiment; grey: not run)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def _extent(x, y):
+    dx = (x[1] - x[0]) / 2 if len(x) > 1 else 0.05
+    dy = (y[1] - y[0]) / 2 if len(y) > 1 else 0.05
+    return (x[0] - dx, x[-1] + dx, y[0] - dy, y[-1] + dy)
+
+
+def deflection_figure(ds: xr.Dataset, path) -> None:
+    """The flight-angle distribution of each particle type between deflector and sieve."""
+    sets = list(ds.parameter_set.values)
+    fig, axes = plt.subplots(1, len(sets), figsize=(5.5 * len(sets), 4), squeeze=False)
+    angles = ds.flight_angle_deg.values
+    width = angles[1] - angles[0]
+    for ax, name in zip(axes[0], sets, strict=True):
+        for pt, colour in TYPE_COLOURS.items():
+            counts = ds.flight_angle_count.sel(particle_type=pt, parameter_set=name).values
+            if counts.sum() == 0:
+                continue
+            share = 100 * counts / counts.sum()
+            median = _weighted_median(angles, counts)
+            ax.step(
+                angles,
+                share,
+                where="mid",
+                color=colour,
+                lw=2,
+                label=f"{pt.replace('_', ' ')} (median {median:.0f} deg, n={int(counts.sum())})",
+            )
+        ax.set_xlim(0, 90)
+        ax.set_xlabel(f"flight angle below the horizontal (deg, {width:g} deg bins)")
+        ax.set_ylabel("share of bodies (%)")
+        ax.set_title(f"parameter set: {name}")
+        ax.legend(fontsize=8)
+    fig.suptitle(
+        f"DEM flight angles after the 45 deg deflector (cf. Figure 46), at "
+        f"{ds.flight_angle_deg.attrs.get('measured_at', '')}",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def _weighted_median(values, weights) -> float:
+    cumulative = np.cumsum(weights)
+    return float(values[np.searchsorted(cumulative, cumulative[-1] / 2)])
+
+
+def comparison_figure(ds: xr.Dataset, path) -> None:
+    """Theory, experiment (95% intervals) and DEM per sieve, one panel per particle type and
+    release."""
+    types, sieves, releases = ds.particle_type.values, ds.sieve.values, ds.release.values
+    sets = list(ds.parameter_set.values)
+    fig, axes = plt.subplots(
+        len(releases),
+        len(types),
+        figsize=(4.2 * len(types), 3.4 * len(releases)),
+        sharey=True,
+        squeeze=False,
+    )
+    x = np.arange(len(sieves))
+    width = 0.8 / (2 + len(sets))
+    for row, release in enumerate(releases):
+        for col, pt in enumerate(types):
+            ax = axes[row, col]
+            sel = ds.sel(particle_type=pt, release=release)
+            ax.bar(x - 0.4 + width / 2, sel.theory_pct, width, color="0.7", label="theory")
+            exp = sel.experiment_passed_pct.values
+            err = [exp - sel.experiment_passed_pct_ci_low, sel.experiment_passed_pct_ci_high - exp]
+            ax.bar(
+                x - 0.4 + 1.5 * width,
+                exp,
+                width,
+                yerr=err,
+                color="tab:blue",
+                capsize=2,
+                label="experiment",
+            )
+            for k, name in enumerate(sets):
+                dem = sel.dem_passed_pct.sel(parameter_set=name).values
+                err = [
+                    dem - sel.dem_passed_pct_ci_low.sel(parameter_set=name),
+                    sel.dem_passed_pct_ci_high.sel(parameter_set=name) - dem,
+                ]
+                ax.bar(
+                    x - 0.4 + (2.5 + k) * width,
+                    dem,
+                    width,
+                    yerr=err,
+                    capsize=2,
+                    color=("tab:orange", "tab:green")[k % 2],
+                    label=f"DEM ({name})",
+                )
+            ax.set_xticks(x, sieves, fontsize=8)
+            ax.set_title(f"{pt.replace('_', ' ')}, {release}", fontsize=9)
+            if col == 0:
+                ax.set_ylabel("passed (%)")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("Vertical tube: theory, experiment (95% Wilson) and DEM per sieve", fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)
