@@ -72,3 +72,38 @@ def test_adaptive_search_finds_the_grid_optimum_with_a_third_of_the_runs(optimum
     top = calibration.best(evaluated)
     assert (top.restitution, top.friction) == optimum
     assert runs <= 81 / 3
+
+
+def test_cube_and_best_table_report_both_methods_beside_table10():
+    """A synthetic grid and adaptive search through `plan`, the cube and the best table."""
+    preset = {"calibration_points": 9, "fidelity": "test"}
+    section = {"restitution_range": [0.1, 0.9], "friction_range": [0.1, 0.9]}
+    searches = []
+    for method in calibration.METHODS:
+        evaluated, runs = None, []
+        for r in range(calibration.n_rounds(method, AXIS, AXIS)):
+            pairs = calibration.plan(method, AXIS, AXIS, evaluated, r, keep=1)
+            batch = synthetic(zip(pairs.restitution, pairs.friction, strict=True)).assign(round=r)
+            runs.append(batch)
+            table = calibration.objectives(batch, EXPERIMENT)
+            evaluated = table if evaluated is None else pd.concat([evaluated, table])
+        searches.append(
+            pd.concat(runs).assign(
+                method=method,
+                particle_type="yellow_pellet",
+                n_cases=1,
+                liggghts_version="LIGGGHTS-PUBLIC 3.8.0",
+            )
+        )
+    ds = calibration.assemble(searches, {"yellow_pellet": EXPERIMENT}, preset, section)
+    assert int(ds.evaluated.sel(search_method="grid").sum()) == 81
+    assert int(ds.evaluated.sel(search_method="adaptive").sum()) <= 27
+    table10 = pd.DataFrame(
+        {"particle_type": ["yellow_pellet"], "restitution": [0.7], "friction": [0.1]}
+    )
+    best = calibration.best_table(ds, table10).set_index("method")
+    assert best.loc["grid", "n_runs"] == 81 * 4
+    assert best.loc["adaptive", "n_runs"] <= 27 * 4
+    assert best.finds_grid_optimum.all()
+    assert (best.restitution == best.thesis_restitution).all()
+    assert (best.friction == 0.1).all()

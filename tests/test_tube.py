@@ -127,3 +127,66 @@ def test_iron_ore_drops_use_every_clump_in_equal_numbers(setup):
     assert p["distribution"].startswith("12 pts1 ")
     assert len(p["restitution"].split()) == 13 * 13
     assert "exclude" not in p["neigh_exclude"]
+
+
+def aimed_sphere_z(sieve_mesh, folder, x_mm, y_mm, diameter_mm=6.0):
+    """Final height (m) of one sphere shot straight down at (x, y) onto a horizontal plate at
+    z = 0, real LIGGGHTS, no gravity: below the plate it passed, above it bounced."""
+    from sievedem import liggghts
+
+    geometry.save_stl(sieve_mesh, folder / "sieve.stl", "sieve")
+    lo, hi = sieve_mesh.bounds[0] - 0.02, sieve_mesh.bounds[1] + 0.02
+    script = "\n".join(
+        [
+            "atom_style sphere",
+            "atom_modify map array sort 0 0",
+            "boundary f f f",
+            "newton off",
+            "communicate single vel yes",
+            "units si",
+            f"region domain block {lo[0]} {hi[0]} {lo[1]} {hi[1]} -0.1 0.1 units box",
+            "create_box 2 domain",
+            "neighbor 0.002 bin",
+            "fix m1 all property/global youngsModulus peratomtype 5e6 5e6",
+            "fix m2 all property/global poissonsRatio peratomtype 0.3 0.3",
+            "fix m3 all property/global coefficientRestitution peratomtypepair 2 0.7 0.7 0.7 0.7",
+            "fix m4 all property/global coefficientFriction peratomtypepair 2 0.1 0.1 0.1 0.1",
+            "pair_style gran model hertz tangential history",
+            "pair_coeff * *",
+            "timestep 1.95e-5",
+            "fix sieve all mesh/surface file sieve.stl type 2",
+            "fix walls all wall/gran model hertz tangential history mesh n_meshes 1 meshes sieve",
+            f"create_atoms 1 single {x_mm * 1e-3} {y_mm * 1e-3} 0.01 units box",
+            f"set atom 1 diameter {diameter_mm * 1e-3} density 1017",
+            "velocity all set 0.0 0.0 -2.0 units box",
+            "fix integrate all nve/sphere",
+            "variable z equal z[1]",
+            "thermo_style custom step atoms v_z",
+            "thermo 500",
+            "run 2500",
+        ]
+    )
+    log = folder / "liggghts.log"
+    liggghts.run_case(
+        "aimed-sphere",
+        folder / "run",
+        script,
+        stdout_log=log,
+        expected_atoms=1,
+        extra_files={"sieve.stl": folder / "sieve.stl"},
+    )
+    return liggghts.parse_thermo(log.read_text())[-1]["z"]  # LIGGGHTS heads v_z "z"
+
+
+@pytest.mark.liggghts
+def test_a_6mm_sphere_passes_an_8mm_aperture_at_its_centre_and_not_at_a_bar(repo, tmp_path):
+    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
+    spec = geometry.sieve_spec(cfg["geometry"], "experiment", "square", "flat")
+    mesh, _ = geometry.build_sieve(spec)
+    apertures, _ = geometry.aperture_set(spec, spec["segments"])
+    centres = np.array([a.top.mean(axis=0) for a in apertures])
+    middle = centres[len(centres) // 2]
+    right = centres[(np.abs(centres[:, 1] - middle[1]) < 1e-6) & (centres[:, 0] > middle[0] + 1)]
+    bar = (middle + right[np.argmin(right[:, 0])]) / 2  # midway to the next aperture in the row
+    assert aimed_sphere_z(mesh, tmp_path / "centre", *middle) < -0.03
+    assert aimed_sphere_z(mesh, tmp_path / "bar", *bar) > 0.0

@@ -243,3 +243,36 @@ def test_tube_cube_and_tables(smoke_run):
         assert ds.experiment_passed_pct.notnull().all() and ds.theory_pct.notnull().all()
     t22 = table(smoke_run, "table22_experiment_vs_dem.csv")
     assert len(t22) == 16 and {"deviation_pct", "thesis_dem_pct"} <= set(t22)
+
+
+def test_calibration_searches_and_best_pairs(smoke_run):
+    import xarray as xr
+
+    best = table(smoke_run, "calibration_best.csv")
+    assert list(best.columns[:7]) == [
+        "particle_type",
+        "restitution",
+        "friction",
+        "max_deviation_pct",
+        "mean_abs_diff_pp",
+        "n_runs",
+        "method",
+    ]
+    # smoke compares both methods on one particle type; the grid runs all 5 x 5 pairs x 4 sieves
+    assert sorted(best.method) == ["adaptive", "grid"]
+    runs = best.set_index("method").n_runs
+    assert runs["grid"] == 100 and runs["adaptive"] < runs["grid"]
+    with xr.open_dataset(smoke_run / "results/cubes/calibration.nc") as ds:
+        assert set(ds.dem_passed_pct.dims) == {"particle_type", "sieve", "restitution", "friction"}
+        ran = ds.evaluated.sel(search_method="adaptive").sum().item()
+        assert ran * 4 == runs["adaptive"]
+        # the adaptive search ran only pairs of the grid, and left the rest NaN in its view
+        assert ds.evaluated.sel(search_method="grid").all()
+    with xr.open_dataset(smoke_run / "results/cubes/tube.nc") as ds:
+        calibrated = ds.sel(parameter_set="calibrated", particle_type="yellow_pellet")
+        row = best.set_index("method").loc["adaptive"]
+        assert float(calibrated.restitution.max()) == row.restitution
+        assert calibrated.dem_passed_pct.notnull().all()
+        assert ds.flight_angle_count.sum() > 0
+    for name in ("calibration_yellow_pellet", "deflection_angles", "tube_comparison"):
+        assert (smoke_run / "results/figures" / f"{name}.png").stat().st_size > 20_000

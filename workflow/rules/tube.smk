@@ -62,7 +62,7 @@ def calibration_cases(method, particle_type, rounds):
     pairs = calibration.read_plans(plans)
     return [
         path
-        for e, mu in zip(pairs.restitution, pairs.friction)
+        for e, mu in zip(pairs.restitution, pairs.friction, strict=True)
         for path in tube_cases(
             {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))}, ["batch"]
         )
