@@ -43,29 +43,23 @@ def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path) ->
     panels = [(s, sel.dem_passed_pct.sel(sieve=s).values) for s in sieves]
     panels.append(("objective", sel.max_deviation_pct.values))
     for ax, (name, grid) in zip(axes, panels, strict=True):
+        target = None if name == "objective" else float(sel.experiment_passed_pct.sel(sieve=name))
+        top = np.nanmax([np.nanmax(grid), target or 0.0, 1.0])  # the experiment stays on the bar
         image = ax.imshow(
             np.ma.masked_invalid(grid),
             origin="lower",
             extent=extent,
             aspect="auto",
-            cmap=cmap if name != "objective" else "magma_r",
+            cmap=cmap if target is not None else "magma_r",
+            vmin=0.0 if target is not None else None,
+            vmax=top if target is not None else None,
         )
         bar = fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
-        if name == "objective":
+        if target is None:
             ax.set_title("max deviation (Eq. 7), %")
         else:
-            target = float(sel.experiment_passed_pct.sel(sieve=name))
-            bar.ax.axhline(target, color="red", lw=2)
-            bar.ax.text(
-                1.6,
-                target,
-                " exp.",
-                color="red",
-                va="center",
-                fontsize=8,
-                transform=bar.ax.get_yaxis_transform(),
-            )
-            ax.set_title(f"{name}: DEM passed %")
+            bar.ax.axhline(target, color="red", lw=3)
+            ax.set_title(f"{name}: DEM passed % (exp. {target:.1f})")
         ax.plot(*star, marker="*", color="red", ms=14, mec="white")
         ax.set_xlabel("friction")
         ax.set_ylabel("restitution")
