@@ -22,6 +22,7 @@ include: "workflow/rules/theory.smk"
 include: "workflow/rules/geometry.smk"
 include: "workflow/rules/preliminary.smk"
 include: "workflow/rules/tube.smk"
+include: "workflow/rules/space.smk"
 include: "workflow/rules/drop_test.smk"
 
 
@@ -32,4 +33,5 @@ rule all:
         GEOMETRY_OUTPUTS,
         PRELIMINARY_OUTPUTS,
         TUBE_OUTPUTS,
+        SPACE_OUTPUTS,
         DROP_TEST_TABLE,

@@ -505,9 +505,9 @@ def zero_g_chamber(ch: dict) -> dict[str, trimesh.Trimesh]:
     # parts stay separate surfaces: where a duct wall meets the floor three faces share an edge,
     # and no single winding could be consistent across such a T-junction
     walls = trimesh.util.concatenate(parts)
-    face = rectangle(
-        [(x_in0 + x_in1) / 2, 0, -h - depth + 0.001], [(x_in1 - x_in0) / 2, 0, 0], [0, h, 0]
-    )
+    # LIGGGHTS extrudes an insertion face against the insertion velocity: with the face 1 mm
+    # below the duct's mouth, the duct itself is the insertion volume
+    face = rectangle([(x_in0 + x_in1) / 2, 0, -h - 0.001], [(x_in1 - x_in0) / 2, 0, 0], [0, h, 0])
     x_count = ch["counting_plane_mm"] * MM
     counting = rectangle([x_count, 0, 0], [0, h, 0], [0, 0, h])
     return {"chamber": walls, "insertion_face": face, "counting_plane": counting}

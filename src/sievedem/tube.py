@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from sievedem import liggghts
+from sievedem import liggghts, particles
 
 STAGE = "tube"
 TRACK = "track.dump"
@@ -26,11 +26,9 @@ def case_name(particle_type, sieve, release, restitution, friction, replicate) -
 
 
 def particle_count(particle_type: str, tube: dict, preset: dict, n_templates: int) -> int:
-    """Particles per drop: 50 pellets or 200 iron ore (Section 2.3.1), scaled by the preset;
-    iron ore in equal numbers of every template."""
+    """Particles per drop: 50 pellets or 200 iron ore (Section 2.3.1), scaled by the preset."""
     nominal = tube["iron_ore_count"] if particle_type == "iron_ore" else tube["pellet_count"]
-    step = n_templates if particle_type == "iron_ore" else 1
-    return max(step, step * round(nominal * preset["particle_count_scale"] / step))
+    return particles.count(nominal, preset, particle_type, n_templates)
 
 
 def simulated_time(tube: dict, preset: dict) -> float:
@@ -38,10 +36,6 @@ def simulated_time(tube: dict, preset: dict) -> float:
     return max(
         tube["simulated_time_s"] * preset["simulated_time_scale"], tube["min_simulated_time_s"]
     )
-
-
-def _matrix(value: float, n: int) -> str:
-    return " ".join([f"{value!r}"] * (n * n))
 
 
 def case_params(
@@ -60,52 +54,28 @@ def case_params(
     (behind it a body has passed), return_x_mm (back in front of it a body has had its
     chance); `clumps`: for iron ore, per multisphere file its name and sphere count.
     """
-    restitution, friction = float(wildcards["restitution"]), float(wildcards["friction"])
     iron_ore = particle_type == "iron_ore"
     n_types = len(clumps) if iron_ore else 1
-    wall = n_types + 1
     seeds = liggghts.prime_seeds(32452843 + 10007 * int(wildcards["replicate"]), n_types + 2)
-    rho = particle["density_kg_m3"]
-    if iron_ore:
-        templates = "\n".join(
-            f"fix pts{i} all particletemplate/multisphere {seeds[i]} atom_type {i} density "
-            f"constant {rho} nspheres {c['n_spheres']} ntry 1000000 spheres file {c['file']} "
-            f"scale 1.0 type {i}"
-            for i, c in enumerate(clumps, start=1)
-        )
-        integrator = "fix integrate all multisphere"
-    else:
-        templates = (
-            f"fix pts1 all particletemplate/sphere {seeds[1]} atom_type 1 density "
-            f"constant {rho} radius constant {particle['diameter_mm'] / 2000!r}"
-        )
-        integrator = "fix integrate all nve/sphere"
     n_particles = particle_count(particle_type, tube, preset, len(clumps))
     n_steps = int(round(simulated_time(tube, preset) / tube["timestep_s"]))
-    nu = particle["poisson_ratio"]
+    templates = particles.template_params(particle, particle_type, clumps, seeds)
     return {
-        "n_particle_types": n_types,
-        "wall_type": wall,
+        **particles.contact_params(
+            particle, materials, n_types, wildcards["restitution"], wildcards["friction"]
+        ),
+        **{k: v for k, v in templates.items() if not k.startswith("_")},
         "domain_m": [v * 1e-3 for pair in zip(*rig["domain_mm"], strict=True) for v in pair],
         "skin_m": tube["neighbor_skin_mm"] * 1e-3,
         "neigh_exclude": "exclude group all all" if wildcards["release"] == "single" else "",
-        "youngs_modulus_pa": " ".join([repr(float(materials["youngs_modulus_pa"]))] * wall),
-        "poisson_ratio": " ".join([repr(float(nu))] * n_types + [repr(float(nu))]),
-        "restitution": _matrix(restitution, wall),
-        "friction": _matrix(friction, wall),
         "timestep_s": float(tube["timestep_s"]),
         "gravity_m_s2": float(materials["gravity_m_s2"]),
-        "templates": templates,
-        "seed_distribution": seeds[0],
-        "distribution": f"{n_types} "
-        + " ".join(f"pts{i} {1 / n_types!r}" for i in range(1, n_types + 1)),
         "seed_insertion": seeds[-1],
         "n_particles": n_particles,
         "particle_rate": n_particles / tube["release_window_s"],
         "impact_speed_m_s": float(tube["impact_speed_m_s"]),
         "extrude_m": tube["release_extrude_mm"] * 1e-3,
-        "integrator": integrator,
-        "dump_columns": "id mol x vx vz" if iron_ore else "id x vx vz",
+        "dump_columns": f"{templates['_body_columns']} x vx vz",
         "track_every": max(1, round(tube["track_interval_s"] / tube["timestep_s"])),
         "_pass_x_m": rig["pass_x_mm"] * 1e-3,
         "_return_x_m": rig["return_x_mm"] * 1e-3,

@@ -332,15 +332,25 @@ properties:
   space:
     type: object
     additionalProperties: false
-    required: [particle_count, insertion_speed_m_s, sieve_speed_m_s, chamber_mm, parameters]
+    required: [particle_count, insertion_speed_m_s, sieve_speed_m_s, parameters, sieves,
+               timestep_s, insertion_window_s, fill_time_s,
+               neighbor_skin_mm]
     properties:
       particle_count: {$ref: "#/definitions/particle_count"}
       insertion_speed_m_s: {$ref: "#/definitions/positive"}
       sieve_speed_m_s: {$ref: "#/definitions/positive"}
-      chamber_mm: {$ref: "#/definitions/positive"}
       parameters:
         type: string
         enum: [thesis, calibrated]
+      sieves:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/definitions/shape"}
+      timestep_s: {$ref: "#/definitions/timestep_s"}
+      insertion_window_s: {$ref: "#/definitions/positive"}
+      fill_time_s: {$ref: "#/definitions/positive"}
+      neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
 
   geometry:
     type: object

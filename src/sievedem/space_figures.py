@@ -1,0 +1,103 @@
+"""The space stage's figures, from its cubes: screened % per sieve (Table 21) and the render of
+the plate meeting the stream (Figures 52, 53)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from sievedem.io import atomic_path  # noqa: E402
+from sievedem.tube_figures import TYPE_COLOURS  # noqa: E402
+
+
+def efficiency_figure(ds: xr.Dataset, path) -> None:
+    """Screened % per sieve and particle type (95% Wilson), theory, Table 21 and the iron-ore
+    bounding-sphere range as a band."""
+    sieves, types = list(ds.sieve.values), list(ds.particle_type.values)
+    x = np.arange(len(sieves))
+    width = 0.8 / len(types)
+    fig, ax = plt.subplots(figsize=(9, 5))
+    for k, (lo, hi) in enumerate(
+        zip(ds.bounding_range_min_pct, ds.bounding_range_max_pct, strict=True)
+    ):
+        ax.fill_between(
+            [k - 0.45, k + 0.45],
+            float(lo),
+            float(hi),
+            color="darkorange",
+            alpha=0.15,
+            lw=0,
+            label="iron ore bounding-sphere range" if k == 0 else None,
+        )
+    for j, pt in enumerate(types):
+        sel = ds.sel(particle_type=pt)
+        value = sel.screened_pct.values
+        err = [value - sel.screened_pct_ci_low.values, sel.screened_pct_ci_high.values - value]
+        offset = x - 0.4 + (j + 0.5) * width
+        ax.bar(
+            offset,
+            value,
+            width,
+            yerr=err,
+            capsize=3,
+            color=TYPE_COLOURS[pt],
+            edgecolor="black",
+            lw=0.6,
+            label=f"{pt.replace('_', ' ')} (ours)",
+        )
+        ax.scatter(
+            offset,
+            sel.thesis_screened_pct,
+            marker="D",
+            color="red",
+            zorder=5,
+            s=22,
+            label="thesis Table 21" if j == 0 else None,
+        )
+    ax.hlines(
+        ds.theory_pct, x - 0.45, x + 0.45, colors="black", linestyles="--", label="theory (Eq. 2-5)"
+    )
+    ax.set_xticks(x, sieves)
+    ax.set_ylabel("screened (%)")
+    ax.set_title(
+        f"Zero-g space case: screened per sieve (fidelity {ds.attrs['fidelity']}, "
+        f"parameters: {ds.attrs.get('parameters', '?')}, 95% Wilson intervals)",
+        fontsize=10,
+    )
+    ax.legend(fontsize=8, ncol=2)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=130, format="png")
+    plt.close(fig)
+
+
+def snapshot_figure(snapshot_nc, sieve_stl, chamber_stl, path) -> None:
+    """The iron ore as the plate meets the stream, the plate moved to where it is then."""
+    import json
+
+    import trimesh
+
+    from sievedem import render
+
+    with xr.open_dataset(snapshot_nc) as ds:
+        offset = np.array(json.loads(ds.attrs["sieve_offset_m"]))
+        spheres = np.column_stack(
+            [ds.x.values, ds.y.values, ds.z.values, ds.diameter_mm.values * 5e-4]
+        )
+        title = (
+            f"{ds.attrs['case']}: the sieve meets the stream, t = {ds.attrs['time_s']:.3f} s "
+            f"(fidelity {ds.attrs['fidelity']}; cf. Figures 52, 53)"
+        )
+    sieve = trimesh.load_mesh(sieve_stl, process=False)
+    sieve.apply_translation(offset)
+    chamber = trimesh.load_mesh(chamber_stl, process=False)
+    parts = [
+        (sieve, {"color": render.COLOURS["sieve"]}),
+        (chamber, {"color": render.COLOURS["wall"], "opacity": 0.12}),
+        (render.spheres_polydata(spheres, resolution=10), {"color": render.COLOURS["particle"]}),
+    ]
+    render.scene(parts, path, title, view="iso", zoom=1.3)

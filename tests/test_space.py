@@ -1,0 +1,99 @@
+"""The zero-g space case: its timeline, its parameters and tiny real runs."""
+
+import numpy as np
+import pytest
+import yaml
+
+from sievedem import geometry, space
+
+
+@pytest.fixture(scope="module")
+def cfg(repo):
+    return yaml.safe_load((repo / "config/config.yaml").read_text())
+
+
+def test_the_plate_meets_the_stream_after_the_fill_and_ends_at_the_counting_plane(cfg):
+    chamber = cfg["geometry"]["zero_g_chamber"]
+    t = space.timeline(cfg["space"], chamber, 6.0, "test")
+    speed = cfg["space"]["sieve_speed_m_s"]
+    travel_mm = chamber["counting_plane_mm"] - chamber["sieve_start_mm"]
+    assert t["end_s"] - t["fill_s"] == pytest.approx(travel_mm * 1e-3 / speed)  # 0.5 s at 1 m/s
+    assert t["fill_s"] < t["impact_s"] < t["end_s"]
+
+
+def test_a_fill_too_short_to_clear_the_duct_is_refused_by_name(cfg):
+    short = dict(cfg["space"], fill_time_s=cfg["space"]["insertion_window_s"])
+    with pytest.raises(space.SpaceCaseError, match="iron_ore_square.*space.fill_time_s"):
+        space.timeline(short, cfg["geometry"]["zero_g_chamber"], 10.6, "iron_ore_square_r0")
+
+
+def test_calibrated_parameters_need_every_particle_type():
+    table10 = {
+        "yellow_pellet": ("0.7", "0.1"),
+        "white_pellet": ("0.6", "0.6"),
+        "steel_pellet": ("0.6", "0.3"),
+        "iron_ore": ("0.2", "0.7"),
+    }
+    assert space.parameter_pairs("thesis", table10, None) == table10
+    with pytest.raises(space.SpaceCaseError, match="white_pellet, steel_pellet, iron_ore"):
+        space.parameter_pairs("calibrated", table10, {"yellow_pellet": ("0.5", "0.9")})
+
+
+def run_case(cfg, tmp_path, sieve_mesh, name):
+    """One smoke-sized pellet case against `sieve_mesh` (already placed in the chamber)."""
+    geo = cfg["geometry"]
+    chamber = geometry.zero_g_chamber(geo["zero_g_chamber"])
+    files = {}
+    for part, mesh in (
+        ("chamber", chamber["chamber"]),
+        ("insertion_face", chamber["insertion_face"]),
+        ("sieve", sieve_mesh),
+    ):
+        geometry.save_stl(mesh, tmp_path / f"{part}.stl", part)
+        files[f"{part}.stl"] = tmp_path / f"{part}.stl"
+    preset = dict(cfg["presets"]["smoke"], fidelity="smoke")
+    wc = {
+        "particle_type": "steel_pellet",
+        "sieve": name,
+        "restitution": "0.6",
+        "friction": "0.3",
+        "replicate": "0",
+    }
+    params = space.rule_params(cfg, preset, wc)
+    row = space.run(
+        wc,
+        params,
+        "workflow/templates/space.liggghts",
+        files,
+        tmp_path / "case",
+        tmp_path / "case.csv",
+        tmp_path / "log.txt",
+        "smoke",
+    )
+    return row, params, space.bodies(tmp_path / "case" / space.FINAL)
+
+
+@pytest.mark.liggghts
+def test_a_tiny_space_case_adds_up(cfg, tmp_path, repo, monkeypatch):
+    monkeypatch.chdir(repo)
+    geo = cfg["geometry"]
+    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "rectangular", "flat"))
+    place = geometry.sieve_placement(geo, "space")
+    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    row, params, _ = run_case(cfg, tmp_path, mesh, "rectangular")
+    assert row["n_inserted"] == params["n_particles"] > 0  # nothing lost, all inserted
+    assert row["screened_count"] + row["counted"] == row["n_inserted"]
+
+
+@pytest.mark.liggghts
+def test_a_plate_without_apertures_screens_nothing_and_reaches_the_counting_plane(
+    cfg, tmp_path, repo, monkeypatch
+):
+    monkeypatch.chdir(repo)
+    ch = cfg["geometry"]["zero_g_chamber"]
+    h = ch["cross_section_mm"] / 2e3
+    blank = geometry.rectangle([ch["sieve_start_mm"] * 1e-3, 0, 0], [0, h, 0], [0, 0, h])
+    row, params, final = run_case(cfg, tmp_path, blank, "blank")
+    assert row["screened_count"] == 0 and row["counted"] == row["n_inserted"]
+    # the plate swept every body beyond the counting plane (those it struck run ahead of it)
+    assert final.x.min() > params["_counting_x_m"]

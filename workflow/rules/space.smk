@@ -1,0 +1,135 @@
+# Space stage (Sections 2.5, 3.4): the 16 zero-g moving-sieve runs (sievedem.space).
+import os
+
+from sievedem import space
+
+SPACE = config["space"]
+SPACE_CASE_DIR = "results/sims/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}"
+SPACE_OUTPUTS = [
+    "results/cubes/space.nc",
+    "results/tables/table21_space.csv",
+    "results/figures/space_efficiency.png",
+    *(f"results/figures/space_snapshot_{s}.png" for s in SPACE["sieves"]),
+]
+
+
+def space_pairs():
+    """Restitution and friction per particle type, as `space.parameters` says."""
+    calibrated = None
+    if SPACE["parameters"] == "calibrated":
+        best = checkpoints.calibration_best.get().output[0]
+        calibrated = calibration.calibrated_pairs(best, CAL["method"])
+    return space.parameter_pairs(SPACE["parameters"], TABLE10, calibrated)
+
+
+def space_wildcards(particle_type, sieve, replicate=0):
+    restitution, friction = space_pairs()[particle_type]
+    return {"particle_type": particle_type, "sieve": sieve, "restitution": restitution,
+            "friction": friction, "replicate": str(replicate)}
+
+
+def space_cases():
+    return [
+        os.path.join(SPACE_CASE_DIR, "case.csv").format(**space_wildcards(pt, s, i))
+        for pt in space.PARTICLE_TYPES
+        for s in SPACE["sieves"]
+        for i in range(PRESET["replicates"])
+    ]
+
+
+rule space_case:
+    input:
+        template="workflow/templates/space.liggghts",
+        chamber=f"{GEO}/space/chamber.stl",
+        insertion_face=f"{GEO}/space/insertion_face.stl",
+        sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
+        clumps=lambda wc: IRON_ORE if wc.particle_type == "iron_ore" else [],
+    output:
+        case=os.path.join(SPACE_CASE_DIR, "case.csv"),
+        impact=os.path.join(SPACE_CASE_DIR, "impact.dump"),
+    params:
+        case=lambda wc: canonical(space.rule_params(config, PRESET, dict(wc))),
+        case_dir=lambda wc: SPACE_CASE_DIR.format(**wc),
+        fidelity=FIDELITY,
+    log:
+        "results/logs/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}.log",
+    benchmark:
+        "results/benchmarks/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}.tsv"
+    wildcard_constraints:
+        particle_type="|".join(space.PARTICLE_TYPES),
+        restitution=r"[0-9.]+",
+        friction=r"[0-9.]+",
+        replicate=r"\d+",
+    script:
+        "../scripts/space.py"
+
+
+rule space_cube:
+    input:
+        cases=lambda wc: space_cases(),
+        bounding="results/tables/bounding_sphere_probabilities.csv",
+        table21=thesis_data("table21_space"),
+    output:
+        "results/cubes/space.nc",
+    params:
+        probability=PROBABILITY,
+        preset=PRESET,
+        section=slice_of("space"),
+    log:
+        "results/logs/space/cube.log",
+    script:
+        "../scripts/space.py"
+
+
+rule space_snapshot:
+    input:
+        impact=lambda wc: os.path.join(SPACE_CASE_DIR, "impact.dump").format(
+            **space_wildcards("iron_ore", wc.sieve)
+        ),
+    output:
+        "results/cubes/space_snapshot_{sieve}.nc",
+    params:
+        case=lambda wc: canonical(
+            space.rule_params(config, PRESET, space_wildcards("iron_ore", wc.sieve))
+        ),
+        wildcards=lambda wc: space_wildcards("iron_ore", wc.sieve),
+        fidelity=FIDELITY,
+    log:
+        "results/logs/space/snapshot_{sieve}.log",
+    script:
+        "../scripts/space.py"
+
+
+rule space_table:
+    input:
+        "results/cubes/space.nc",
+    output:
+        "results/tables/table21_space.csv",
+    log:
+        "results/logs/space/table.log",
+    script:
+        "../scripts/space.py"
+
+
+rule space_figure:
+    input:
+        "results/cubes/space.nc",
+    output:
+        "results/figures/space_efficiency.png",
+    log:
+        "results/logs/space/figure.log",
+    script:
+        "../scripts/space.py"
+
+
+rule space_snapshot_figure:
+    input:
+        snapshot="results/cubes/space_snapshot_{sieve}.nc",
+        sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
+        chamber=f"{GEO}/space/chamber.stl",
+    output:
+        "results/figures/space_snapshot_{sieve}.png",
+    log:
+        "results/logs/space/snapshot_figure_{sieve}.log",
+    script:
+        "../scripts/space.py"
