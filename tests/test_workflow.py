@@ -9,6 +9,7 @@ import pytest
 from conftest import snakemake
 
 pytestmark = [pytest.mark.workflow, pytest.mark.liggghts]
+SPACE_SIEVES = ["square", "rectangular", "circular", "oval"]
 
 # the Table 20 layout: the thesis's version and our templates' share it
 BOUNDING_COLUMNS = [
@@ -242,7 +243,8 @@ def test_tube_cube_and_tables(smoke_run):
         )
         assert ds.experiment_passed_pct.notnull().all() and ds.theory_pct.notnull().all()
     t22 = table(smoke_run, "table22_experiment_vs_dem.csv")
-    assert len(t22) == 16 and {"deviation_pct", "thesis_dem_pct"} <= set(t22)
+    assert len(t22) == 16 * 2 and {"deviation_pct", "thesis_dem_pct"} <= set(t22)
+    assert set(t22.parameter_set) == {"thesis", "calibrated"}
 
 
 def test_calibration_searches_and_best_pairs(smoke_run):
@@ -276,3 +278,25 @@ def test_calibration_searches_and_best_pairs(smoke_run):
         assert ds.flight_angle_count.sum() > 0
     for name in ("calibration_yellow_pellet", "deflection_angles", "tube_comparison"):
         assert (smoke_run / "results/figures" / f"{name}.png").stat().st_size > 20_000
+
+
+def test_space_cube_table21_and_figures(smoke_run):
+    import xarray as xr
+
+    with xr.open_dataset(smoke_run / "results/cubes/space.nc") as ds:
+        assert (ds.sizes["particle_type"], ds.sizes["sieve"]) == (4, 4)
+        assert ds.attrs["parameters"] == "thesis" and ds.attrs["fidelity"] == "smoke"
+        assert (ds.inserted > 0).all()
+        screened = ds.screened_pct * ds.inserted / 100
+        assert ((screened + ds.counted) == ds.inserted).all()  # nothing lost, nothing twice
+        assert (ds.bounding_range_min_pct < ds.bounding_range_max_pct).all()
+        assert set(ds.within_bounding_range.values) <= {0, 1}
+        assert float(ds.restitution.sel(particle_type="white_pellet")) == 0.6  # Table 10
+    t21 = table(smoke_run, "table21_space.csv")
+    assert len(t21) == 20 and {"screened_pct", "thesis_pct", "difference_pp"} <= set(t21)
+    probability = t21[t21.row == "calculated_probability"].set_index("sieve")
+    assert probability.loc["rectangular", "thesis_pct"] == 28.6
+    assert abs(probability.difference_pp).max() < 0.05  # Eq. 2-5 reproduce the printed row
+    figures = smoke_run / "results/figures"
+    for name in ("space_efficiency", *(f"space_snapshot_{s}" for s in SPACE_SIEVES)):
+        assert (figures / f"{name}.png").stat().st_size > 20_000
