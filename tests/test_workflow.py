@@ -165,11 +165,21 @@ def test_a_second_run_has_nothing_to_do(smoke_run):
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
-def test_an_unrelated_config_edit_reruns_nothing(smoke_run):
-    """Rules see only their own config slice: the space case's count is no theory input."""
-    (smoke_run / "change.yaml").write_text("space:\n  particle_count: 50\n")
+def test_a_space_edit_reruns_only_the_space_stage(smoke_run):
+    """Rules see only their own config slice: the plate's speed is no input elsewhere."""
+    (smoke_run / "change.yaml").write_text("space:\n  sieve_speed_m_s: 0.9\n")
     proc = snakemake(smoke_run, "-n", "--config", "fidelity=smoke", "--configfile", "change.yaml")
-    assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout
+    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, re.M))
+    jobs.pop("total", None)
+    assert jobs.pop("space_case") == "16", proc.stdout
+    assert set(jobs) <= {
+        "space_cube",
+        "space_snapshot",
+        "space_table",
+        "space_figure",
+        "space_snapshot_figure",
+        "all",
+    }, jobs
 
 
 def test_a_changed_restitution_reruns_only_its_drop(smoke_run):
