@@ -112,8 +112,8 @@ tube:
   simulated_time_s: 0.39                                 # Section 2.4.3
   drop_height_m: 2.2                                     # Section 2.3.1
   impact_speed_m_s: 6.26                                 # Section 3.3.2
-  min_simulated_time_s: 0.1                              # liggghts-facts: first contacts end by 0.08 s
-  release_window_s: 0.01                                 # our choice: a batch leaves the tube in 10 ms
+  min_simulated_time_s: 0.2                              # release window + 0.1 s (first contacts: 0.08 s)
+  release_window_s: 0.1                                  # our choice: a poured batch arrives over 0.1 s
   release_extrude_mm: 30.0                               # insertion volume above the release face
   neighbor_skin_mm: 2.0                                  # as the preliminary grid
   track_interval_s: 0.001                                # body positions every 1 ms (one chance)
