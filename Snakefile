@@ -1,8 +1,10 @@
 # sievedem: the zero-gravity sieving DEM study, end to end. See README.md.
+import os
 import sys
 
 from snakemake.utils import min_version
 
+from sievedem import archive
 from sievedem.config import ConfigError, validate_config
 
 min_version("9.0")
@@ -10,6 +12,12 @@ min_version("9.0")
 
 configfile: "config/config.yaml"
 
+
+if config.get("from_archive"):  # remake every figure and table from an archive's cubes
+    source = config["from_archive"]
+    config.clear()
+    config.update(archive.config_of(source), from_archive=source)
+os.environ.setdefault("SIEVEDEM_COMMAND", " ".join(sys.argv))  # for the cubes' history
 
 try:
     validate_config(config, workflow.source_path("workflow/schemas/config.schema.yaml"))
@@ -25,13 +33,21 @@ include: "workflow/rules/tube.smk"
 include: "workflow/rules/space.smk"
 include: "workflow/rules/drop_test.smk"
 
+ALL_OUTPUTS = [
+    *THEORY_TABLES,
+    *GEOMETRY_OUTPUTS,
+    *PRELIMINARY_OUTPUTS,
+    *TUBE_OUTPUTS,
+    *SPACE_OUTPUTS,
+    DROP_TEST_TABLE,
+]
+
+
+include: "workflow/rules/report.smk"
+
 
 rule all:
     default_target: True
     input:
-        THEORY_TABLES,
-        GEOMETRY_OUTPUTS,
-        PRELIMINARY_OUTPUTS,
-        TUBE_OUTPUTS,
-        SPACE_OUTPUTS,
-        DROP_TEST_TABLE,
+        ALL_OUTPUTS,
+        REPORT_OUTPUTS,

@@ -92,6 +92,7 @@ def test_cube_and_best_table_report_both_methods_beside_table10():
                 method=method,
                 particle_type="yellow_pellet",
                 n_cases=1,
+                input_sha256="ab",
                 liggghts_version="LIGGGHTS-PUBLIC 3.8.0",
             )
         )

@@ -144,6 +144,7 @@ def read_runs(case_csvs) -> pd.DataFrame:
         n_released=("n_released", "sum"),
         n_cases=("passed_count", "size"),
         liggghts_version=("liggghts_version", "first"),
+        input_sha256=("input_sha256", lambda h: ",".join(sorted(map(str, h)))),
     )
     return pooled.assign(dem_passed_pct=100 * pooled.passed_count / pooled.n_released)
 
@@ -172,6 +173,7 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
     methods = [m for m in METHODS if m in set(runs.method)]
     sieves = list(next(iter(experiment.values())))
     pct = np.full((len(types), len(sieves), len(axis_e), len(axis_mu)), np.nan)
+    scripts = np.full(pct.shape, "", dtype=object)
     objective = np.full((2, len(types), len(axis_e), len(axis_mu)), np.nan)
     ran = np.zeros((len(methods), len(types), len(axis_e), len(axis_mu)), dtype=np.int8)
     best_e, best_mu, best_dev, best_diff, n_runs = (
@@ -183,6 +185,7 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
         for r in unique.itertuples():
             i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
             pct[a, sieves.index(r.sieve), i, j] = r.dem_passed_pct
+            scripts[a, sieves.index(r.sieve), i, j] = r.input_sha256
         table = objectives(unique, experiment[pt])
         for r in table.itertuples():
             i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
@@ -208,6 +211,12 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
         ),
         "experiment_passed_pct": cube.variable(
             exp, ["particle_type", "sieve"], "percent", "experiment batch mean (Tables 14-17)"
+        ),
+        "input_sha256": cube.variable(
+            scripts.astype(str),
+            ["particle_type", "sieve", "restitution", "friction"],
+            "1",
+            "SHA-256 of each case's rendered input script; empty where not run",
         ),
         "max_deviation_pct": cube.variable(
             objective[0], grid_dims, "percent", "objective: max over sieves of Eq. 7"

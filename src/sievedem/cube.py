@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+import os
 import subprocess
 import sys
 
@@ -17,6 +18,12 @@ from sievedem.io import atomic_path
 
 def variable(data, dims, units: str, long_name: str, **attrs) -> xr.Variable:
     return xr.Variable(dims, np.asarray(data), {"units": units, "long_name": long_name, **attrs})
+
+
+def scripts_sha256(rows) -> str:
+    """The SHA-256s of the rendered input scripts behind one cell of a cube (comma-separated
+    when replicates were pooled)."""
+    return ",".join(sorted(str(h) for h in rows.input_sha256))
 
 
 def git_state() -> str:
@@ -43,7 +50,9 @@ def provenance(title: str, fidelity: str, section: dict, liggghts_version: str) 
         "Conventions": "CF-1.10",
         "title": title,
         "source": f"sievedem {sievedem.__version__}",
-        "history": f"{now}: {' '.join(sys.argv)}; git {git_state()}",
+        # the Snakefile exports its command line; a script job's own argv is a temporary file
+        "history": f"{now}: {os.environ.get('SIEVEDEM_COMMAND', ' '.join(sys.argv))}; "
+        f"git {git_state()}",
         "fidelity": fidelity,
         "config_json": json.dumps(section, sort_keys=True),
         "config_sha256": section_sha256(section),

@@ -91,8 +91,39 @@ COLUMNS = [
 ]
 
 
-def collect(case_csvs: list[str], out_csv: str, fidelity: str, log: str | None = None):
-    """Assemble `results/tables/virtual_drop_test.csv` from the per-case rows."""
-    table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)[COLUMNS]
-    write_table(table, out_csv, fidelity, log)
-    return table
+def assemble(case_csvs: list[str], fidelity: str, section: dict):
+    """`results/cubes/drop_test.nc`: restitution set and measured per particle type."""
+    import xarray as xr
+
+    from sievedem import cube
+
+    table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
+    dims = ["particle_type"]
+    ds = xr.Dataset(
+        {
+            "restitution_set": cube.variable(table.restitution_set, dims, "1", "e in LIGGGHTS"),
+            "drop_height_mm": cube.variable(table.drop_height_mm, dims, "mm", "drop height"),
+            "rebound_height_mm": cube.variable(
+                table.rebound_height_mm, dims, "mm", "first rebound's apex"
+            ),
+            "restitution_measured": cube.variable(
+                table.restitution_measured, dims, "1", "Eq. 8 from the heights"
+            ),
+            "input_sha256": cube.variable(
+                table.input_sha256.astype(str), dims, "1", "SHA-256 of the rendered input script"
+            ),
+        },
+        coords={"particle_type": xr.Variable(dims, table.particle_type, {"long_name": "pellet"})},
+    )
+    ds.attrs = cube.provenance(
+        "sievedem virtual drop test (thesis Section 2.4.1.1, Eq. 8)",
+        fidelity,
+        section,
+        ", ".join(sorted(set(table.liggghts_version))),
+    )
+    return ds
+
+
+def table(ds) -> pd.DataFrame:
+    """`results/tables/virtual_drop_test.csv` from the cube."""
+    return ds[COLUMNS[1:]].to_dataframe().reset_index()[COLUMNS]

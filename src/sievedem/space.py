@@ -228,6 +228,7 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
     types = list(PARTICLE_TYPES)
     shape2 = (len(types), len(sieves))
     per_run = np.full((*shape2, len(replicates)), np.nan)
+    scripts = np.full((*shape2, len(replicates)), "", dtype=object)
     pooled, low, high = (np.full(shape2, np.nan) for _ in range(3))
     counted, inserted = np.zeros(shape2), np.zeros(shape2)
     restitution, friction = np.full(len(types), np.nan), np.full(len(types), np.nan)
@@ -235,6 +236,7 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
         a, b = types.index(pt), sieves.index(sieve)
         for r in rows.itertuples():
             per_run[a, b, replicates.index(r.replicate)] = r.screened_pct
+            scripts[a, b, replicates.index(r.replicate)] = r.input_sha256
         k, n = rows.screened_count.sum(), rows.n_inserted.sum()
         pooled[a, b] = 100 * k / n
         low[a, b], high[a, b] = (100 * v for v in wilson_interval(k, n))
@@ -271,6 +273,9 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
         "screened_pct_ci_high": cube.variable(high, dims, pct, "screened_pct, 95% Wilson high"),
         "screened_pct_replicate": cube.variable(
             per_run, [*dims, "replicate"], pct, "screened % of each run"
+        ),
+        "input_sha256": cube.variable(
+            scripts.astype(str), [*dims, "replicate"], "1", "SHA-256 of the rendered input script"
         ),
         "counted": cube.variable(counted, dims, "1", "bodies swept past the counting plane"),
         "inserted": cube.variable(inserted, dims, "1", "bodies inserted"),

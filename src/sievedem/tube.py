@@ -306,9 +306,11 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     dem = np.full(shape, np.nan)
     dem_lo, dem_hi = np.full(shape, np.nan), np.full(shape, np.nan)
     restitution, friction = np.full(shape, np.nan), np.full(shape, np.nan)
+    scripts = np.full(shape, "", dtype=object)
     grouped = cases.groupby(["particle_type", "sieve", "release", "parameter_set"])
     for key, rows in grouped:
         i = tuple(coords[d].index(k) for d, k in zip(coords, key, strict=True))
+        scripts[i] = cube.scripts_sha256(rows)
         k, n = rows.passed_count.sum(), rows.n_released.sum()
         dem[i] = 100 * k / n
         dem_lo[i], dem_hi[i] = (100 * v for v in wilson_interval(k, n))
@@ -373,6 +375,9 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         "thesis_dem_pct": cube.variable(thesis_dem, dims[:2], pct, "thesis Table 18 (its DEM)"),
         "restitution": cube.variable(restitution, dims, "1", "coefficient of restitution used"),
         "friction": cube.variable(friction, dims, "1", "coefficient of friction used"),
+        "input_sha256": cube.variable(
+            scripts.astype(str), dims, "1", "SHA-256 of each case's rendered input script"
+        ),
         "flight_angle_count": cube.variable(
             angle_count,
             ["particle_type", "parameter_set", "flight_angle_deg"],

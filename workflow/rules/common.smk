@@ -6,11 +6,24 @@ from sievedem.config import canonical, preset
 
 PRESET = preset(config)
 FIDELITY = PRESET["fidelity"]
+FROM_ARCHIVE = config.get("from_archive")
+
+
+def unless_archived(inputs):
+    """Inputs that take simulations: none when the cubes come from an archive
+    (`--config from_archive=PATH`), so that its plan holds no LIGGGHTS job."""
+    return [] if FROM_ARCHIVE else inputs
 
 
 def thesis_data(name):
     """A transcribed thesis table (resources/thesis/, see its README)."""
     return f"resources/thesis/{name}.csv"
+
+
+def reported(path, caption, category):
+    """An output in the HTML report (`snakemake --report`), captioned by
+    workflow/report/<caption>.rst, which names the thesis figure or table it reproduces."""
+    return report(path, caption=f"../report/{caption}.rst", category=category)
 
 
 def slice_of(*keys):

@@ -29,16 +29,30 @@ rule drop_test_case:
         "../scripts/drop_test.py"
 
 
-rule drop_test_table:
+rule drop_test_cube:
     input:
-        expand(
-            "results/sims/drop_test/{particle_type}/rebound.csv",
-            particle_type=config["drop_test"]["particle_types"],
+        unless_archived(
+            expand(
+                "results/sims/drop_test/{particle_type}/rebound.csv",
+                particle_type=config["drop_test"]["particle_types"],
+            )
         ),
     output:
-        DROP_TEST_TABLE,
+        "results/cubes/drop_test.nc",
     params:
         fidelity=FIDELITY,
+        section=slice_of("drop_test"),
+    log:
+        "results/logs/drop_test/cube.log",
+    script:
+        "../scripts/drop_test.py"
+
+
+rule drop_test_table:
+    input:
+        "results/cubes/drop_test.nc",
+    output:
+        reported(DROP_TEST_TABLE, "virtual_drop_test", "3 Drop test"),
     log:
         "results/logs/drop_test/table.log",
     script:

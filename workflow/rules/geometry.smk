@@ -64,7 +64,7 @@ rule sieve_open_areas:
         table05=thesis_data("table05_experiment_sieves"),
         table12=thesis_data("table12_space_sieves"),
     output:
-        "results/tables/sieve_open_areas.csv",
+        reported("results/tables/sieve_open_areas.csv", "sieve_open_areas", "2 Geometry"),
     params:
         fidelity=FIDELITY,
     log:
@@ -108,8 +108,13 @@ rule iron_ore_particles:
         table19=thesis_data("table19_bounding_spheres"),
     output:
         multisphere=IRON_ORE,
-        particles="results/tables/iron_ore_particles.csv",
-        probabilities="results/tables/bounding_sphere_probabilities.csv",
+        particles=reported(
+            "results/tables/iron_ore_particles.csv", "iron_ore_particles", "2 Geometry"
+        ),
+        probabilities=reported(
+            "results/tables/bounding_sphere_probabilities.csv", "bounding_sphere_probabilities",
+            "2 Geometry",
+        ),
         ranges="results/tables/bounding_sphere_ranges.csv",
     params:
         iron_ore=slice_of("geometry", "iron_ore"),
@@ -124,7 +129,7 @@ rule render_sieve:
     input:
         f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
     output:
-        "results/figures/geometry/sieve_{family}_{shape}_{sieve_config}.png",
+        reported("results/figures/geometry/sieve_{family}_{shape}_{sieve_config}.png", "geometry_render", "2 Geometry"),
     log:
         "results/logs/geometry/render_sieve_{family}_{shape}_{sieve_config}.log",
     script:
@@ -136,7 +141,7 @@ rule render_sieve_box:
         sieve=f"{GEO}/preliminary/sieve_square_flat.stl",
         counting=SIEVE_BOX["counting_plane_flat"],
     output:
-        "results/figures/geometry/sieve_box.png",
+        reported("results/figures/geometry/sieve_box.png", "geometry_render", "2 Geometry"),
     params:
         parts=[("box", "wall"), ("sieve", "sieve"), ("counting", "counting")],
         title="sieve box (Section 2.2.1) with the flat square sieve",
@@ -150,7 +155,7 @@ rule render_tube_rig:
         **TUBE_RIG,
         sieve=f"{GEO}/experiment/sieve_square_flat.stl",
     output:
-        "results/figures/geometry/tube_rig.png",
+        reported("results/figures/geometry/tube_rig.png", "geometry_render", "2 Geometry"),
     params:
         parts=[("box", "wall"), ("deflector", "deflector"), ("tube", "tube"), ("sieve", "sieve"),
                ("counting_plane", "counting"), ("release_face", "inlet")],
@@ -165,7 +170,7 @@ rule render_zero_g_chamber:
         **CHAMBER,
         sieve=f"{GEO}/space/sieve_square_flat.stl",
     output:
-        "results/figures/geometry/zero_g_chamber.png",
+        reported("results/figures/geometry/zero_g_chamber.png", "geometry_render", "2 Geometry"),
     params:
         parts=[("chamber", "wall"), ("insertion_face", "inlet"), ("sieve", "sieve"),
                ("counting_plane", "counting")],
@@ -179,7 +184,7 @@ rule render_iron_ore:
     input:
         "results/tables/iron_ore_particles.csv",
     output:
-        "results/figures/geometry/iron_ore_particles.png",
+        reported("results/figures/geometry/iron_ore_particles.png", "geometry_render", "2 Geometry"),
     params:
         iron_ore=slice_of("geometry", "iron_ore"),
     log:

@@ -54,7 +54,9 @@ rule preliminary_case:
 
 rule preliminary_cube:
     input:
-        cases=[PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES],
+        cases=unless_archived(
+            [PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES]
+        ),
         thesis_passed=thesis_data("appendix_e_passed"),
         thesis_retained=thesis_data("appendix_e_retained"),
     output:
@@ -71,7 +73,7 @@ rule preliminary_cube:
 
 rule preliminary_snapshot:
     input:
-        dump=PRELIM_CASE_FILE.format(**RENDER_CASE, file="final.dump"),
+        dump=unless_archived(PRELIM_CASE_FILE.format(**RENDER_CASE, file="final.dump")),
     output:
         "results/cubes/preliminary_snapshot.nc",
     params:
@@ -88,8 +90,12 @@ rule preliminary_tables:
     input:
         "results/cubes/preliminary.nc",
     output:
-        efficiency="results/tables/preliminary_efficiency.csv",
-        best_worst="results/tables/preliminary_best_worst.csv",
+        efficiency=reported(
+            "results/tables/preliminary_efficiency.csv", "preliminary_efficiency", "4 Preliminary grid"
+        ),
+        best_worst=reported(
+            "results/tables/preliminary_best_worst.csv", "preliminary_best_worst", "4 Preliminary grid"
+        ),
     log:
         "results/logs/preliminary/tables.log",
     script:
@@ -100,8 +106,10 @@ rule preliminary_figures:
     input:
         "results/cubes/preliminary.nc",
     output:
-        efficiency=PRELIM_FIGURES,
-        first_stroke="results/figures/preliminary_first_stroke.png",
+        efficiency=[reported(f, "preliminary_figure", "4 Preliminary grid") for f in PRELIM_FIGURES],
+        first_stroke=reported(
+            "results/figures/preliminary_first_stroke.png", "preliminary_first_stroke", "4 Preliminary grid"
+        ),
     params:
         shapes=PRELIM_SHAPES,
     log:
@@ -116,7 +124,7 @@ rule preliminary_snapshot_figure:
         sieve=f"{GEO}/preliminary/sieve_{RENDER_CASE['shape']}_{RENDER_CASE['sieve_config']}.stl",
         box=f"{GEO}/preliminary/box.stl",
     output:
-        "results/figures/fig22_snapshot.png",
+        reported("results/figures/fig22_snapshot.png", "fig22_snapshot", "4 Preliminary grid"),
     log:
         "results/logs/preliminary/snapshot_figure.log",
     script:

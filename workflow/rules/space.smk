@@ -66,7 +66,7 @@ rule space_case:
 
 rule space_cube:
     input:
-        cases=lambda wc: space_cases(),
+        cases=unless_archived(lambda wc: space_cases()),
         bounding="results/tables/bounding_sphere_probabilities.csv",
         table21=thesis_data("table21_space"),
     output:
@@ -83,8 +83,10 @@ rule space_cube:
 
 rule space_snapshot:
     input:
-        impact=lambda wc: os.path.join(SPACE_CASE_DIR, "impact.dump").format(
-            **space_wildcards("iron_ore", wc.sieve)
+        impact=unless_archived(
+            lambda wc: os.path.join(SPACE_CASE_DIR, "impact.dump").format(
+                **space_wildcards("iron_ore", wc.sieve)
+            )
         ),
     output:
         "results/cubes/space_snapshot_{sieve}.nc",
@@ -104,7 +106,7 @@ rule space_table:
     input:
         "results/cubes/space.nc",
     output:
-        "results/tables/table21_space.csv",
+        reported("results/tables/table21_space.csv", "table21_space", "6 Space case"),
     log:
         "results/logs/space/table.log",
     script:
@@ -115,7 +117,7 @@ rule space_figure:
     input:
         "results/cubes/space.nc",
     output:
-        "results/figures/space_efficiency.png",
+        reported("results/figures/space_efficiency.png", "space_efficiency", "6 Space case"),
     log:
         "results/logs/space/figure.log",
     script:
@@ -128,7 +130,7 @@ rule space_snapshot_figure:
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
         chamber=f"{GEO}/space/chamber.stl",
     output:
-        "results/figures/space_snapshot_{sieve}.png",
+        reported("results/figures/space_snapshot_{sieve}.png", "space_snapshot", "6 Space case"),
     log:
         "results/logs/space/snapshot_figure_{sieve}.log",
     script:

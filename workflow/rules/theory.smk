@@ -18,7 +18,7 @@ THEORY_TABLES = [
 
 rule theory_probabilities:
     output:
-        "results/tables/theory_probabilities.csv",
+        reported("results/tables/theory_probabilities.csv", "theory_probabilities", "1 Theory and the experiment"),
     params:
         probability=PROBABILITY,
         fidelity=FIDELITY,
@@ -30,7 +30,7 @@ rule theory_probabilities:
 
 rule rayleigh_timesteps:
     output:
-        "results/tables/rayleigh_timesteps.csv",
+        reported("results/tables/rayleigh_timesteps.csv", "rayleigh_timesteps", "1 Theory and the experiment"),
     params:
         rayleigh=slice_of("theory", "rayleigh"),
         particle_types=canonical(theory.rayleigh_inputs(config["particle_types"])),
@@ -45,8 +45,15 @@ rule bounding_sphere_probabilities_thesis:
     input:
         table19=thesis_data("table19_bounding_spheres"),
     output:
-        probabilities="results/tables/bounding_sphere_probabilities_thesis.csv",
-        ranges="results/tables/bounding_sphere_ranges_thesis.csv",
+        probabilities=reported(
+            "results/tables/bounding_sphere_probabilities_thesis.csv",
+            "bounding_sphere_probabilities_thesis",
+            "1 Theory and the experiment",
+        ),
+        ranges=reported(
+            "results/tables/bounding_sphere_ranges_thesis.csv", "bounding_sphere_ranges_thesis",
+            "1 Theory and the experiment",
+        ),
     params:
         probability=PROBABILITY,
         fidelity=FIDELITY,
@@ -62,7 +69,7 @@ rule experiment_efficiency:
         drops=thesis_data("table14_17_batch_drops"),
         means=thesis_data("table14_17_batch_means"),
     output:
-        "results/tables/experiment_efficiency.csv",
+        reported("results/tables/experiment_efficiency.csv", "experiment_efficiency", "1 Theory and the experiment"),
     params:
         probability=PROBABILITY,
         fidelity=FIDELITY,

@@ -146,8 +146,8 @@ rule calibration_search:
 
 rule calibration_cube:
     input:
-        searches=[CAL_DIR.format(method=m, particle_type=pt) + "/runs.csv"
-                  for m in CAL_METHODS for pt in CAL_TYPES],
+        searches=unless_archived([CAL_DIR.format(method=m, particle_type=pt) + "/runs.csv"
+                                  for m in CAL_METHODS for pt in CAL_TYPES]),
         table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
     output:
@@ -167,7 +167,7 @@ checkpoint calibration_best:
         cube="results/cubes/calibration.nc",
         table10=thesis_data("table10_best_parameters"),
     output:
-        "results/tables/calibration_best.csv",
+        reported("results/tables/calibration_best.csv", "calibration_best", "5 Vertical tube and calibration"),
     log:
         "results/logs/calibration/best.log",
     script:
@@ -178,7 +178,7 @@ rule calibration_figure:
     input:
         "results/cubes/calibration.nc",
     output:
-        "results/figures/calibration_{particle_type}.png",
+        reported("results/figures/calibration_{particle_type}.png", "calibration_figure", "5 Vertical tube and calibration"),
     log:
         "results/logs/calibration/figure_{particle_type}.log",
     wildcard_constraints:
@@ -189,10 +189,10 @@ rule calibration_figure:
 
 rule tube_cube:
     input:
-        thesis_cases=tube_cases(TABLE10, tube.RELEASES),
-        thesis_flights=tube_cases(TABLE10, tube.RELEASES, "flight.csv"),
-        calibrated_cases=lambda wc: calibrated_cases(),
-        calibrated_flights=lambda wc: calibrated_cases("flight.csv"),
+        thesis_cases=unless_archived(tube_cases(TABLE10, tube.RELEASES)),
+        thesis_flights=unless_archived(tube_cases(TABLE10, tube.RELEASES, "flight.csv")),
+        calibrated_cases=unless_archived(lambda wc: calibrated_cases()),
+        calibrated_flights=unless_archived(lambda wc: calibrated_cases("flight.csv")),
         table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
         table18=thesis_data("table18_dem_tube"),
@@ -212,8 +212,10 @@ rule tube_tables:
     input:
         "results/cubes/tube.nc",
     output:
-        table18="results/tables/table18_tube_dem.csv",
-        table22="results/tables/table22_experiment_vs_dem.csv",
+        table18=reported("results/tables/table18_tube_dem.csv", "table18_tube_dem", "5 Vertical tube and calibration"),
+        table22=reported(
+            "results/tables/table22_experiment_vs_dem.csv", "table22_experiment_vs_dem", "5 Vertical tube and calibration"
+        ),
     log:
         "results/logs/tube/tables.log",
     script:
@@ -224,8 +226,8 @@ rule tube_figures:
     input:
         "results/cubes/tube.nc",
     output:
-        angles="results/figures/deflection_angles.png",
-        comparison="results/figures/tube_comparison.png",
+        angles=reported("results/figures/deflection_angles.png", "deflection_angles", "5 Vertical tube and calibration"),
+        comparison=reported("results/figures/tube_comparison.png", "tube_comparison", "5 Vertical tube and calibration"),
     log:
         "results/logs/tube/figures.log",
     script:

@@ -131,6 +131,9 @@ definitions:
       friction_measured: {$ref: "#/definitions/friction"}
 
 properties:
+  from_archive:
+    description: remake figures, tables and the report from this archive's cubes
+    type: string
   fidelity:
     description: cost preset
     type: string

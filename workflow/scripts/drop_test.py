@@ -4,7 +4,8 @@ from sievedem import drop_test
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
-if job.rule == "drop_test_case":
+
+def case():
     drop_test.run(
         job.wildcards.particle_type,
         job.params.case,
@@ -14,5 +15,24 @@ if job.rule == "drop_test_case":
         job.log[0],
         job.params.fidelity,
     )
-else:
-    drop_test.collect(list(job.input), job.output[0], job.params.fidelity, job.log[0])
+
+
+def assemble():
+    from sievedem import cube
+
+    cube.write(
+        drop_test.assemble(list(job.input), job.params.fidelity, job.params.section),
+        job.output[0],
+    )
+
+
+def table():
+    import xarray as xr
+
+    from sievedem import io
+
+    with xr.open_dataset(job.input[0]) as ds:
+        io.write_table(drop_test.table(ds), job.output[0], ds.attrs["fidelity"], job.log[0])
+
+
+{"drop_test_case": case, "drop_test_cube": assemble, "drop_test_table": table}[job.rule]()

@@ -1,0 +1,39 @@
+"""`sievedem archive verify PATH` and `sievedem archive diff A B`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from sievedem import archive
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="sievedem", description="sievedem result archives")
+    sub = parser.add_subparsers(dest="command", required=True)
+    arch = sub.add_parser("archive", help="check or compare result archives")
+    actions = arch.add_subparsers(dest="action", required=True)
+    verify = actions.add_parser("verify", help="check every checksum and that every cube opens")
+    verify.add_argument("path")
+    compare = actions.add_parser("diff", help="compare two archives' cubes variable by variable")
+    compare.add_argument("a")
+    compare.add_argument("b")
+    args = parser.parse_args(argv)
+
+    if args.action == "verify":
+        problems = archive.verify(args.path)
+        for line in problems:
+            print(f"FAILED {line}", file=sys.stderr)
+        if not problems:
+            print(f"{args.path}: every checksum matches and every cube opens")
+        return 1 if problems else 0
+    lines = archive.diff(args.a, args.b)
+    for line in lines:
+        print(line)
+    if not lines:
+        print("the archives' cubes are identical")
+    return 1 if lines else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

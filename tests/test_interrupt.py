@@ -1,0 +1,56 @@
+"""A run killed in the middle of a LIGGGHTS job loses no finished case and completes on rerun."""
+
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+
+from conftest import SNAKEMAKE, copy_workflow, snakemake
+
+pytestmark = [pytest.mark.workflow, pytest.mark.liggghts]
+
+
+def liggghts_running() -> bool:
+    return subprocess.run(["pgrep", "-x", "liggghts"], capture_output=True).returncode == 0
+
+
+def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
+    wf = copy_workflow(tmp_path / "wf")
+    target = ["results/cubes/preliminary.nc", "--config", "fidelity=smoke"]
+    proc = subprocess.Popen(
+        [SNAKEMAKE, "-j2", *target],
+        cwd=wf,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    cases = wf / "results/sims/preliminary"
+    deadline = time.time() + 900
+    while time.time() < deadline:
+        done = list(cases.glob("*/case.csv")) if cases.exists() else []
+        if len(done) >= 12 and liggghts_running():
+            break
+        time.sleep(0.2)
+    else:
+        proc.kill()
+        pytest.fail("no preliminary case finished in time")
+    killed = time.time_ns()
+    os.killpg(proc.pid, signal.SIGKILL)  # Snakemake, its jobs and their LIGGGHTS runs
+    proc.wait()
+    # finished: written well before the kill (Snakemake had time to record them as done)
+    finished = {
+        p: p.stat().st_mtime_ns
+        for p in cases.glob("*/case.csv")
+        if p.stat().st_mtime_ns < killed - 2_000_000_000
+    }
+    assert 10 <= len(finished) < 168
+
+    assert snakemake(wf, "--unlock", *target).returncode == 0
+    rerun = snakemake(wf, "-j2", "--rerun-incomplete", *target)
+    assert rerun.returncode == 0, rerun.stdout + rerun.stderr
+    assert len(list(cases.glob("*/case.csv"))) == 168
+    assert all(p.stat().st_mtime_ns == t for p, t in finished.items())  # none recomputed
+    assert not list(cases.glob("*/.work"))  # no scratch left behind
+    assert (wf / "results/cubes/preliminary.nc").exists()

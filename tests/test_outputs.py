@@ -1,0 +1,118 @@
+"""What users live with: the report, the archive and remaking everything from it."""
+
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from conftest import copy_workflow, snakemake
+
+pytestmark = [pytest.mark.workflow, pytest.mark.liggghts]
+
+SIMULATION_RULES = (
+    "drop_test_case",
+    "preliminary_case",
+    "tube_case",
+    "space_case",
+    "calibration_round",
+    "calibration_search",
+)
+
+
+@pytest.fixture(scope="module")
+def archived(smoke_run):
+    proc = snakemake(smoke_run, "-j2", "archive", "--config", "fidelity=smoke")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    (path,) = (smoke_run / "results/archive").glob("sievedem-smoke-*.tar.gz")
+    return path
+
+
+def test_the_archive_is_named_verified_and_complete(archived):
+    from sievedem import archive
+
+    assert re.fullmatch(r"sievedem-smoke-[0-9a-z]+-\d{8}\.tar\.gz", archived.name)
+    assert archive.verify(archived) == []
+    names = set(archive.read_members(archived))
+    for member in (
+        "MANIFEST.sha256",
+        "config.yaml",
+        "results/cubes/tube.nc",
+        "results/cubes/space.nc",
+        "results/tables/table21_space.csv",
+        "results/figures/space_efficiency.png",
+        "results/report/summary.md",
+    ):
+        assert member in names, member
+    assert archive.config_of(archived)["fidelity"] == "smoke"
+    proc = subprocess.run(
+        [str(shutil.which("sievedem") or sys.executable), "archive", "verify", str(archived)],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tmp_path):
+    elsewhere = copy_workflow(tmp_path / "other")
+    plan = snakemake(elsewhere, "-n", "--config", f"from_archive={archived}")
+    assert plan.returncode == 0, plan.stdout + plan.stderr
+    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", plan.stdout, re.M))
+    assert "unpack_cube" in jobs and "space_figure" in jobs
+    assert not set(jobs) & set(SIMULATION_RULES), jobs
+    run = snakemake(elsewhere, "-j2", "--config", f"from_archive={archived}")
+    assert run.returncode == 0, run.stdout + run.stderr
+    from sievedem import archive
+
+    original = archive.read_members(archived)
+    for table in (
+        "table21_space",
+        "table22_experiment_vs_dem",
+        "preliminary_efficiency",
+        "calibration_best",
+        "virtual_drop_test",
+        "reproduction_summary",
+    ):
+        name = f"results/tables/{table}.csv"
+        assert (elsewhere / name).read_bytes() == original[name], name
+
+
+def test_the_report_is_one_html_page_with_captions(smoke_run):
+    proc = snakemake(smoke_run, "--report", "results/report.html", "--config", "fidelity=smoke")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    html = (smoke_run / "results/report.html").read_text(errors="replace")
+    for caption in ("Table 21", "Figures 23-26", "Appendix E", "Figure 46", "Table 10"):
+        assert caption in html, caption
+
+
+def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
+    import pandas as pd
+
+    summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
+    assert list(summary.columns[:8]) == [
+        "table",
+        "row",
+        "column",
+        "thesis_value",
+        "ours",
+        "difference",
+        "ci_low",
+        "ci_high",
+    ]
+    tables = set(summary.table)
+    for name in (
+        "Table 18",
+        "Table 21",
+        "Table 22",
+        "Table 10",
+        "Appendix E (passed)",
+        "Tables 2, 3, 5, 12",
+        "Table 19",
+        "Tables 14-17",
+    ):
+        assert name in tables, name
+    appendix_e = summary[summary.table == "Appendix E (passed)"]
+    assert len(appendix_e) == 168
+    digest = (smoke_run / "results/report/summary.md").read_text()
+    assert "| Table 21 |" in digest and "smoke" in digest

@@ -1,0 +1,95 @@
+# Report stage: the reproduction summary, the HTML report's front page and the result archive
+# (sievedem.summary, sievedem.archive).
+import datetime
+import subprocess
+
+from sievedem import archive
+
+R = '"7 Summary"'
+report: "../report/workflow.rst"
+
+SUMMARY_TABLES = [
+    "sieve_open_areas", "iron_ore_particles", "experiment_efficiency", "preliminary_efficiency",
+    "table18_tube_dem", "table22_experiment_vs_dem", "calibration_best", "table21_space",
+]
+REPORT_OUTPUTS = [
+    "results/tables/reproduction_summary.csv",
+    "results/report/summary.md",
+]
+
+
+def short_commit():
+    """The checkout's short commit, for the archive's name (`nogit` outside a checkout)."""
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "nogit"
+
+
+ARCHIVE = "results/archive/" + archive.archive_name(
+    FIDELITY, short_commit(), datetime.datetime.now(datetime.UTC).strftime("%Y%m%d")
+)
+
+
+if FROM_ARCHIVE:
+
+    rule unpack_cube:
+        input:
+            FROM_ARCHIVE,
+        output:
+            "results/cubes/{cube}.nc",
+        log:
+            "results/logs/report/unpack_{cube}.log",
+        wildcard_constraints:
+            cube="|".join(n[len("results/cubes/"):-3] for n in archive.cube_names(FROM_ARCHIVE)),
+        script:
+            "../scripts/report.py"
+
+    ruleorder: unpack_cube > drop_test_cube
+    ruleorder: unpack_cube > preliminary_cube
+    ruleorder: unpack_cube > preliminary_snapshot
+    ruleorder: unpack_cube > calibration_cube
+    ruleorder: unpack_cube > tube_cube
+    ruleorder: unpack_cube > space_cube
+    ruleorder: unpack_cube > space_snapshot
+
+
+rule reproduction_summary:
+    input:
+        **{name: f"results/tables/{name}.csv" for name in SUMMARY_TABLES},
+    output:
+        table=report("results/tables/reproduction_summary.csv",
+                     caption="../report/reproduction_summary.rst", category="7 Summary"),
+        digest=report("results/report/summary.md", caption="../report/summary.rst",
+                      category="7 Summary"),
+    params:
+        fidelity=FIDELITY,
+    log:
+        "results/logs/report/summary.log",
+    script:
+        "../scripts/report.py"
+
+
+ARCHIVED_CUBES = [
+    "results/cubes/drop_test.nc",
+    "results/cubes/preliminary.nc",
+    "results/cubes/preliminary_snapshot.nc",
+    "results/cubes/calibration.nc",
+    "results/cubes/tube.nc",
+    "results/cubes/space.nc",
+    *(f"results/cubes/space_snapshot_{s}.nc" for s in SPACE["sieves"]),
+]
+
+
+rule archive:
+    input:
+        ARCHIVED_CUBES,
+        ALL_OUTPUTS,
+        REPORT_OUTPUTS,
+    output:
+        ARCHIVE,
+    log:
+        "results/logs/report/archive.log",
+    script:
+        "../scripts/report.py"

@@ -1,0 +1,38 @@
+"""The report stage's rules, each one call into sievedem.summary or sievedem.archive."""
+
+job = snakemake  # noqa: F821  (provided by Snakemake)
+
+
+def summary():
+    from pathlib import Path
+
+    import pandas as pd
+
+    from sievedem import io
+    from sievedem import summary as s
+
+    tables = {name: pd.read_csv(path) for name, path in job.input.items()}
+    table = s.reproduction_summary(tables)
+    io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
+    with io.atomic_path(job.output.digest) as tmp:
+        Path(tmp).write_text(s.markdown(table, job.params.fidelity))
+
+
+def make_archive():
+    from sievedem import archive, io
+
+    files = [f for f in job.input if f.startswith("results/") and not f.endswith(".stl")]
+    config = {k: v for k, v in job.config.items() if k != "from_archive"}
+    archive.create(job.output[0], files, config)
+    io.stage_logger("archive", job.log[0]).info(
+        "archived %d files in %s", len(files), job.output[0]
+    )
+
+
+def unpack():
+    from sievedem import archive
+
+    archive.extract(job.input[0], f"results/cubes/{job.wildcards.cube}.nc", job.output[0])
+
+
+{"reproduction_summary": summary, "archive": make_archive, "unpack_cube": unpack}[job.rule]()
