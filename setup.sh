@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set-up for a fresh Debian/Ubuntu machine; safe to run again (it only adds what is missing).
-#  1. LIGGGHTS 3.8.0 from Debian's packages `liggghts` and `liggghts-doc`, unless already there;
+#  1. LIGGGHTS 3.8.0 from Debian's packages `liggghts` and `liggghts-doc`, and Debian's
+#     `chromium` (to look at the HTML report headless), unless already there;
 #  2. a virtual environment (.venv, or $SIEVEDEM_VENV), created once and then reused;
 #  3. the sievedem package with its test tools, installed into it (editable).
 set -euo pipefail
@@ -27,6 +28,12 @@ if [ ${#missing_debs[@]} -gt 0 ]; then
   as_root apt-get update -qq || fail "apt-get update failed (no access to the package registry?)"
   DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq "${missing_debs[@]}" >/dev/null \
     || fail "apt-get install ${missing_debs[*]} failed"
+fi
+if ! command -v chromium >/dev/null && command -v apt-get >/dev/null; then
+  say "installing Debian package: chromium (for tools/check_report.sh and its test)"
+  as_root apt-get update -qq || fail "apt-get update failed (no access to the package registry?)"
+  DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq --no-install-recommends chromium \
+    >/dev/null || fail "apt-get install chromium failed"
 fi
 command -v liggghts >/dev/null || fail "'liggghts' is still not on PATH after installing"
 say "LIGGGHTS: $(command -v liggghts) ($(echo | liggghts 2>/dev/null | head -n 1))"

@@ -86,6 +86,28 @@ def test_the_report_is_one_html_page_with_captions(smoke_run):
         assert caption in html, caption
 
 
+def test_the_report_renders_in_a_real_browser(smoke_run, repo, tmp_path):
+    import matplotlib.image
+
+    report = smoke_run / "results/report.html"
+    if not report.exists():
+        assert (
+            snakemake(smoke_run, "--report", str(report), "--config", "fidelity=smoke").returncode
+            == 0
+        )
+    shot = tmp_path / "report.png"
+    proc = subprocess.run(
+        [str(repo / "tools/check_report.sh"), str(report), str(shot)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    pixels = matplotlib.image.imread(shot)[..., :3]
+    drawn = (pixels < 0.9).any(axis=-1).mean()  # not a blank page: text, menus, thumbnails
+    assert drawn > 0.02, drawn
+
+
 def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
     import pandas as pd
 

@@ -310,3 +310,37 @@ def test_space_cube_table21_and_figures(smoke_run):
     figures = smoke_run / "results/figures"
     for name in ("space_efficiency", *(f"space_snapshot_{s}" for s in SPACE_SIEVES)):
         assert (figures / f"{name}.png").stat().st_size > 20_000
+
+
+def planned_jobs(smoke_run, change: str) -> dict:
+    (smoke_run / "change.yaml").write_text(change)
+    proc = snakemake(smoke_run, "-n", "--config", "fidelity=smoke", "--configfile", "change.yaml")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, re.M))
+    jobs.pop("total", None)
+    return jobs
+
+
+def test_a_figure_option_reruns_only_figure_rules(smoke_run):
+    jobs = planned_jobs(smoke_run, "figures:\n  dpi: 90\n")
+    assert set(jobs) == {
+        "preliminary_figures",
+        "calibration_figure",
+        "tube_figures",
+        "space_figure",
+        "all",
+    }, jobs
+
+
+def test_the_preliminary_restitution_reruns_only_the_preliminary_stage(smoke_run):
+    jobs = planned_jobs(smoke_run, "preliminary:\n  restitution: 0.5\n")
+    assert jobs.pop("preliminary_case") == "168"
+    assert set(jobs) <= {
+        "preliminary_cube",
+        "preliminary_snapshot",
+        "preliminary_tables",
+        "preliminary_figures",
+        "preliminary_snapshot_figure",
+        "reproduction_summary",
+        "all",
+    }, jobs

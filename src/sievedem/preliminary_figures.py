@@ -2,15 +2,11 @@
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+import pandas as pd
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from sievedem.io import atomic_path  # noqa: E402
+from sievedem.plotting import plt, save
 
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}
 COLOURS = {"flat": "tab:blue", "extruded": "tab:green"}  # the thesis's blue and green lines
@@ -143,12 +139,6 @@ def first_stroke_figure(ds: xr.Dataset, path) -> None:
     )
     fig.tight_layout()
     save(fig, path)
-
-
-def save(fig, path) -> None:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110)
-    plt.close(fig)
 
 
 def snapshot_figure(snapshot_nc, sieve_stl, box_stl, path) -> None:

@@ -3,15 +3,11 @@ the plate meeting the stream (Figures 52, 53)."""
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from sievedem.io import atomic_path  # noqa: E402
-from sievedem.tube_figures import TYPE_COLOURS  # noqa: E402
+from sievedem.plotting import plt, save
+from sievedem.tube_figures import TYPE_COLOURS
 
 
 def efficiency_figure(ds: xr.Dataset, path) -> None:
@@ -70,9 +66,7 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
     )
     ax.legend(fontsize=8, ncol=2)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=130, format="png")
-    plt.close(fig)
+    save(fig, path)
 
 
 def snapshot_figure(snapshot_nc, sieve_stl, chamber_stl, path) -> None:

@@ -3,14 +3,10 @@ counterpart of Figure 46) and theory / experiment / DEM per sieve (Tables 13-18,
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from sievedem.io import atomic_path  # noqa: E402
+from sievedem.plotting import plt, save
 
 # Figure 46's line colours: yellow, white (drawn grey), black (steel) and orange (iron ore)
 TYPE_COLOURS = {
@@ -19,12 +15,6 @@ TYPE_COLOURS = {
     "steel_pellet": "black",
     "iron_ore": "darkorange",
 }
-
-
-def _save(fig, path) -> None:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=130, format="png")
-    plt.close(fig)
 
 
 def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path) -> None:
@@ -70,7 +60,7 @@ def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path) ->
         fontsize=10,
     )
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def _extent(x, y):
@@ -111,7 +101,7 @@ def deflection_figure(ds: xr.Dataset, path) -> None:
         fontsize=10,
     )
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def _weighted_median(values, weights) -> float:
@@ -171,4 +161,4 @@ def comparison_figure(ds: xr.Dataset, path) -> None:
     axes[0, 0].legend(fontsize=7)
     fig.suptitle("Vertical tube: theory, experiment (95% Wilson) and DEM per sieve", fontsize=10)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)

@@ -1,4 +1,6 @@
 # Helpers shared by every stage: the fidelity preset and the thesis's reference data.
+import subprocess
+
 import pandas as pd
 
 from sievedem import io
@@ -32,3 +34,12 @@ def slice_of(*keys):
     for key in keys:
         section = section[key]
     return canonical(section)
+
+
+def short_commit():
+    """The checkout's short commit, for the archive's name (`nogit` outside a checkout)."""
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "nogit"

@@ -111,6 +111,7 @@ rule preliminary_figures:
             "results/figures/preliminary_first_stroke.png", "preliminary_first_stroke", "4 Preliminary grid"
         ),
     params:
+        figures=slice_of("figures"),
         shapes=PRELIM_SHAPES,
     log:
         "results/logs/preliminary/figures.log",

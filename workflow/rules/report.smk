@@ -1,11 +1,10 @@
 # Report stage: the reproduction summary, the HTML report's front page and the result archive
 # (sievedem.summary, sievedem.archive).
 import datetime
-import subprocess
+import os
 
 from sievedem import archive
 
-R = '"7 Summary"'
 report: "../report/workflow.rst"
 
 SUMMARY_TABLES = [
@@ -18,23 +17,18 @@ REPORT_OUTPUTS = [
 ]
 
 
-def short_commit():
-    """The checkout's short commit, for the archive's name (`nogit` outside a checkout)."""
-    try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "nogit"
-
-
-ARCHIVE = "results/archive/" + archive.archive_name(
-    FIDELITY, short_commit(), datetime.datetime.now(datetime.UTC).strftime("%Y%m%d")
+ARCHIVE = os.path.join(
+    "results/archive",
+    archive.archive_name(
+        FIDELITY, short_commit(), datetime.datetime.now(datetime.UTC).strftime("%Y%m%d")
+    ),
 )
 
 
 if FROM_ARCHIVE:
 
     rule unpack_cube:
+        localrule: True
         input:
             FROM_ARCHIVE,
         output:

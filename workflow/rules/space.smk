@@ -3,38 +3,7 @@ import os
 
 from sievedem import space
 
-SPACE = config["space"]
-SPACE_CASE_DIR = "results/sims/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}"
-SPACE_OUTPUTS = [
-    "results/cubes/space.nc",
-    "results/tables/table21_space.csv",
-    "results/figures/space_efficiency.png",
-    *(f"results/figures/space_snapshot_{s}.png" for s in SPACE["sieves"]),
-]
-
-
-def space_pairs():
-    """Restitution and friction per particle type, as `space.parameters` says."""
-    calibrated = None
-    if SPACE["parameters"] == "calibrated":
-        best = checkpoints.calibration_best.get().output[0]
-        calibrated = calibration.calibrated_pairs(best, CAL["method"])
-    return space.parameter_pairs(SPACE["parameters"], TABLE10, calibrated)
-
-
-def space_wildcards(particle_type, sieve, replicate=0):
-    restitution, friction = space_pairs()[particle_type]
-    return {"particle_type": particle_type, "sieve": sieve, "restitution": restitution,
-            "friction": friction, "replicate": str(replicate)}
-
-
-def space_cases():
-    return [
-        os.path.join(SPACE_CASE_DIR, "case.csv").format(**space_wildcards(pt, s, i))
-        for pt in space.PARTICLE_TYPES
-        for s in SPACE["sieves"]
-        for i in range(PRESET["replicates"])
-    ]
+# case paths and the functions listing cases: workflow/rules/cases.smk
 
 
 rule space_case:
@@ -118,6 +87,8 @@ rule space_figure:
         "results/cubes/space.nc",
     output:
         reported("results/figures/space_efficiency.png", "space_efficiency", "6 Space case"),
+    params:
+        figures=slice_of("figures"),
     log:
         "results/logs/space/figure.log",
     script:

@@ -4,76 +4,7 @@ import os
 
 from sievedem import calibration, tube
 
-TUBE_SIEVES = config["tube"]["sieves"]
-TUBE_CASE_DIR = (
-    "results/sims/tube/"
-    "{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}"
-)
-TABLE10 = tube.thesis_parameters(thesis_data("table10_best_parameters"))
-CAL = config["calibration"]
-CAL_AXES = {
-    axis: calibration.grid_values(*CAL[f"{axis}_range"], PRESET["calibration_points"])
-    for axis in ("restitution", "friction")
-}
-CAL_METHODS = calibration.METHODS if PRESET["calibration_compare_methods"] else [CAL["method"]]
-CAL_TYPES = PRESET["calibration_particle_types"]
-CAL_ROUNDS = {m: calibration.n_rounds(m, *CAL_AXES.values()) for m in CAL_METHODS}
-CAL_DIR = "results/calibration/{method}/{particle_type}"
-TUBE_OUTPUTS = [
-    "results/cubes/tube.nc",
-    "results/tables/table18_tube_dem.csv",
-    "results/tables/table22_experiment_vs_dem.csv",
-    "results/cubes/calibration.nc",
-    "results/tables/calibration_best.csv",
-    *(f"results/figures/calibration_{pt}.png" for pt in CAL_TYPES),
-    "results/figures/deflection_angles.png",
-    "results/figures/tube_comparison.png",
-]
-
-
-def tube_cases(pairs, releases, file="case.csv"):
-    """Case files for {particle_type: (restitution, friction)} on every sieve and replicate."""
-    return [
-        os.path.join(TUBE_CASE_DIR, file).format(
-            particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=i
-        )
-        for pt, (e, mu) in pairs.items()
-        for s in TUBE_SIEVES
-        for r in releases
-        for i in range(PRESET["replicates"])
-    ]
-
-
-def calibration_plans(method, particle_type, rounds):
-    """The plan files of a search's first `rounds` rounds (each round a checkpoint)."""
-    return [
-        checkpoints.calibration_round.get(
-            method=method, particle_type=particle_type, round=str(k)
-        ).output[0]
-        for k in range(rounds)
-    ]
-
-
-def calibration_cases(method, particle_type, rounds):
-    """The batch cases the plans of a search's first `rounds` rounds ask for."""
-    plans = calibration_plans(method, particle_type, rounds)
-    if not plans:
-        return []
-    pairs = calibration.read_plans(plans)
-    return [
-        path
-        for e, mu in zip(pairs.restitution, pairs.friction, strict=True)
-        for path in tube_cases(
-            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))}, ["batch"]
-        )
-    ]
-
-
-def calibrated_cases(file="case.csv"):
-    """Both releases at each calibrated pair (calibration.method's, from calibration_best)."""
-    best = checkpoints.calibration_best.get().output[0]
-    return tube_cases(calibration.calibrated_pairs(best, CAL["method"]), tube.RELEASES, file)
-
+# case paths and the functions listing cases: workflow/rules/cases.smk
 
 rule tube_case:
     input:
@@ -146,7 +77,8 @@ rule calibration_search:
 
 rule calibration_cube:
     input:
-        searches=unless_archived([CAL_DIR.format(method=m, particle_type=pt) + "/runs.csv"
+        searches=unless_archived([os.path.join(CAL_DIR, "runs.csv").format(
+                                      method=m, particle_type=pt)
                                   for m in CAL_METHODS for pt in CAL_TYPES]),
         table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
@@ -179,6 +111,8 @@ rule calibration_figure:
         "results/cubes/calibration.nc",
     output:
         reported("results/figures/calibration_{particle_type}.png", "calibration_figure", "5 Vertical tube and calibration"),
+    params:
+        figures=slice_of("figures"),
     log:
         "results/logs/calibration/figure_{particle_type}.log",
     wildcard_constraints:
@@ -228,6 +162,8 @@ rule tube_figures:
     output:
         angles=reported("results/figures/deflection_angles.png", "deflection_angles", "5 Vertical tube and calibration"),
         comparison=reported("results/figures/tube_comparison.png", "tube_comparison", "5 Vertical tube and calibration"),
+    params:
+        figures=slice_of("figures"),
     log:
         "results/logs/tube/figures.log",
     script:

@@ -5,7 +5,7 @@ description: >
 type: object
 additionalProperties: false
 required: [fidelity, presets, materials, particle_types, theory, drop_test, preliminary, tube,
-           calibration, space, geometry]
+           calibration, space, figures, geometry]
 
 definitions:
   positive:
@@ -354,6 +354,16 @@ properties:
       insertion_window_s: {$ref: "#/definitions/positive"}
       fill_time_s: {$ref: "#/definitions/positive"}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
+
+  figures:
+    type: object
+    additionalProperties: false
+    required: [dpi]
+    properties:
+      dpi:
+        type: integer
+        minimum: 50
+        maximum: 600
 
   geometry:
     type: object

@@ -58,8 +58,9 @@ def tables():
 def figures():
     import xarray as xr
 
-    from sievedem import preliminary_figures
+    from sievedem import plotting, preliminary_figures
 
+    plotting.configure(job.params.figures)
     with xr.open_dataset(job.input[0]) as ds:
         for shape, path in zip(job.params.shapes, job.output.efficiency, strict=True):
             preliminary_figures.efficiency_figure(ds, shape, path)

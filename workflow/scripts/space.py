@@ -55,8 +55,9 @@ def table():
 def figure():
     import xarray as xr
 
-    from sievedem import space_figures
+    from sievedem import plotting, space_figures
 
+    plotting.configure(job.params.figures)
     with xr.open_dataset(job.input[0]) as ds:
         space_figures.efficiency_figure(ds, job.output[0])
 

@@ -87,8 +87,9 @@ def calibration_figure():
 
     import xarray as xr
 
-    from sievedem import tube_figures
+    from sievedem import plotting, tube_figures
 
+    plotting.configure(job.params.figures)
     with xr.open_dataset(job.input[0]) as ds:
         method = json.loads(ds.attrs["config_json"])["method"]
         tube_figures.calibration_figure(ds, job.wildcards.particle_type, method, job.output[0])
@@ -123,8 +124,9 @@ def tables():
 def figures():
     import xarray as xr
 
-    from sievedem import tube_figures
+    from sievedem import plotting, tube_figures
 
+    plotting.configure(job.params.figures)
     with xr.open_dataset(job.input[0]) as ds:
         tube_figures.deflection_figure(ds, job.output.angles)
         tube_figures.comparison_figure(ds, job.output.comparison)

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# CI: the smoke study through `--executor slurm` on a real one-node SLURM cluster on localhost.
+# Installs Debian's slurm-wlm and munge if missing, starts munged, slurmctld and slurmd (no
+# systemd here), runs `snakemake --profile profiles/slurm` on a throw-away copy of the workflow,
+# and stops the daemons by their PIDs, whatever happens.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+REPO=$PWD
+say() { echo "slurm-smoke: $*"; }
+
+if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
+  say "installing Debian packages slurm-wlm and munge"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge \
+    >/dev/null
+fi
+
+# the job-step plugin strips SLURM_CONF, so the config must be at the default path
+mkdir -p /etc/slurm /var/spool/slurmctld /var/spool/slurmd /var/log/slurm /run/munge
+cat > /etc/slurm/slurm.conf <<CONF
+ClusterName=sievedem
+SlurmctldHost=localhost
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+AccountingStorageType=accounting_storage/none
+JobAcctGatherType=jobacct_gather/none
+MpiDefault=none
+ReturnToService=2
+StateSaveLocation=/var/spool/slurmctld
+SlurmdSpoolDir=/var/spool/slurmd
+SlurmctldPidFile=/run/slurmctld.pid
+SlurmdPidFile=/run/slurmd.pid
+SlurmctldLogFile=/var/log/slurm/slurmctld.log
+SlurmdLogFile=/var/log/slurm/slurmd.log
+NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 RealMemory=4000 State=UNKNOWN
+PartitionName=main Nodes=localhost Default=YES MaxTime=INFINITE State=UP
+CONF
+[ -s /etc/munge/munge.key ] || { mkdir -p /etc/munge; dd if=/dev/urandom bs=1 count=1024 \
+  of=/etc/munge/munge.key 2>/dev/null; }
+chown -R munge:munge /etc/munge /run/munge /var/lib/munge /var/log/munge 2>/dev/null || true
+chmod 0400 /etc/munge/munge.key
+
+pids=()
+stop() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  say "stopped the daemons (${pids[*]})"
+}
+trap stop EXIT
+runuser -u munge -- munged
+pids+=("$(cat /run/munge/munged.pid)")
+slurmctld
+slurmd
+for _ in $(seq 1 50); do
+  [ -s /run/slurmctld.pid ] && [ -s /run/slurmd.pid ] && sinfo -h -o %t 2>/dev/null \
+    | grep -qx idle && break
+  sleep 0.2
+done
+pids+=("$(cat /run/slurmctld.pid)" "$(cat /run/slurmd.pid)")
+sinfo -h -o %t | grep -qx idle || { say "the node did not come up"; exit 1; }
+say "cluster up: $(sinfo -h -o '%P %D %c %m %t')"
+
+work=$(mktemp -d)
+for part in Snakefile workflow config resources profiles; do cp -r "$REPO/$part" "$work/"; done
+cd "$work"
+start=$(date +%s)
+"$REPO/.venv/bin/snakemake" --profile profiles/slurm --config fidelity=smoke
+say "smoke study through SLURM done in $(( $(date +%s) - start )) s in $work"
+test -s results/cubes/space.nc && test -s results/tables/reproduction_summary.csv
