@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # CI: the smoke study through `--executor slurm` on a real one-node SLURM cluster on localhost.
 # Installs Debian's slurm-wlm and munge if missing, starts munged, slurmctld and slurmd (no
-# systemd here), runs `snakemake --profile profiles/slurm` on a throw-away copy of the workflow,
-# and stops the daemons by their PIDs, whatever happens.
+# systemd here), runs `snakemake --profile profiles/slurm` on a copy of the workflow in DIR
+# (default: a new temporary folder), and stops the daemons by their PIDs, whatever happens.
+# Usage: .ci/slurm_smoke.sh [DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$PWD
@@ -64,7 +65,8 @@ pids+=("$(cat /run/slurmctld.pid)" "$(cat /run/slurmd.pid)")
 sinfo -h -o %t | grep -qx idle || { say "the node did not come up"; exit 1; }
 say "cluster up: $(sinfo -h -o '%P %D %c %m %t')"
 
-work=$(mktemp -d)
+work=${1:-$(mktemp -d)/wf}
+mkdir -p "$work"
 for part in Snakefile workflow config resources profiles; do cp -r "$REPO/$part" "$work/"; done
 cd "$work"
 start=$(date +%s)

@@ -26,7 +26,7 @@ presets:
     replicates: 1
     calibration_points: 5
     calibration_particle_types: [yellow_pellet]
-    calibration_compare_methods: true
+    calibration_compare_methods: false
 
 # Material constants shared by every stage.
 materials:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -38,10 +39,17 @@ def workdir(tmp_path) -> Path:
 
 @pytest.fixture(scope="session")
 def smoke_run(tmp_path_factory) -> Path:
-    """One real `snakemake -j2 --config fidelity=smoke` of the whole DAG, shared by tests."""
-    wf = copy_workflow(tmp_path_factory.mktemp("smoke") / "wf")
+    """One real `snakemake -j2 --config fidelity=smoke` of the whole DAG, shared by tests.
+
+    CI first runs the smoke study through SLURM (.ci/slurm_smoke.sh) and names its folder in
+    SIEVEDEM_SMOKE_RUN: then the local run here must find nothing left to do.
+    """
+    done = os.environ.get("SIEVEDEM_SMOKE_RUN")
+    wf = Path(done) if done else copy_workflow(tmp_path_factory.mktemp("smoke") / "wf")
     proc = snakemake(wf, "-j2", "--config", "fidelity=smoke")
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    if done:
+        assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout
     return wf
 
 

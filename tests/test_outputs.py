@@ -1,9 +1,9 @@
 """What users live with: the report, the archive and remaking everything from it."""
 
 import re
-import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -46,8 +46,9 @@ def test_the_archive_is_named_verified_and_complete(archived):
     ):
         assert member in names, member
     assert archive.config_of(archived)["fidelity"] == "smoke"
+    command = Path(sys.executable).with_name("sievedem")  # the console script setup.sh installs
     proc = subprocess.run(
-        [str(shutil.which("sievedem") or sys.executable), "archive", "verify", str(archived)],
+        [str(command), "archive", "verify", str(archived)],
         capture_output=True,
         text=True,
     )

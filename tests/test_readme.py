@@ -21,4 +21,9 @@ def test_ci_runs_setup_then_exactly_the_readme_test_command(repo):
         for ln in (repo / ".ci/run").read_text().splitlines()
         if ln and not ln.startswith(("#", "set ", "cd "))
     ]
-    assert lines == ["./setup.sh", commands(repo)[1]]
+    assert lines[0] == "./setup.sh" and lines[-1] == commands(repo)[1]
+    # between them only the SLURM smoke study, whose folder the tests then check
+    assert lines[1:-1] == [
+        'export SIEVEDEM_SMOKE_RUN="$(mktemp -d)/wf"',
+        '.ci/slurm_smoke.sh "$SIEVEDEM_SMOKE_RUN"',
+    ]

@@ -270,16 +270,15 @@ def test_calibration_searches_and_best_pairs(smoke_run):
         "n_runs",
         "method",
     ]
-    # smoke compares both methods on one particle type; the grid runs all 5 x 5 pairs x 4 sieves
-    assert sorted(best.method) == ["adaptive", "grid"]
+    # smoke runs the adaptive search (two checkpoint rounds on 5 x 5) on one particle type
+    assert list(best.method) == ["adaptive"] and list(best.particle_type) == ["yellow_pellet"]
     runs = best.set_index("method").n_runs
-    assert runs["grid"] == 100 and runs["adaptive"] < runs["grid"]
+    assert 9 * 4 < runs["adaptive"] < 25 * 4  # more than the first round, less than the grid
     with xr.open_dataset(smoke_run / "results/cubes/calibration.nc") as ds:
         assert set(ds.dem_passed_pct.dims) == {"particle_type", "sieve", "restitution", "friction"}
         ran = ds.evaluated.sel(search_method="adaptive").sum().item()
         assert ran * 4 == runs["adaptive"]
-        # the adaptive search ran only pairs of the grid, and left the rest NaN in its view
-        assert ds.evaluated.sel(search_method="grid").all()
+        assert int(ds.dem_passed_pct.notnull().sum()) == runs["adaptive"]  # the rest is NaN
     with xr.open_dataset(smoke_run / "results/cubes/tube.nc") as ds:
         calibrated = ds.sel(parameter_set="calibrated", particle_type="yellow_pellet")
         row = best.set_index("method").loc["adaptive"]
