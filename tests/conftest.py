@@ -41,15 +41,17 @@ def workdir(tmp_path) -> Path:
 def smoke_run(tmp_path_factory) -> Path:
     """One real `snakemake -j2 --config fidelity=smoke` of the whole DAG, shared by tests.
 
-    CI first runs the smoke study through SLURM (.ci/slurm_smoke.sh) and names its folder in
-    SIEVEDEM_SMOKE_RUN: then the local run here must find nothing left to do.
+    CI first runs the drop-test, tube and space stages through SLURM (.ci/slurm_smoke.sh) and
+    names its folder in SIEVEDEM_SMOKE_RUN: the local run here then finishes the rest of the
+    study there and must accept every case SLURM ran (none of them is run again).
     """
     done = os.environ.get("SIEVEDEM_SMOKE_RUN")
     wf = Path(done) if done else copy_workflow(tmp_path_factory.mktemp("smoke") / "wf")
     proc = snakemake(wf, "-j2", "--config", "fidelity=smoke")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     if done:
-        assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout
+        for rule in ("drop_test_case", "tube_case", "space_case", "calibration_round"):
+            assert f"rule {rule}:" not in proc.stdout, f"{rule} ran again after SLURM"
     return wf
 
 

@@ -146,7 +146,9 @@ def run_case(
     start = time.perf_counter()
     try:
         # errors="replace": this build prints stray non-UTF-8 bytes after some errors
-        proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True, errors="replace")
+        proc = subprocess.run(
+            cmd, cwd=work, capture_output=True, text=True, errors="replace", env=_serial_env()
+        )
     except FileNotFoundError as exc:
         raise LiggghtsError(f"case {case}: cannot start LIGGGHTS ({exc}); run ./setup.sh") from exc
     wall = time.perf_counter() - start
@@ -188,6 +190,13 @@ def run_case(
         liggghts_version=_version(stdout),
         input_sha256=hashlib.sha256(script.encode()).hexdigest(),
     )
+
+
+def _serial_env() -> dict:
+    """The environment without SLURM's and PMI's variables: Debian's LIGGGHTS is linked with
+    OpenMPI, which inside a SLURM job step tries to join it and fails ("OPAL ERROR:
+    Unreachable"); without them it runs as the serial singleton every case is."""
+    return {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
 
 
 def read_massflow(path):

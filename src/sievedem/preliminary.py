@@ -16,6 +16,7 @@ import pandas as pd
 from sievedem import liggghts
 
 STAGE = "preliminary"
+FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26
 PASSED = "passed.txt"
 FINAL = "final.dump"  # also a declared output: Figure 22's snapshot reads it
 MESHES = ("box.stl", "sieve.stl", "counting_plane.stl")

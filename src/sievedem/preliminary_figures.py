@@ -7,8 +7,8 @@ import pandas as pd
 import xarray as xr
 
 from sievedem.plotting import plt, save
+from sievedem.preliminary import FIGURE_NUMBER
 
-FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}
 COLOURS = {"flat": "tab:blue", "extruded": "tab:green"}  # the thesis's blue and green lines
 
 

@@ -1,7 +1,7 @@
 # Preliminary stage (Section 2.2): the 168-case sieve-box grid in LIGGGHTS (sievedem.preliminary).
 import os
 
-from sievedem import preliminary, preliminary_figures
+from sievedem import preliminary
 
 PRELIM = config["preliminary"]
 PRELIM_CASES = preliminary.case_grid(PRELIM, PRESET["replicates"])
@@ -9,7 +9,7 @@ PRELIM_CASE_DIR = (
     "results/sims/preliminary/"
     "{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}"
 )
-FIGURE_NUMBERS = preliminary_figures.FIGURE_NUMBER
+FIGURE_NUMBERS = preliminary.FIGURE_NUMBER
 PRELIM_SHAPES = [s for s in FIGURE_NUMBERS if s in PRELIM["shapes"]]
 PRELIM_FIGURES = [f"results/figures/fig{FIGURE_NUMBERS[s]}_{s}.png" for s in PRELIM_SHAPES]
 RENDER_CASE = {k: f"{v:g}" if isinstance(v, float) else str(v)
