@@ -41,7 +41,7 @@ def workdir(tmp_path) -> Path:
 def smoke_run(tmp_path_factory) -> Path:
     """One real `snakemake -j2 --config fidelity=smoke` of the whole DAG, shared by tests.
 
-    CI first runs the drop-test, tube and space stages through SLURM (.ci/slurm_smoke.sh) and
+    CI first runs the drop test and the space stage through SLURM (.ci/slurm_smoke.sh) and
     names its folder in SIEVEDEM_SMOKE_RUN: the local run here then finishes the rest of the
     study there and must accept every case SLURM ran (none of them is run again).
     """
@@ -50,7 +50,7 @@ def smoke_run(tmp_path_factory) -> Path:
     proc = snakemake(wf, "-j2", "--config", "fidelity=smoke")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     if done:
-        for rule in ("drop_test_case", "tube_case", "space_case", "calibration_round"):
+        for rule in ("drop_test_case", "space_case"):
             assert f"rule {rule}:" not in proc.stdout, f"{rule} ran again after SLURM"
     return wf
 
