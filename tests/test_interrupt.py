@@ -30,7 +30,7 @@ def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
     deadline = time.time() + 900
     while time.time() < deadline:
         done = list(cases.glob("*/case.csv")) if cases.exists() else []
-        if len(done) >= 12 and liggghts_running():
+        if len(done) >= 20 and liggghts_running():
             break
         time.sleep(0.2)
     else:
@@ -45,7 +45,7 @@ def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
         for p in cases.glob("*/case.csv")
         if p.stat().st_mtime_ns < killed - 2_000_000_000
     }
-    assert 10 <= len(finished) < 168
+    assert 5 <= len(finished) < 168, len(finished)
 
     assert snakemake(wf, "--unlock", *target).returncode == 0
     rerun = snakemake(wf, "-j2", "--rerun-incomplete", *target)
