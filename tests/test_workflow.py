@@ -178,6 +178,7 @@ def test_a_space_edit_reruns_only_the_space_stage(smoke_run):
         "space_table",
         "space_figure",
         "space_snapshot_figure",
+        "reproduction_summary",
         "all",
     }, jobs
 
