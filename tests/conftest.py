@@ -59,3 +59,17 @@ def snakemake(workdir: Path, *args: str, timeout: float = 1800) -> subprocess.Co
     return subprocess.run(
         [SNAKEMAKE, *args], cwd=workdir, capture_output=True, text=True, timeout=timeout
     )
+
+
+def liggghts_preamble(domain: str, n_types: int) -> list[str]:
+    """The opening lines every tiny LIGGGHTS check script here needs."""
+    return [
+        "atom_style sphere",
+        "atom_modify map array sort 0 0",
+        "boundary f f f",
+        "newton off",
+        "communicate single vel yes",
+        "units si",
+        f"region domain block {domain} units box",
+        f"create_box {n_types} domain",
+    ]

@@ -6,6 +6,7 @@ import pytest
 import trimesh
 import yaml
 
+from conftest import liggghts_preamble
 from sievedem import geometry, iron_ore
 from sievedem.geometry import GeometryError
 
@@ -235,20 +236,6 @@ def test_multisphere_file_is_in_metres_with_the_scale_applied(tmp_path, geo):
     assert rows.shape == (len(spheres), 4)
     assert rows[:, 3].min() == pytest.approx(2 * 0.28e-3)
     assert 2 * rows[:, 3].max() == pytest.approx(2 * 3.20e-3)
-
-
-def liggghts_preamble(domain: str, n_types: int) -> list[str]:
-    """The opening lines every tiny LIGGGHTS check script here needs."""
-    return [
-        "atom_style sphere",
-        "atom_modify map array sort 0 0",
-        "boundary f f f",
-        "newton off",
-        "communicate single vel yes",
-        "units si",
-        f"region domain block {domain} units box",
-        f"create_box {n_types} domain",
-    ]
 
 
 @pytest.mark.liggghts

@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from conftest import liggghts_preamble
 from sievedem import geometry, iron_ore, tube
 
 
@@ -138,14 +139,7 @@ def aimed_sphere_z(sieve_mesh, folder, x_mm, y_mm, diameter_mm=6.0):
     lo, hi = sieve_mesh.bounds[0] - 0.02, sieve_mesh.bounds[1] + 0.02
     script = "\n".join(
         [
-            "atom_style sphere",
-            "atom_modify map array sort 0 0",
-            "boundary f f f",
-            "newton off",
-            "communicate single vel yes",
-            "units si",
-            f"region domain block {lo[0]} {hi[0]} {lo[1]} {hi[1]} -0.1 0.1 units box",
-            "create_box 2 domain",
+            *liggghts_preamble(f"{lo[0]} {hi[0]} {lo[1]} {hi[1]} -0.1 0.1", 2),
             "neighbor 0.002 bin",
             "fix m1 all property/global youngsModulus peratomtype 5e6 5e6",
             "fix m2 all property/global poissonsRatio peratomtype 0.3 0.3",

@@ -243,18 +243,7 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
         counted[a, b], inserted[a, b] = rows.counted.sum(), n
         restitution[a], friction[a] = rows.restitution.iloc[0], rows.friction.iloc[0]
     theory_pct = np.array(
-        [
-            100
-            * theory.passing_probability(
-                s,
-                probability["aperture_mm"],
-                probability["particle_mm"],
-                probability["bar_mm"],
-                probability["angle_deg"],
-                probability["aspect_ratio"],
-            )
-            for s in sieves
-        ]
+        [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
     )
     t21 = pd.read_csv(table21_csv).set_index(["row", "sieve"]).value_pct
     thesis = np.array([[t21[(pt, s)] for s in sieves] for pt in types])

@@ -101,7 +101,8 @@ def probability_inputs(probability: dict, experiment_sieves: dict) -> dict:
     }
 
 
-def _probability_pct(shape: str, particle_mm: float, p: dict) -> float:
+def probability_pct(shape: str, particle_mm: float, p: dict) -> float:
+    """Eq. 2-5 in percent, for the aperture, bar and angle of `p` (a `probability_inputs`)."""
     return 100.0 * passing_probability(
         shape, p["aperture_mm"], particle_mm, p["bar_mm"], p["angle_deg"], p["aspect_ratio"]
     )
@@ -116,7 +117,7 @@ def probability_table(p: dict) -> pd.DataFrame:
             "particle_mm": p["particle_mm"],
             "bar_mm": p["bar_mm"],
             "angle_deg": p["angle_deg"],
-            "probability_pct": _probability_pct(shape, p["particle_mm"], p),
+            "probability_pct": probability_pct(shape, p["particle_mm"], p),
         }
         for shape in SHAPES
     )
@@ -161,8 +162,8 @@ def bounding_sphere_probabilities(spheres: pd.DataFrame, p: dict) -> pd.DataFram
             "sieve": shape,
             "min_sphere_mm": r.min_sphere_mm,
             "max_sphere_mm": r.max_sphere_mm,
-            "p_min_sphere_pct": _probability_pct(shape, r.min_sphere_mm, p),
-            "p_max_sphere_pct": _probability_pct(shape, r.max_sphere_mm, p),
+            "p_min_sphere_pct": probability_pct(shape, r.min_sphere_mm, p),
+            "p_max_sphere_pct": probability_pct(shape, r.max_sphere_mm, p),
         }
         for r in spheres.itertuples()
         for shape in SHAPES
@@ -223,6 +224,6 @@ def experiment_efficiency_table(
         row["thesis_batch_mean_pct"] = means.set_index(["particle_type", "sieve"]).loc[
             (particle_type, sieve), "average_success_pct"
         ]
-        row["theory_pct"] = _probability_pct(sieve, p["particle_mm"], p)
+        row["theory_pct"] = probability_pct(sieve, p["particle_mm"], p)
         rows.append(row)
     return pd.DataFrame(rows)

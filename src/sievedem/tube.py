@@ -331,18 +331,7 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
                 exp[a, b, c] = 100 * k / n
                 exp_lo[a, b, c], exp_hi[a, b, c] = (100 * v for v in wilson_interval(k, n))
     theory_pct = np.array(
-        [
-            100
-            * theory.passing_probability(
-                s,
-                probability["aperture_mm"],
-                probability["particle_mm"],
-                probability["bar_mm"],
-                probability["angle_deg"],
-                probability["aspect_ratio"],
-            )
-            for s in sieves
-        ]
+        [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
     )
     t18 = pd.read_csv(thesis["table18"]).set_index(["row", "sieve"]).value_pct
     thesis_dem = np.array([[t18[(pt, s)] for s in sieves] for pt in PARTICLE_TYPES])
