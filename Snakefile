@@ -15,8 +15,12 @@ configfile: "config/config.yaml"
 
 if config.get("from_archive"):  # remake every figure and table from an archive's cubes
     source = config["from_archive"]
+    try:
+        archived = archive.config_of(source)
+    except archive.ArchiveError as error:
+        sys.exit(str(error))
     config.clear()
-    config.update(archive.config_of(source), from_archive=source)
+    config.update(archived, from_archive=source)
 os.environ.setdefault("SIEVEDEM_COMMAND", " ".join(sys.argv))  # for the cubes' history
 
 try:

@@ -36,7 +36,7 @@ if ! command -v chromium >/dev/null && command -v apt-get >/dev/null; then
     >/dev/null || fail "apt-get install chromium failed"
 fi
 command -v liggghts >/dev/null || fail "'liggghts' is still not on PATH after installing"
-say "LIGGGHTS: $(command -v liggghts) ($(echo | liggghts 2>/dev/null | head -n 1))"
+say "LIGGGHTS: $(command -v liggghts) ($(cd "${TMPDIR:-/tmp}" && echo | liggghts -log none 2>/dev/null | head -n 1))"
 
 "$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
   || fail "$PYTHON is $("$PYTHON" --version 2>&1); sievedem needs Python >= 3.11 (set PYTHON=...)"

@@ -140,6 +140,15 @@ space:
   fill_time_s: 1.2                                       # our choice: sieve waits until all are in
   neighbor_skin_mm: 2.0                                  # as the tube case
 
+# The longest one LIGGGHTS case may run, in minutes, before it is killed and fails (its rule's
+# `runtime` resource, which the SLURM profile also requests): about 5x the slowest case of each
+# stage at thesis fidelity in bench/ and results/benchmarks/.
+case_runtime_min:
+  drop_test: 5                     # our choice: thesis fidelity takes about 1 s
+  preliminary: 15                  # our choice: up to about 150 s (extruded, 1800 particles)
+  tube: 5                          # our choice: up to about 10 s (iron ore, batch)
+  space: 5                         # our choice: up to about 20 s
+
 # Figures (matplotlib): presentation only, so editing this reruns figure rules and nothing else.
 figures:
   dpi: 130                                               # our choice: resolution of every chart

@@ -52,7 +52,25 @@ def smoke_run(tmp_path_factory) -> Path:
     if done:
         for rule in ("drop_test_case", "space_case"):
             assert f"rule {rule}:" not in proc.stdout, f"{rule} ran again after SLURM"
+        stale = stale_cubes(wf)
+        assert not stale, f"SIEVEDEM_SMOKE_RUN={done} holds cubes of other code: {stale}"
     return wf
+
+
+def stale_cubes(wf: Path) -> dict[str, str | None]:
+    """Cubes in `wf` whose provenance commit is not the commit under test (name -> commit)."""
+    import xarray as xr
+
+    from sievedem.cube import history_commit
+
+    head = subprocess.run(
+        ["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True
+    ).stdout.strip()
+    found = {}
+    for path in sorted((wf / "results/cubes").glob("*.nc")):
+        with xr.open_dataset(path) as ds:
+            found[path.name] = history_commit(ds.attrs.get("history", ""))
+    return {name: commit for name, commit in found.items() if commit != head}
 
 
 def snakemake(workdir: Path, *args: str, timeout: float = 1800) -> subprocess.CompletedProcess:

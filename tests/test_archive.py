@@ -11,16 +11,20 @@ import xarray as xr
 from sievedem import archive, cube
 
 
-def make(tmp_path, name, passed):
+def make(tmp_path, name, passed, angles=(0.0, 45.0), fidelity="smoke", config=None):
     root = tmp_path / name
     (root / "results/cubes").mkdir(parents=True)
     (root / "results/tables").mkdir(parents=True)
-    ds = xr.Dataset({"passed_pct": cube.variable(np.array(passed), ["case"], "percent", "p")})
+    ds = xr.Dataset(
+        {"passed_pct": cube.variable(np.array(passed), ["stroke_angle_deg"], "percent", "p")},
+        coords={"stroke_angle_deg": list(angles)},
+        attrs={"fidelity": fidelity, "config_sha256": fidelity * 3},
+    )
     cube.write(ds, root / "results/cubes/x.nc")
     (root / "results/tables/x.csv").write_text("a,b\n1,2\n")
     path = tmp_path / f"{name}.tar.gz"
     files = ["results/cubes/x.nc", "results/tables/x.csv"]
-    archive.create(path, files, {"fidelity": "smoke"}, root=root)
+    archive.create(path, files, config or {"fidelity": fidelity}, root=root)
     return path
 
 
@@ -61,3 +65,52 @@ def test_diff_names_the_variable_and_the_size_of_the_difference(tmp_path):
     ]
     proc = cli("diff", str(a), str(b))
     assert proc.returncode == 1 and "passed_pct" in proc.stdout
+
+
+def test_diff_compares_coordinates_fidelity_and_config(tmp_path):
+    a = make(tmp_path, "a", [10.0, 20.0])
+    b = make(tmp_path, "b", [10.0, 20.0], angles=(0.0, 30.0))
+    assert archive.diff(a, b) == [
+        "results/cubes/x.nc coordinate stroke_angle_deg: 1 of 2 values differ, "
+        "max |difference| 15"
+    ]
+    c = make(tmp_path, "c", [10.0, 20.0], fidelity="demo")
+    lines = archive.diff(a, c)
+    assert "config.yaml: fidelity differs" in lines
+    assert "results/cubes/x.nc attribute fidelity: smoke vs demo" in lines
+    assert any("attribute config_sha256" in line for line in lines)
+    proc = cli("diff", str(a), str(c))
+    assert proc.returncode == 1 and "identical" not in proc.stdout
+
+
+def not_archives(tmp_path):
+    """(path, why) for every way a file can fail to be a sievedem archive."""
+    good = make(tmp_path, "good", [1.0, 2.0])
+    data = good.read_bytes()
+    (tmp_path / "plain.txt").write_text("not an archive\n")
+    (tmp_path / "cut.tar.gz").write_bytes(data[: len(data) // 2])
+    foreign = tmp_path / "foreign.tar.gz"
+    with tarfile.open(foreign, "w:gz") as tar:
+        info = tarfile.TarInfo("notes.txt")
+        info.size = 2
+        tar.addfile(info, io.BytesIO(b"hi"))
+    (tmp_path / "folder").mkdir()
+    return [
+        (tmp_path / "missing.tar.gz", "no such file"),
+        (tmp_path / "folder", "a directory"),
+        (tmp_path / "plain.txt", "not a gzip file"),
+        (tmp_path / "cut.tar.gz", "truncated or damaged"),
+        (foreign, "no config.yaml or MANIFEST.sha256 in it"),
+    ]
+
+
+def test_an_unreadable_archive_is_one_line_for_every_command(tmp_path):
+    good = make(tmp_path, "ok", [1.0, 2.0])
+    for path, why in not_archives(tmp_path):
+        expected = f"FAILED {path}: not a readable sievedem archive ({why}"
+        for args in (["verify", str(path)], ["diff", str(path), str(good)]):
+            proc = cli(*args)
+            assert proc.returncode == 1, (args, proc.stderr)
+            assert proc.stderr.strip().startswith(expected), (args, proc.stderr)
+            assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+            assert "Traceback" not in proc.stderr

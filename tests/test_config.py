@@ -52,7 +52,7 @@ BAD_CONFIGS = [
     ({"presets": {"demo": {"replicates": 0}}}, ["presets.demo.replicates = 0", ">= 1"]),
     (
         {"calibration": {"restitution_range": [0.9, 0.1]}},
-        ["calibration.restitution_range", "low <= high"],
+        ["calibration.restitution_range", "low < high"],
     ),
     ({"tube": {"sieves": ["square", "hexagonal"]}}, ['tube.sieves[1] = "hexagonal"', "oval"]),
     (
@@ -97,13 +97,92 @@ BAD_CONFIGS = [
         ],
     ),
     ({"geometry": {"circle_segments": 10}}, ["geometry.circle_segments = 10", "multiple of 4"]),
+    # issue 13: wrong physics and cross-key problems, each found when the config loads
+    ({"preliminary": {"timestep_s": 0.005}}, ["preliminary.timestep_s = 0.005", "3971%", "55%"]),
+    ({"tube": {"timestep_s": 4.0e-5}}, ["tube.timestep_s", "iron_ore", "Rayleigh"]),
+    ({"space": {"timestep_s": 1.0e-4}}, ["space.timestep_s", "Rayleigh"]),
+    ({"drop_test": {"timestep_s": 2.0e-4}}, ["drop_test.timestep_s", "yellow_pellet"]),
+    ({"preliminary": {"timestep_s": "5e-6"}}, ['"5e-6"', "write 5.0e-6: YAML reads 5e-6 as text"]),
+    (
+        {"calibration": {"restitution_range": [0.5, 0.5]}},
+        ["calibration.restitution_range = [0.5, 0.5]", "low < high"],
+    ),
+    (
+        {"preliminary": {"stroke_angles_deg": [10, 10.0000001]}},
+        ["preliminary.stroke_angles_deg", "both become `10`"],
+    ),
+    (
+        {"preliminary": {"particle_counts": [200, 200.0, 600]}},
+        ["preliminary.particle_counts = [200, 200, 600]", "without repeated items"],
+    ),
+    (
+        {"preliminary": {"render_case": {"stroke_angle_deg": 50}}},
+        ["preliminary.render_case.stroke_angle_deg = 50", "0, 15, 30, 45, 60, 75, 90"],
+    ),
+    (
+        {"preliminary": {"render_case": {"shape": "oval", "n_particles": 5400}}},
+        ["preliminary.render_case.n_particles = 5400", "200, 600, 1800"],
+    ),
+    (
+        {"preliminary": {"particle_diameters_mm": [5.0, 6.0]}},
+        ["preliminary.particle_diameters_mm = [5.0, 6.0]", "straddle the cut size"],
+    ),
+    (
+        {"preliminary": {"particle_diameters_mm": [2.0, 4.0]}},
+        ["preliminary.particle_diameters_mm", "none equal"],
+    ),
+    (
+        {"geometry": {"zero_g_chamber": {"inlet_mm": [300.0, 200.0]}}},
+        ["geometry.zero_g_chamber.inlet_mm = [300.0, 200.0]", "start < end"],
+    ),
+    (
+        {"geometry": {"zero_g_chamber": {"counting_plane_mm": 250.0}}},
+        ["geometry.zero_g_chamber.counting_plane_mm = 250.0", "beyond the inlet"],
+    ),
+    (
+        {"geometry": {"zero_g_chamber": {"sieve_start_mm": 250.0}}},
+        ["geometry.zero_g_chamber.sieve_start_mm = 250.0", "between the chamber's closed end"],
+    ),
+    (
+        {"geometry": {"experiment_sieves": {"layouts": {"square": {"margin_mm": 90.0}}}}},
+        [
+            "geometry.experiment_sieves.layouts.square.margin_mm",
+            "experiment/square_flat",
+            "less than one aperture",
+        ],
+    ),
+    ({"space": {"fill_time_s": 0.5}}, ["space.fill_time_s = 0.5", "raise space.fill_time_s"]),
 ]
 
 
-@pytest.mark.workflow
+def merged(repo, override: dict) -> dict:
+    """The shipped config with `override` merged in, as `--configfile` merges it."""
+    from snakemake.utils import update_config
+
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    update_config(config, override)
+    return config
+
+
 @pytest.mark.parametrize(
     "override, expected", BAD_CONFIGS, ids=[str(i) for i in range(len(BAD_CONFIGS))]
 )
+def test_bad_config_is_one_line(repo, override, expected):
+    with pytest.raises(ConfigError) as err:
+        validate_config(merged(repo, override), repo / SCHEMA)
+    lines = str(err.value).splitlines()
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("config error: ")
+    for text in expected:
+        assert text in lines[0], lines[0]
+
+
+# a few of the table through the real command: the same line stops `snakemake -n`
+DRY_RUN_CASES = [BAD_CONFIGS[0], BAD_CONFIGS[-1], BAD_CONFIGS[26]]
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize("override, expected", DRY_RUN_CASES, ids=["schema", "timeline", "dt"])
 def test_bad_config_stops_the_dry_run(workdir, override, expected):
     (workdir / "bad.yaml").write_text(yaml.safe_dump(override))
     proc = snakemake(workdir, "-n", "--configfile", "bad.yaml")
@@ -167,3 +246,36 @@ def test_validate_config_reports_all_problems_one_per_line(repo):
     with pytest.raises(ConfigError) as err:
         validate_config(config, repo / SCHEMA)
     assert len(str(err.value).splitlines()) == 2
+
+
+def test_whole_number_floats_are_taken_as_the_integers(repo):
+    config = merged(
+        repo,
+        {
+            "preliminary": {"particle_counts": [200.0, 600, 1800]},
+            "presets": {"smoke": {"replicates": 2.0}},
+        },
+    )
+    validate_config(config, repo / SCHEMA)
+    counts = config["preliminary"]["particle_counts"]
+    assert counts == [200, 600, 1800] and all(type(n) is int for n in counts)
+    assert type(config["presets"]["smoke"]["replicates"]) is int
+
+
+def test_yaml_text_number_gets_its_hint_from_a_real_yaml_file(repo, tmp_path):
+    override = yaml.safe_load("preliminary:\n  timestep_s: 5e-6\n")
+    assert override["preliminary"]["timestep_s"] == "5e-6"  # YAML 1.1: text, not a number
+    with pytest.raises(ConfigError, match="write 5.0e-6"):
+        validate_config(merged(repo, override), repo / SCHEMA)
+
+
+@pytest.mark.workflow
+def test_whole_number_floats_plan_the_integer_cases(workdir):
+    (workdir / "floats.yaml").write_text(
+        "preliminary:\n  particle_counts: [200.0, 600]\n"
+        "  render_case: {shape: square, sieve_config: flat, "
+        "n_particles: 600, stroke_angle_deg: 45}\n"
+    )
+    proc = snakemake(workdir, "-n", "--configfile", "floats.yaml", "results/cubes/preliminary.nc")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "_n200_" in proc.stdout and "n200.0" not in proc.stdout

@@ -208,11 +208,13 @@ def particles(repo, geo):
     )
 
 
-def test_bounding_spheres_match_table19_within_5pct(particles):
+def test_clump_sizing_meets_table19_to_print_rounding(particles):
+    """A sizing check, not a reproduction: our clumps are built from Table 19's scale-1
+    bounding spheres, so each of the 24 diameters must come back to Table 19's 0.01 mm."""
     assert len(particles) == 12
     for col in ("min_sphere_mm", "max_sphere_mm"):
-        rel = (particles[col] / particles[f"thesis_{col}"] - 1).abs()
-        assert (rel <= 0.05).all(), particles[[col, f"thesis_{col}"]]
+        off = (particles[col] - particles[f"thesis_{col}"]).abs()
+        assert (off <= 0.005 + 1e-9).all(), particles[[col, f"thesis_{col}"]]
 
 
 def test_smallest_sphere_is_0_56_mm(particles):
@@ -306,6 +308,8 @@ def test_liggghts_reads_the_clumps_with_our_bounding_spheres(geo, particles, tmp
             *lines,
             "fix pdd all particledistribution/discrete/numberbased "
             f"{seeds[0]} {len(names)} {share}",
+            "thermo_style custom step atoms",
+            "run 1",
         ]
     )
     stdout = tmp_path / "liggghts.log"

@@ -12,8 +12,10 @@ from conftest import SNAKEMAKE, copy_workflow, snakemake
 pytestmark = [pytest.mark.workflow, pytest.mark.liggghts]
 
 
-def liggghts_running() -> bool:
-    return subprocess.run(["pgrep", "-x", "liggghts"], capture_output=True).returncode == 0
+def liggghts_running(session: int) -> bool:
+    """A LIGGGHTS run in this test's own Snakemake session (not any other on the machine)."""
+    found = subprocess.run(["pgrep", "-x", "-s", str(session), "liggghts"], capture_output=True)
+    return found.returncode == 0
 
 
 def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
@@ -30,7 +32,7 @@ def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
     deadline = time.time() + 900
     while time.time() < deadline:
         done = list(cases.glob("*/case.csv")) if cases.exists() else []
-        if len(done) >= 20 and liggghts_running():
+        if len(done) >= 20 and liggghts_running(proc.pid):
             break
         time.sleep(0.2)
     else:

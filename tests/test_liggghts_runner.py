@@ -131,3 +131,99 @@ def test_a_failed_rerun_keeps_nothing_stale(tmp_path):
             "c", case_dir, liggghts.render(BOX, params(speed=10.0), "c"), outputs=["final.dump"]
         )
     assert not (case_dir / "final.dump").exists()
+
+
+def checked(script: str) -> str:
+    """`script` with LIGGGHTS's time-step check printed in its thermo output."""
+    return script.replace(
+        "thermo_style custom step atoms ke",
+        "fix dt_check all check/timestep/gran 100 0.5 0.5\n"
+        "thermo_style custom step atoms ke f_dt_check[1]",
+    )
+
+
+def test_a_time_step_above_the_rayleigh_limit_fails_the_case(tmp_path):
+    # LIGGGHTS's own check: 1e-5 s is about 8% of these 2 mm spheres' Rayleigh time
+    script = checked(liggghts.render(BOX, params(), "coarse"))
+    with pytest.raises(LiggghtsError, match=r"case coarse: the time step is 8% of the Rayleigh"):
+        liggghts.run_case("coarse", tmp_path / "case", script, rayleigh_limit=0.05)
+    liggghts.run_case("fine", tmp_path / "ok", script, rayleigh_limit=0.55)
+
+
+def test_the_rayleigh_check_needs_its_thermo_column(tmp_path):
+    script = liggghts.render(BOX, params(), "unchecked")
+    with pytest.raises(LiggghtsError, match="no dt_check column"):
+        liggghts.run_case("unchecked", tmp_path / "case", script, rayleigh_limit=0.55)
+
+
+def test_a_run_with_no_thermo_rows_fails(tmp_path):
+    script = liggghts.render(BOX, params(), "idle").replace("run 500", "")
+    with pytest.raises(LiggghtsError, match="case idle: LIGGGHTS wrote no thermo rows"):
+        liggghts.run_case("idle", tmp_path / "case", script)
+
+
+def test_a_hanging_run_is_killed_at_its_time_limit(tmp_path):
+    script = liggghts.render(BOX, params(steps=100_000_000), "hangs")
+    with pytest.raises(LiggghtsError, match=r"case hangs: LIGGGHTS killed after 2 s, its time"):
+        liggghts.run_case("hangs", tmp_path / "case", script, timeout_s=2)
+    assert not (tmp_path / "case" / "log.liggghts").exists()
+
+
+def test_a_run_killed_by_a_signal_says_so(tmp_path):
+    fake = tmp_path / "liggghts"
+    fake.write_text("#!/bin/sh\necho 'LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)'\nkill -9 $$\n")
+    fake.chmod(0o755)
+    with pytest.raises(LiggghtsError, match=r"case sig: LIGGGHTS killed by signal 9 after \d+ s"):
+        liggghts.run_case("sig", tmp_path / "case", "run 1", executable=str(fake))
+
+
+def mesh(tmp_path):
+    """A real mesh with the record the geometry stage keeps beside it."""
+    import trimesh
+
+    from sievedem import geometry
+
+    path = tmp_path / "plate.stl"
+    geometry.save_stl(trimesh.creation.box((0.01, 0.01, 0.001)), path, "plate")
+    return path
+
+
+def test_a_truncated_mesh_is_refused_before_liggghts_runs(tmp_path):
+    path = mesh(tmp_path)
+    lines = path.read_text().splitlines(keepends=True)
+    path.write_text("".join(lines[: int(len(lines) * 0.45)]))
+    script = liggghts.render(BOX, params(), "cut")
+    with pytest.raises(
+        LiggghtsError,
+        match=r"case cut: mesh sieve.stl .* damaged or edited: \d+ "
+        r"facets where the geometry stage wrote 12",
+    ):
+        liggghts.run_case("cut", tmp_path / "case", script, extra_files={"sieve.stl": path})
+    assert not (tmp_path / "case").exists()
+
+
+def test_an_edited_or_unrecorded_mesh_is_refused(tmp_path):
+    path = mesh(tmp_path)
+    text = path.read_text()
+    at = text.index("vertex")
+    path.write_text(text[:at] + "vertex 0.5" + text[text.index(" ", at + 7) :])  # one vertex moved
+    script = liggghts.render(BOX, params(), "edited")
+    with pytest.raises(LiggghtsError, match="checksum differs"):
+        liggghts.run_case("edited", tmp_path / "case", script, extra_files={"sieve.stl": path})
+    path.with_name("plate.stl.json").unlink()
+    with pytest.raises(LiggghtsError, match="has no record of what the geometry stage wrote"):
+        liggghts.run_case("edited", tmp_path / "case", script, extra_files={"sieve.stl": path})
+
+
+def test_the_input_checksum_covers_every_file_the_script_reads(tmp_path):
+    path = mesh(tmp_path)
+    script = liggghts.render(BOX, params(), "sha")
+    first = liggghts.run_case("sha", tmp_path / "a", script, extra_files={"sieve.stl": path})
+    assert first.input_sha256 == liggghts.inputs_sha256(script, {"sieve.stl": path})
+    import trimesh
+
+    from sievedem import geometry
+
+    geometry.save_stl(trimesh.creation.box((0.02, 0.01, 0.001)), path, "plate")
+    second = liggghts.run_case("sha", tmp_path / "b", script, extra_files={"sieve.stl": path})
+    assert second.input_sha256 != first.input_sha256

@@ -57,6 +57,11 @@ def test_the_archive_is_named_verified_and_complete(archived):
 
 def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tmp_path):
     elsewhere = copy_workflow(tmp_path / "other")
+    # where `snakemake archive` puts it, under the very name this commit's archive rule makes
+    local = elsewhere / "results/archive" / archived.name
+    local.parent.mkdir(parents=True)
+    local.write_bytes(archived.read_bytes())
+    archived = local.relative_to(elsewhere)
     plan = snakemake(elsewhere, "-n", "--config", f"from_archive={archived}")
     assert plan.returncode == 0, plan.stdout + plan.stderr
     jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", plan.stdout, re.M))
@@ -66,7 +71,7 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     assert run.returncode == 0, run.stdout + run.stderr
     from sievedem import archive
 
-    original = archive.read_members(archived)
+    original = archive.read_members(elsewhere / archived)
     for table in (
         "table21_space",
         "table22_experiment_vs_dem",
@@ -139,3 +144,52 @@ def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
     assert len(appendix_e) == 168
     digest = (smoke_run / "results/report/summary.md").read_text()
     assert "| Table 21 |" in digest and "smoke" in digest
+
+
+def test_every_summary_row_says_what_kind_of_number_it_is(smoke_run):
+    import pandas as pd
+
+    from sievedem.summary import KINDS
+
+    summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
+    assert summary.kind.isin(list(KINDS)).all()
+    inputs = {
+        "Tables 2, 3, 5, 12": "fitted",
+        "Tables 14-17": "transcription",
+        "Table 19": "by_construction",
+    }
+    for table, kind in inputs.items():
+        assert set(summary.kind[summary.table == table]) == {kind}, table
+    assert set(summary.kind[summary.table.str.startswith("Appendix E")]) == {"simulated"}
+    assert {"Section 2.3.5 (Eq. 2-5)", "Eq. 10"} <= set(summary.table[summary.kind == "computed"])
+    for table in ("Table 18", "Table 22"):  # each parameter set its own rows
+        assert set(summary.parameter_set[summary.table == table]) == {"thesis", "calibrated"}
+    digest = (smoke_run / "results/report/summary.md").read_text()
+    evidence, checks = digest.split("## Checks of our inputs")
+    assert "| Appendix E (passed) |" in evidence and "| Table 19 |" in checks
+    assert "| Table 19 |" not in evidence and "| Tables 14-17 |" not in evidence
+
+
+def test_table22_thesis_columns_are_the_printed_table(smoke_run, repo):
+    import pandas as pd
+
+    ours = pd.read_csv(smoke_run / "results/tables/table22_experiment_vs_dem.csv")
+    printed = pd.read_csv(repo / "resources/thesis/table22_tube_comparison.csv")
+    for parameter_set, rows in ours.groupby("parameter_set"):
+        merged = rows.merge(printed, on=["particle_type", "sieve"])
+        assert len(merged) == 16, parameter_set
+        assert (merged.thesis_experiment_pct == merged.experiment_pct).all()
+        assert (merged.thesis_dem_pct == merged.dem_pct).all()
+        assert (merged.thesis_difference_pp == merged.difference_pp_y).all()
+    assert (ours.difference_pp >= 0).all()
+    assert (ours.within_7pp == (ours.difference_pp <= 7)).all()
+
+
+def test_a_bad_archive_stops_from_archive_with_one_line(workdir):
+    (workdir / "plain.tar.gz").write_text("not an archive\n")
+    for source, why in (("missing.tar.gz", "no such file"), ("plain.tar.gz", "not a gzip file")):
+        proc = snakemake(workdir, "-n", "--config", f"from_archive={source}")
+        out = proc.stdout + proc.stderr
+        assert proc.returncode != 0
+        assert f"FAILED {source}: not a readable sievedem archive ({why})" in out, out
+        assert "Traceback" not in out

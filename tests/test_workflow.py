@@ -299,8 +299,8 @@ def test_space_cube_table21_and_figures(smoke_run):
         assert (ds.inserted > 0).all()
         screened = ds.screened_pct * ds.inserted / 100
         assert ((screened + ds.counted) == ds.inserted).all()  # nothing lost, nothing twice
-        assert (ds.bounding_range_min_pct < ds.bounding_range_max_pct).all()
-        assert set(ds.within_bounding_range.values) <= {0, 1}
+        assert (ds.our_clumps_bounding_range_min_pct < ds.our_clumps_bounding_range_max_pct).all()
+        assert set(ds.within_our_clumps_bounding_range.values) <= {0, 1}
         assert float(ds.restitution.sel(particle_type="white_pellet")) == 0.6  # Table 10
     t21 = table(smoke_run, "table21_space.csv")
     assert len(t21) == 20 and {"screened_pct", "thesis_pct", "difference_pp"} <= set(t21)

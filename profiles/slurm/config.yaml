@@ -18,11 +18,13 @@ default-resources:
   runtime: 10
   mem_mb: 500
   cpus_per_task: 1
+# a case's runtime (minutes) is the config's case_runtime_min: its rule asks SLURM for it and
+# kills LIGGGHTS when it is up (one source for both)
 set-resources:
-  drop_test_case: {runtime: 5, mem_mb: 300}
-  preliminary_case: {runtime: 5, mem_mb: 600}   # thesis: 19-32 s flat, up to ~150 s extruded
-  tube_case: {runtime: 5, mem_mb: 400}          # thesis: 2 s pellets, 8 s iron ore; 150 MB RSS
-  space_case: {runtime: 5, mem_mb: 400}         # thesis: 3-8 s LIGGGHTS, 17 s with overhead
+  drop_test_case: {mem_mb: 300}
+  preliminary_case: {mem_mb: 600}   # thesis: 19-32 s flat, up to ~150 s extruded
+  tube_case: {mem_mb: 400}          # thesis: 2 s pellets, 8 s iron ore; 150 MB RSS
+  space_case: {mem_mb: 400}         # thesis: 3-8 s LIGGGHTS, 17 s with overhead
 groups:
   drop_test_case: liggghts
   preliminary_case: liggghts

@@ -3,10 +3,12 @@ and a SHA-256 manifest; verified and compared without unpacking by hand."""
 
 from __future__ import annotations
 
+import gzip
 import hashlib
 import io
 import tarfile
 import tempfile
+import zlib
 from pathlib import Path
 
 import yaml
@@ -41,9 +43,42 @@ def create(path, files, config: dict, root=".") -> None:
             tar.addfile(info, io.BytesIO(data))
 
 
+class ArchiveError(ValueError):
+    """Not a readable sievedem archive; the message is the one line to show."""
+
+    def __init__(self, path, why: str):
+        super().__init__(f"FAILED {path}: not a readable sievedem archive ({why})")
+
+
 def read_members(path) -> dict[str, bytes]:
-    with tarfile.open(path, "r:gz") as tar:
-        return {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
+    """Every file in the archive by name; ArchiveError (one line) if it cannot be read."""
+    p = Path(path)
+    if not p.exists():
+        raise ArchiveError(path, "no such file")
+    if p.is_dir():
+        raise ArchiveError(path, "a directory, not a .tar.gz file")
+    try:
+        with tarfile.open(p, "r:gz") as tar:
+            return {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
+    except (tarfile.ReadError, gzip.BadGzipFile) as exc:
+        why = "not a gzip file" if _not_gzip(p) else f"not a tar archive: {exc}"
+        raise ArchiveError(path, why) from exc
+    except (EOFError, zlib.error, tarfile.TarError, OSError) as exc:
+        raise ArchiveError(path, f"truncated or damaged: {type(exc).__name__}") from exc
+
+
+def _not_gzip(path: Path) -> bool:
+    with path.open("rb") as f:
+        return f.read(2) != b"\x1f\x8b"
+
+
+def sievedem_members(path) -> dict[str, bytes]:
+    """`read_members`, refusing an archive without its config or manifest (not ours)."""
+    members = read_members(path)
+    missing = [name for name in (CONFIG, MANIFEST) if name not in members]
+    if missing:
+        raise ArchiveError(path, f"no {' or '.join(missing)} in it")
+    return members
 
 
 def verify(path) -> list[str]:
@@ -51,9 +86,7 @@ def verify(path) -> list[str]:
     file missing from or not listed in the manifest, a cube that does not open."""
     import xarray as xr
 
-    members = read_members(path)
-    if MANIFEST not in members:
-        return [f"{path}: no {MANIFEST}"]
+    members = sievedem_members(path)
     listed = {}
     for line in members.pop(MANIFEST).decode().splitlines():
         digest, _, name = line.partition("  ")
@@ -82,27 +115,29 @@ def verify(path) -> list[str]:
 
 def config_of(path) -> dict:
     """The exact config an archive was made with."""
-    return yaml.safe_load(read_members(path)[CONFIG])
+    return yaml.safe_load(sievedem_members(path)[CONFIG])
 
 
 def extract(path, name: str, dest) -> None:
     """One member of the archive to `dest` (atomically)."""
-    data = read_members(path)[name]
+    data = sievedem_members(path)[name]
     with atomic_path(dest) as tmp:
         Path(tmp).write_bytes(data)
 
 
 def cube_names(path) -> list[str]:
-    return sorted(n for n in read_members(path) if n.endswith(".nc"))
+    return sorted(n for n in sievedem_members(path) if n.endswith(".nc"))
 
 
 def diff(a, b) -> list[str]:
-    """Where two archives' cubes differ, variable by variable, and by how much."""
-    import numpy as np
+    """Where two archives differ: their configs, each cube's fidelity and config checksum, its
+    coordinates, and its variables value by value (how many differ and by how much)."""
     import xarray as xr
 
+    ma, mb = sievedem_members(a), sievedem_members(b)
     lines = []
-    ma, mb = read_members(a), read_members(b)
+    config_a, config_b = yaml.safe_load(ma[CONFIG]), yaml.safe_load(mb[CONFIG])
+    lines += [f"{CONFIG}: {key} differs" for key in _differing_keys(config_a, config_b)]
     cubes_a = {n for n in ma if n.endswith(".nc")}
     cubes_b = {n for n in mb if n.endswith(".nc")}
     lines += [f"{n}: only in {a}" for n in sorted(cubes_a - cubes_b)]
@@ -113,24 +148,49 @@ def diff(a, b) -> list[str]:
             pa.write_bytes(ma[name])
             pb.write_bytes(mb[name])
             with xr.open_dataset(pa) as da, xr.open_dataset(pb) as db:
+                for attr in ("fidelity", "config_sha256"):
+                    if da.attrs.get(attr) != db.attrs.get(attr):
+                        lines.append(
+                            f"{name} attribute {attr}: {da.attrs.get(attr)} vs {db.attrs.get(attr)}"
+                        )
+                for coord in sorted(set(da.coords) | set(db.coords)):
+                    line = _compare(name, "coordinate", coord, da, db, a, b)
+                    lines += [line] if line else []
                 for var in sorted(set(da.data_vars) | set(db.data_vars)):
-                    if var not in da or var not in db:
-                        lines.append(f"{name} {var}: only in {a if var in da else b}")
-                        continue
-                    x, y = da[var], db[var]
-                    if x.dims != y.dims or x.shape != y.shape:
-                        lines.append(f"{name} {var}: shape {dict(x.sizes)} vs {dict(y.sizes)}")
-                        continue
-                    xv, yv = x.values, y.values
-                    if np.issubdtype(xv.dtype, np.number) and np.issubdtype(yv.dtype, np.number):
-                        same = np.isclose(xv, yv, rtol=0, atol=0, equal_nan=True)
-                        if not same.all():
-                            delta = np.abs(xv.astype(float) - yv.astype(float))
-                            lines.append(
-                                f"{name} {var}: {int((~same).sum())} of {same.size} values "
-                                f"differ, max |difference| {np.nanmax(delta):.6g} "
-                                f"{x.attrs.get('units', '')}".rstrip()
-                            )
-                    elif not np.array_equal(xv, yv):
-                        lines.append(f"{name} {var}: values differ")
+                    line = _compare(name, "", var, da, db, a, b)
+                    lines += [line] if line else []
     return lines
+
+
+def _differing_keys(x, y, prefix: str = "") -> list[str]:
+    """Dotted keys whose values differ between two config mappings."""
+    if not (isinstance(x, dict) and isinstance(y, dict)):
+        return [] if x == y else [prefix or "<top level>"]
+    out = []
+    for key in sorted(set(x) | set(y), key=str):
+        path = f"{prefix}.{key}" if prefix else str(key)
+        out += _differing_keys(x.get(key), y.get(key), path) if key in x and key in y else [path]
+    return out
+
+
+def _compare(cube: str, kind: str, name: str, da, db, a, b) -> str | None:
+    """One line if variable (or coordinate) `name` differs between two datasets."""
+    import numpy as np
+
+    label = f"{cube} {kind + ' ' if kind else ''}{name}"
+    if name not in da.variables or name not in db.variables:
+        return f"{label}: only in {a if name in da.variables else b}"
+    x, y = da[name], db[name]
+    if x.dims != y.dims or x.shape != y.shape:
+        return f"{label}: shape {dict(x.sizes)} vs {dict(y.sizes)}"
+    xv, yv = x.values, y.values
+    if np.issubdtype(xv.dtype, np.number) and np.issubdtype(yv.dtype, np.number):
+        same = np.isclose(xv, yv, rtol=0, atol=0, equal_nan=True)
+        if same.all():
+            return None
+        delta = np.abs(xv.astype(float) - yv.astype(float))
+        return (
+            f"{label}: {int((~same).sum())} of {same.size} values differ, max |difference| "
+            f"{np.nanmax(delta):.6g} {x.attrs.get('units', '')}".rstrip()
+        )
+    return None if np.array_equal(xv, yv) else f"{label}: values differ"

@@ -19,7 +19,14 @@ def main(argv: list[str] | None = None) -> int:
     compare.add_argument("a")
     compare.add_argument("b")
     args = parser.parse_args(argv)
+    try:
+        return _run(args)
+    except archive.ArchiveError as error:
+        print(error, file=sys.stderr)
+        return 1
 
+
+def _run(args) -> int:
     if args.action == "verify":
         problems = archive.verify(args.path)
         for line in problems:
@@ -31,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     for line in lines:
         print(line)
     if not lines:
-        print("the archives' cubes are identical")
+        print("the archives are identical: config, cubes, coordinates and values")
     return 1 if lines else 0
 
 

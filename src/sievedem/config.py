@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -55,28 +56,61 @@ def format_error(error: jsonschema.ValidationError) -> str:
         missing = error.message.split("'")[1]
         return f"config error: {_key([*path, missing])} is missing: it is required"
     value = json.dumps(error.instance) if not isinstance(error.instance, dict) else "{...}"
-    return f"config error: {_key(path)} = {value} is not allowed: must be {_allowed(error)}"
+    hint = ""
+    if error.validator == "type" and _looks_numeric(error.instance):
+        hint = f" (write {_yaml_float(error.instance)}: YAML reads {error.instance} as text)"
+    return f"config error: {_key(path)} = {value} is not allowed: must be {_allowed(error)}{hint}"
+
+
+YAML_TEXT_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d+$")
+
+
+def _looks_numeric(value) -> bool:
+    """YAML 1.1 reads `5e-6` (no dot in the mantissa) as a string; Python reads it as a number."""
+    return isinstance(value, str) and bool(YAML_TEXT_NUMBER.match(value.strip()))
+
+
+def _yaml_float(text: str) -> str:
+    mantissa, exponent = text.strip().lower().split("e")
+    if "." not in mantissa:
+        mantissa += ".0"
+    return f"{mantissa}e{exponent}"
+
+
+def _whole_number_floats(config: dict, validator) -> None:
+    """Accept a whole-number float where the schema wants an integer (200.0 -> 200), in place,
+    so that wildcards, paths and params see the integer everywhere."""
+    strict = validator.TYPE_CHECKER.redefine(
+        "integer", lambda _checker, v: isinstance(v, int) and not isinstance(v, bool)
+    )
+    cls = jsonschema.validators.extend(type(validator), type_checker=strict)
+    for error in cls(validator.schema).iter_errors(config):
+        v = error.instance
+        if (
+            error.validator == "type"
+            and "integer" in str(error.validator_value)
+            and (isinstance(v, float) and v.is_integer())
+        ):
+            *parents, last = error.absolute_path
+            holder = config
+            for part in parents:
+                holder = holder[part]
+            holder[last] = int(v)
 
 
 def _range_checks(config: dict) -> list[str]:
-    """Checks a JSON schema cannot express."""
-    problems = []
-    for key in ("restitution_range", "friction_range"):
-        low, high = config["calibration"][key]
-        if low > high:
-            problems.append(
-                f"config error: calibration.{key} = [{low}, {high}] is not allowed: "
-                "must be [low, high] with low <= high"
-            )
+    """Checks a JSON schema cannot express (sievedem.config_checks); one line each."""
+    from sievedem import config_checks
     from sievedem.geometry import layout_problems
 
-    return problems + layout_problems(config["geometry"])
+    return config_checks.problems(config) + layout_problems(config["geometry"])
 
 
 def validate_config(config: dict, schema_path: str | Path) -> dict:
     """Validate `config` in place (defaults filled) or raise ConfigError, one line per problem."""
     schema = yaml.safe_load(Path(schema_path).read_text())
     validator = jsonschema.validators.validator_for(schema)(schema)
+    _whole_number_floats(config, validator)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
     problems = [format_error(e) for e in errors] or _range_checks(config)
     if problems:

@@ -5,8 +5,10 @@ from __future__ import annotations
 import datetime as dt
 import json
 import os
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -27,13 +29,18 @@ def scripts_sha256(rows) -> str:
 
 
 def git_state() -> str:
-    """`<commit> (clean|dirty)` of the working tree, or `unknown` outside a git checkout."""
+    """`<commit> (clean|dirty)` of the checkout this package's code comes from (not the working
+    directory, which may be a copy of the workflow), or `unknown` outside a git checkout."""
+    here = Path(sievedem.__file__).resolve().parent
     try:
         commit = subprocess.run(
-            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True
+            ["git", "-C", str(here), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=True,
         ).stdout.strip()
         dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
+            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
             capture_output=True,
             text=True,
             check=True,
@@ -41,6 +48,12 @@ def git_state() -> str:
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return f"{commit} ({'dirty' if dirty else 'clean'})"
+
+
+def history_commit(history: str) -> str | None:
+    """The git commit a cube's `history` attribute names, or None."""
+    m = re.search(r"git ([0-9a-f]{40})", history)
+    return m.group(1) if m else None
 
 
 def provenance(title: str, fidelity: str, section: dict, liggghts_version: str) -> dict:

@@ -13,6 +13,7 @@ import pandas as pd
 
 from sievedem import liggghts, theory
 from sievedem.io import write_table
+from sievedem.theory import RAYLEIGH_LIMIT
 
 TRACE = "drop_trace.txt"
 
@@ -59,12 +60,21 @@ def run(
     out_csv: str,
     stdout_log: str,
     fidelity: str,
+    *,
+    timeout_s: float | None = None,
 ) -> dict:
     """Run one drop in LIGGGHTS and write its one-row result table."""
     case = f"drop_test/{particle_type}"
     script = liggghts.render(Path(template).read_text(), params, case)
     result = liggghts.run_case(
-        case, case_dir, script, outputs=[TRACE], stdout_log=stdout_log, expected_atoms=1
+        case,
+        case_dir,
+        script,
+        outputs=[TRACE],
+        stdout_log=stdout_log,
+        expected_atoms=1,
+        rayleigh_limit=RAYLEIGH_LIMIT,
+        timeout_s=timeout_s,
     )
     trace = pd.read_csv(Path(case_dir) / TRACE, sep=r"\s+")
     radius = params["diameter_m"] / 2

@@ -22,6 +22,7 @@ import triangle
 import trimesh
 
 from sievedem.io import atomic_path, write_table
+from sievedem.liggghts import write_mesh_record
 
 MM = 1e-3  # config lengths are millimetres; meshes are metres
 
@@ -145,13 +146,33 @@ def layout_problems(geometry: dict) -> list[str]:
             for config in sieve_configs(family):
                 spec = sieve_spec(geometry, family, shape, config)
                 _, inlet = aperture_outlines(spec, spec["segments"])
-                problem = pitch_problem(spec, tuple(np.ptp(inlet, axis=0)))
+                extent = tuple(np.ptp(inlet, axis=0))
+                path = f"geometry.{family}_sieves.layouts." + (
+                    f"{config}.{shape}" if family == "preliminary" else shape
+                )
+                problem = pitch_problem(spec, extent)
                 if problem:
-                    path = f"geometry.{family}_sieves.layouts." + (
-                        f"{config}.{shape}" if family == "preliminary" else shape
-                    )
                     problems.append(f"config error: {path}.pitch_mm is not allowed: {problem}")
+                problem = margin_problem(spec, extent)
+                if problem:
+                    problems.append(f"config error: {path}.margin_mm is not allowed: {problem}")
     return problems
+
+
+def margin_problem(spec: dict, extent: tuple[float, float]) -> str | None:
+    """Why not one aperture fits inside the spec's margins, or None."""
+    margins = spec["margin_mm"]
+    margins = (margins, margins) if np.isscalar(margins) else margins
+    for axis, (field, size, margin) in enumerate(
+        zip(spec["field_mm"], extent, margins, strict=True)
+    ):
+        if 2 * margin + size > field:
+            return (
+                f"{spec['name']}: a margin of {margin} mm on each side leaves "
+                f"{field - 2 * margin:g} mm of the {field:g} mm field along {'xy'[axis]}, less "
+                f"than one aperture ({size:.3f} mm)"
+            )
+    return None
 
 
 def aperture_set(spec: dict, segments: int) -> tuple[list[Aperture], dict]:
@@ -309,6 +330,7 @@ def save_stl(mesh: trimesh.Trimesh, path, name: str) -> None:
         raise GeometryError("; ".join(problems))
     with atomic_path(path) as tmp:
         tmp.write_text(trimesh.exchange.stl.export_stl_ascii(mesh))
+    write_mesh_record(path)  # every case that loads the mesh checks it against this
 
 
 # --- the study's sieves -----------------------------------------------------------------------

@@ -124,20 +124,30 @@ def run_case(
     allow_deletion: bool = False,
     extra_files: Mapping[str, str | Path] | None = None,
     executable: str = "liggghts",
+    rayleigh_limit: float | None = None,
+    timeout_s: float | None = None,
 ) -> RunResult:
     """Run `script` for `case` in `case_dir`; move `outputs` (file names) into place on success.
 
-    `extra_files` are copied (name -> source) into the scratch folder first (meshes, templates).
-    The atom count in thermo output must never fall (particles lost; `thermo_modify lost ignore`
-    hides it) unless `allow_deletion`, and must end at `expected_atoms` when given.
+    `extra_files` are copied (name -> source) into the scratch folder first (meshes, templates);
+    each STL among them must match the record the geometry stage wrote beside it. The atom count
+    in thermo output must never fall (particles lost; `thermo_modify lost ignore` hides it)
+    unless `allow_deletion`, and must end at `expected_atoms` when given. With
+    `rayleigh_limit`, the thermo column of `f_dt_check[1]` (fix check/timestep/gran: the time
+    step as a fraction of the Rayleigh time) must stay at or below it. A run longer than `timeout_s`
+    is killed and is an error.
     """
     case_dir = Path(case_dir)
+    files = dict(extra_files or {})
+    for name, source in files.items():
+        if name.endswith(".stl"):
+            check_mesh(case, name, source)
     work = case_dir / ".work"
     if work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True)
     (work / INPUT_NAME).write_text(script)
-    for name, source in (extra_files or {}).items():
+    for name, source in files.items():
         shutil.copyfile(source, work / name)
 
     cmd = [executable, "-in", INPUT_NAME, "-log", LOG_NAME]
@@ -147,23 +157,39 @@ def run_case(
     try:
         # errors="replace": this build prints stray non-UTF-8 bytes after some errors
         proc = subprocess.run(
-            cmd, cwd=work, capture_output=True, text=True, errors="replace", env=_serial_env()
+            cmd,
+            cwd=work,
+            capture_output=True,
+            text=True,
+            errors="replace",
+            env=_serial_env(),
+            timeout=timeout_s,
         )
     except FileNotFoundError as exc:
         raise LiggghtsError(f"case {case}: cannot start LIGGGHTS ({exc}); run ./setup.sh") from exc
+    except subprocess.TimeoutExpired as exc:
+        _write_log(stdout_log, exc.stdout, exc.stderr)
+        raise LiggghtsError(
+            f"case {case}: LIGGGHTS killed after {timeout_s:.0f} s, its time limit (the rule's "
+            "expected runtime with headroom: case_runtime_min in the config, or the profile's "
+            "resources)"
+        ) from exc
     wall = time.perf_counter() - start
-    stdout = proc.stdout + proc.stderr
-    if stdout_log is not None:
-        Path(stdout_log).parent.mkdir(parents=True, exist_ok=True)
-        Path(stdout_log).write_text(stdout)
+    stdout = _write_log(stdout_log, proc.stdout, proc.stderr)
 
+    if proc.returncode < 0:
+        raise LiggghtsError(
+            f"case {case}: LIGGGHTS killed by signal {-proc.returncode} after {wall:.0f} s"
+        )
     if proc.returncode != 0:
         raise LiggghtsError(
             f"case {case}: LIGGGHTS exited with status {proc.returncode}: {_error_line(stdout)}"
         )
     rows = parse_thermo(stdout)
+    if not rows:
+        raise LiggghtsError(f"case {case}: LIGGGHTS wrote no thermo rows (nothing was run?)")
     atoms = [int(r["Atoms"]) for r in rows if "Atoms" in r]
-    if (expected_atoms is not None or not allow_deletion) and not atoms and rows:
+    if (expected_atoms is not None or not allow_deletion) and not atoms:
         raise LiggghtsError(f"case {case}: thermo output has no Atoms column to check losses")
     lost = sum(a - b for a, b in pairwise(atoms) if b < a)
     if lost and not allow_deletion:
@@ -174,6 +200,8 @@ def run_case(
     if expected_atoms is not None and (not atoms or atoms[-1] != expected_atoms):
         found = atoms[-1] if atoms else "none"
         raise LiggghtsError(f"case {case}: expected {expected_atoms} particles, found {found}")
+    if rayleigh_limit is not None:
+        check_timestep(case, rows, rayleigh_limit)
     missing = [name for name in outputs if not (work / name).is_file()]
     if missing:
         raise LiggghtsError(f"case {case}: LIGGGHTS wrote no {', '.join(missing)}")
@@ -188,8 +216,89 @@ def run_case(
         steps=_steps(rows),
         atoms_final=atoms[-1] if atoms else None,
         liggghts_version=_version(stdout),
-        input_sha256=hashlib.sha256(script.encode()).hexdigest(),
+        input_sha256=inputs_sha256(script, files),
     )
+
+
+def _write_log(path, stdout, stderr) -> str:
+    text = "".join(
+        part.decode(errors="replace") if isinstance(part, bytes) else (part or "")
+        for part in (stdout, stderr)
+    )
+    if path is not None:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(text)
+    return text
+
+
+# thermo heads f_dt_check[1] (check/timestep/gran: time step / Rayleigh time) "dt_check": it
+# drops the "f_" and cuts labels to 8 characters, so a template prints no other dt_check column
+RAYLEIGH_COLUMN = "dt_check"
+
+
+def check_timestep(case: str, rows: list[dict[str, float]], limit: float) -> None:
+    """LIGGGHTS's own Rayleigh check (fix check/timestep/gran, printed in thermo) is binding."""
+    fractions = [r[RAYLEIGH_COLUMN] for r in rows if RAYLEIGH_COLUMN in r]
+    if not fractions:
+        raise LiggghtsError(
+            f"case {case}: thermo output has no {RAYLEIGH_COLUMN} column to check the time step"
+        )
+    if max(fractions) > limit:
+        raise LiggghtsError(
+            f"case {case}: the time step is {100 * max(fractions):.0f}% of the Rayleigh time "
+            f"(LIGGGHTS check/timestep/gran), above the {100 * limit:.0f}% limit"
+        )
+
+
+def inputs_sha256(script: str, files: Mapping[str, str | Path]) -> str:
+    """SHA-256 over the input script and every file it reads (by name, in name order)."""
+    digest = hashlib.sha256(script.encode())
+    for name in sorted(files):
+        digest.update(f"\0{name}\0".encode())
+        digest.update(Path(files[name]).read_bytes())
+    return digest.hexdigest()
+
+
+# --- mesh integrity: what the geometry stage wrote, checked by every case that loads it -------
+
+MESH_RECORD_SUFFIX = ".json"
+
+
+def mesh_fingerprint(path: str | Path) -> dict:
+    """An ASCII STL's facet count and SHA-256."""
+    data = Path(path).read_bytes()
+    facets = sum(1 for line in data.splitlines() if line.lstrip().startswith(b"facet normal"))
+    return {"facets": facets, "sha256": hashlib.sha256(data).hexdigest()}
+
+
+def write_mesh_record(path: str | Path) -> None:
+    """Keep the mesh's fingerprint beside it (`<mesh>.stl.json`), for the cases to check."""
+    import json
+
+    record = Path(f"{path}{MESH_RECORD_SUFFIX}")
+    tmp = record.with_name(f".{record.name}.tmp-{os.getpid()}")
+    tmp.write_text(json.dumps(mesh_fingerprint(path), sort_keys=True))
+    os.replace(tmp, record)
+
+
+def check_mesh(case: str, name: str, path: str | Path) -> None:
+    """A mesh must be what the geometry stage wrote: same facet count, same checksum."""
+    import json
+
+    record = Path(f"{path}{MESH_RECORD_SUFFIX}")
+    if not record.is_file():
+        raise LiggghtsError(
+            f"case {case}: mesh {name} ({path}) has no record of what the geometry stage wrote "
+            f"({record.name}); rerun its geometry rule"
+        )
+    expected, found = json.loads(record.read_text()), mesh_fingerprint(path)
+    if found != expected:
+        why = (
+            f"{found['facets']} facets where the geometry stage wrote {expected['facets']}"
+            if found["facets"] != expected["facets"]
+            else "its checksum differs from what the geometry stage wrote"
+        )
+        raise LiggghtsError(f"case {case}: mesh {name} ({path}) is damaged or edited: {why}")
 
 
 def _serial_env() -> dict:

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from sievedem import liggghts
+from sievedem.theory import RAYLEIGH_LIMIT
 
 STAGE = "preliminary"
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26
@@ -206,6 +207,8 @@ def run(
     log,
     fidelity: str,
     allow_invalid: bool,
+    *,
+    timeout_s: float | None = None,
 ) -> dict:
     """Run one case in LIGGGHTS; write its one-row summary (lists as JSON) to `out_csv`."""
     from sievedem.io import write_table
@@ -221,6 +224,8 @@ def run(
         expected_atoms=None if allow_invalid else params["n_particles"],
         allow_deletion=allow_invalid,
         extra_files=meshes,
+        rayleigh_limit=RAYLEIGH_LIMIT,
+        timeout_s=timeout_s,
     )
     summary = summarise(
         liggghts.read_massflow(Path(case_dir) / PASSED),

@@ -13,6 +13,7 @@ import json
 from pathlib import Path
 
 from sievedem import liggghts, particles
+from sievedem.theory import RAYLEIGH_LIMIT
 
 STAGE = "space"
 FINAL, IMPACT = "final.dump", "impact.dump"
@@ -108,7 +109,16 @@ def bodies(dump):
 
 
 def run(
-    wildcards: dict, params: dict, template, meshes: dict, case_dir, out_csv, log, fidelity: str
+    wildcards: dict,
+    params: dict,
+    template,
+    meshes: dict,
+    case_dir,
+    out_csv,
+    log,
+    fidelity: str,
+    *,
+    timeout_s: float | None = None,
 ) -> dict:
     """Run one space case; write its one-row result (screened count and %) to `out_csv`."""
     import pandas as pd
@@ -119,7 +129,14 @@ def run(
     template_params = {k: v for k, v in params.items() if not k.startswith("_")}
     script = liggghts.render(Path(template).read_text(), template_params, case)
     result = liggghts.run_case(
-        case, case_dir, script, outputs=[FINAL, IMPACT], stdout_log=log, extra_files=meshes
+        case,
+        case_dir,
+        script,
+        outputs=[FINAL, IMPACT],
+        stdout_log=log,
+        extra_files=meshes,
+        rayleigh_limit=RAYLEIGH_LIMIT,
+        timeout_s=timeout_s,
     )
     final = bodies(Path(case_dir) / FINAL)
     inserted = len(final)
@@ -212,6 +229,9 @@ def snapshot(impact_dump, params: dict, wildcards: dict, fidelity: str):
     )
 
 
+OUR_CLUMPS = "our iron-ore clumps (sized from Table 19's scale-1 bounding spheres)"
+
+
 def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: dict, section):
     """`results/cubes/space.nc`: screened % per particle type, sieve (and replicate) beside the
     theory, Table 21 and our iron-ore templates' bounding-sphere range (Table 20's idea)."""
@@ -273,22 +293,25 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
         "thesis_theory_pct": cube.variable(
             thesis_theory, ["sieve"], pct, "thesis Table 21, calculated probabilities"
         ),
-        "bounding_range_min_pct": cube.variable(
+        "our_clumps_bounding_range_min_pct": cube.variable(
             range_min,
             ["sieve"],
             pct,
-            "our iron-ore templates: Eq. 2-5 at the largest max "
-            "bounding sphere (Table 20's range, low end)",
+            f"{OUR_CLUMPS}: Eq. 2-5 at the largest max bounding sphere (Table 20's range, low end)",
         ),
-        "bounding_range_max_pct": cube.variable(
+        "our_clumps_bounding_range_max_pct": cube.variable(
             range_max,
             ["sieve"],
             pct,
-            "our iron-ore templates: Eq. 2-5 at the smallest min "
-            "bounding sphere (Table 20's range, high end)",
+            f"{OUR_CLUMPS}: Eq. 2-5 at the smallest min bounding sphere (Table 20's range, "
+            "high end)",
         ),
-        "within_bounding_range": cube.variable(
-            within, ["sieve"], "1", "1 where iron ore's screened % lies in the bounding range"
+        "within_our_clumps_bounding_range": cube.variable(
+            within,
+            ["sieve"],
+            "1",
+            f"1 where iron ore's screened % lies in the range of {OUR_CLUMPS} (not an "
+            "independent check of Table 20: the clumps were sized from Table 19)",
         ),
         "restitution": cube.variable(restitution, ["particle_type"], "1", "restitution used"),
         "friction": cube.variable(friction, ["particle_type"], "1", "friction used"),

@@ -18,7 +18,7 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
     width = 0.8 / len(types)
     fig, ax = plt.subplots(figsize=(9, 5))
     for k, (lo, hi) in enumerate(
-        zip(ds.bounding_range_min_pct, ds.bounding_range_max_pct, strict=True)
+        zip(ds.our_clumps_bounding_range_min_pct, ds.our_clumps_bounding_range_max_pct, strict=True)
     ):
         ax.fill_between(
             [k - 0.45, k + 0.45],
@@ -27,7 +27,7 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
             color="darkorange",
             alpha=0.15,
             lw=0,
-            label="iron ore bounding-sphere range" if k == 0 else None,
+            label="our clumps' bounding-sphere range (sized from Table 19)" if k == 0 else None,
         )
     for j, pt in enumerate(types):
         sel = ds.sel(particle_type=pt)

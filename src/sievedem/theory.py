@@ -76,6 +76,15 @@ def friction_from_incline(angle_deg: float) -> float:
     return math.tan(math.radians(angle_deg))
 
 
+# Our choice: the time step may be at most this fraction of the Rayleigh time (Eq. 10) of the
+# smallest sphere a stage simulates, checked when the config loads and again from LIGGGHTS's
+# own check/timestep/gran output after each case. The thesis uses 4% in the preliminary grid
+# (Section 2.2.4) and 50% for the iron ore (Section 2.4.1.5: 3.9e-5 s halved); 55% admits the
+# thesis's own steps with a margin for rounding. Near 100% LIGGGHTS warns "time step way too
+# large" and the iron ore's passes fall from 39 to 29 of 200 (liggghts-facts).
+RAYLEIGH_LIMIT = 0.55
+
+
 def rayleigh_timestep(
     diameter_m: float, density_kg_m3: float, shear_modulus_pa: float, poisson_ratio: float
 ) -> float:

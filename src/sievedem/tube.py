@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from sievedem import liggghts, particles
+from sievedem.theory import RAYLEIGH_LIMIT
 
 STAGE = "tube"
 TRACK = "track.dump"
@@ -153,6 +154,8 @@ def run(
     flight_csv,
     log,
     fidelity: str,
+    *,
+    timeout_s: float | None = None,
 ) -> dict:
     """Run one tube case; write its one-row result (passed count and %) to `out_csv` and each
     body's flight angle to `flight_csv`."""
@@ -164,7 +167,14 @@ def run(
     template_params = {k: v for k, v in params.items() if not k.startswith("_")}
     script = liggghts.render(Path(template).read_text(), template_params, case)
     result = liggghts.run_case(
-        case, case_dir, script, outputs=[TRACK], stdout_log=log, extra_files=meshes
+        case,
+        case_dir,
+        script,
+        outputs=[TRACK],
+        stdout_log=log,
+        extra_files=meshes,
+        rayleigh_limit=RAYLEIGH_LIMIT,
+        timeout_s=timeout_s,
     )
     track_path = Path(case_dir) / TRACK
     track = read_track(track_path)
@@ -398,8 +408,12 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     return ds
 
 
-def comparison_tables(ds):
-    """Table 18 and Table 22 analogues: ours beside the thesis's printed values."""
+def comparison_tables(ds, table22_csv):
+    """Table 18 and Table 22 analogues: ours beside the thesis's printed values.
+
+    Table 22's thesis columns are read from the printed table (`table22_csv`); ours are our
+    pooled experiment (Tables 14-17), our DEM per parameter set, and their absolute difference
+    in pp, judged against the 7 pp the thesis claims for its own DEM (Section 4.6)."""
     import pandas as pd
 
     sel = ds.sel(release="batch")
@@ -407,12 +421,38 @@ def comparison_tables(ds):
         sel[["dem_passed_pct", "dem_passed_pct_ci_low", "dem_passed_pct_ci_high", "thesis_dem_pct"]]
         .to_dataframe()
         .reset_index()
+        .drop(columns="release")
     )
-    t22 = (
-        sel[["experiment_passed_pct", "dem_passed_pct", "deviation_pct", "thesis_dem_pct"]]
+    ours = (
+        sel[["experiment_passed_pct", "dem_passed_pct", "deviation_pct"]]
         .to_dataframe()
         .reset_index()
+        .drop(columns="release")
     )
-    t22["difference_pp"] = t22.dem_passed_pct - t22.experiment_passed_pct
-    t22["thesis_difference_pp"] = (t22.thesis_dem_pct - t22.experiment_passed_pct).round(0)
-    return (pd.DataFrame(t18).drop(columns="release"), pd.DataFrame(t22).drop(columns="release"))
+    printed = pd.read_csv(table22_csv).rename(
+        columns={
+            "experiment_pct": "thesis_experiment_pct",
+            "dem_pct": "thesis_dem_pct",
+            "difference_pp": "thesis_difference_pp",
+        }
+    )
+    t22 = printed.merge(ours, on=["particle_type", "sieve"], how="right")
+    t22["difference_pp"] = (t22.dem_passed_pct - t22.experiment_passed_pct).abs()
+    t22["within_7pp"] = t22.difference_pp <= THESIS_CLAIM_PP
+    columns = [
+        "particle_type",
+        "sieve",
+        "parameter_set",
+        "thesis_experiment_pct",
+        "thesis_dem_pct",
+        "thesis_difference_pp",
+        "experiment_passed_pct",
+        "dem_passed_pct",
+        "difference_pp",
+        "within_7pp",
+        "deviation_pct",
+    ]
+    return t18, t22[columns]
+
+
+THESIS_CLAIM_PP = 7.0  # Section 4.6: the thesis's DEM within 7 pp of the experiment, every cell

@@ -23,6 +23,8 @@ rule drop_test_case:
         "results/logs/drop_test/{particle_type}.log",
     benchmark:
         "results/benchmarks/drop_test/{particle_type}.tsv"
+    resources:
+        runtime=config["case_runtime_min"]["drop_test"],
     wildcard_constraints:
         particle_type="|".join(config["drop_test"]["particle_types"]),
     script:

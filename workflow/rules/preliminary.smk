@@ -44,6 +44,8 @@ rule preliminary_case:
         "results/logs/preliminary/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}.log",
     benchmark:
         "results/benchmarks/preliminary/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}.tsv"
+    resources:
+        runtime=config["case_runtime_min"]["preliminary"],
     wildcard_constraints:
         n_particles=r"\d+",
         stroke_angle_deg=r"[0-9.]+",

@@ -52,6 +52,10 @@ if FROM_ARCHIVE:
 rule reproduction_summary:
     input:
         **{name: f"results/tables/{name}.csv" for name in SUMMARY_TABLES},
+        probabilities="results/tables/theory_probabilities.csv",
+        rayleigh="results/tables/rayleigh_timesteps.csv",
+        table18=thesis_data("table18_dem_tube"),
+        printed_timesteps=thesis_data("eq10_rayleigh_timesteps"),
     output:
         table=report("results/tables/reproduction_summary.csv",
                      caption="../report/reproduction_summary.rst", category="7 Summary"),
@@ -76,14 +80,17 @@ ARCHIVED_CUBES = [
 ]
 
 
-rule archive:
-    input:
-        ARCHIVED_CUBES,
-        ALL_OUTPUTS,
-        REPORT_OUTPUTS,
-    output:
-        ARCHIVE,
-    log:
-        "results/logs/report/archive.log",
-    script:
-        "../scripts/report.py"
+if not FROM_ARCHIVE:
+    # An archive holds simulated cubes, not those of another archive (whose file may well be
+    # this rule's output, results/archive/<the same name>: a cycle).
+    rule archive:
+        input:
+            ARCHIVED_CUBES,
+            ALL_OUTPUTS,
+            REPORT_OUTPUTS,
+        output:
+            ARCHIVE,
+        log:
+            "results/logs/report/archive.log",
+        script:
+            "../scripts/report.py"

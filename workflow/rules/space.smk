@@ -24,6 +24,8 @@ rule space_case:
         "results/logs/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}.log",
     benchmark:
         "results/benchmarks/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}.tsv"
+    resources:
+        runtime=config["case_runtime_min"]["space"],
     wildcard_constraints:
         particle_type="|".join(space.PARTICLE_TYPES),
         restitution=r"[0-9.]+",

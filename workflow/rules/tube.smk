@@ -25,6 +25,8 @@ rule tube_case:
         "results/logs/tube/{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}.log",
     benchmark:
         "results/benchmarks/tube/{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}.tsv"
+    resources:
+        runtime=config["case_runtime_min"]["tube"],
     wildcard_constraints:
         particle_type="|".join(tube.PARTICLE_TYPES),
         release="|".join(tube.RELEASES),
@@ -144,7 +146,8 @@ rule tube_cube:
 
 rule tube_tables:
     input:
-        "results/cubes/tube.nc",
+        cube="results/cubes/tube.nc",
+        table22=thesis_data("table22_tube_comparison"),
     output:
         table18=reported("results/tables/table18_tube_dem.csv", "table18_tube_dem", "5 Vertical tube and calibration"),
         table22=reported(

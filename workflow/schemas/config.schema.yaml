@@ -5,6 +5,7 @@ description: >
 type: object
 additionalProperties: false
 required: [fidelity, presets, materials, particle_types, theory, drop_test, preliminary, tube,
+           case_runtime_min,
            calibration, space, figures, geometry]
 
 definitions:
@@ -354,6 +355,17 @@ properties:
       insertion_window_s: {$ref: "#/definitions/positive"}
       fill_time_s: {$ref: "#/definitions/positive"}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
+
+  case_runtime_min:
+    description: minutes one LIGGGHTS case may run before it is killed
+    type: object
+    additionalProperties: false
+    required: [drop_test, preliminary, tube, space]
+    properties:
+      drop_test: {type: number, exclusiveMinimum: 0}
+      preliminary: {type: number, exclusiveMinimum: 0}
+      tube: {type: number, exclusiveMinimum: 0}
+      space: {type: number, exclusiveMinimum: 0}
 
   figures:
     type: object

@@ -14,6 +14,7 @@ def case():
         job.output[0],
         job.log[0],
         job.params.fidelity,
+        timeout_s=60 * job.resources.runtime,
     )
 
 

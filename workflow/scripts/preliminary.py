@@ -18,6 +18,7 @@ def case():  # the hot path: 168 jobs; the other rules import what they need the
         job.log[0],
         job.params.fidelity,
         job.params.allow_invalid,
+        timeout_s=60 * job.resources.runtime,
     )
 
 

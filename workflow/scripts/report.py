@@ -12,6 +12,8 @@ def summary():
     from sievedem import summary as s
 
     tables = {name: pd.read_csv(path) for name, path in job.input.items()}
+    theory = ("probabilities", "rayleigh", "table18", "printed_timesteps")
+    tables.update(s.theory_beside_thesis(*(tables.pop(name) for name in theory)))
     table = s.reproduction_summary(tables)
     io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
     with io.atomic_path(job.output.digest) as tmp:

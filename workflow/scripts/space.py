@@ -17,6 +17,7 @@ def case():
         job.output.case,
         job.log[0],
         job.params.fidelity,
+        timeout_s=60 * job.resources.runtime,
     )
 
 

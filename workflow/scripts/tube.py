@@ -20,6 +20,7 @@ def case():
         job.output.flight,
         job.log[0],
         job.params.fidelity,
+        timeout_s=60 * job.resources.runtime,
     )
 
 
@@ -114,8 +115,8 @@ def tables():
 
     from sievedem import io
 
-    with xr.open_dataset(job.input[0]) as ds:
-        t18, t22 = tube.comparison_tables(ds)
+    with xr.open_dataset(job.input.cube) as ds:
+        t18, t22 = tube.comparison_tables(ds, job.input.table22)
         io.write_tables(
             [t18, t22], [job.output.table18, job.output.table22], ds.attrs["fidelity"], job.log[0]
         )

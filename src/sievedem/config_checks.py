@@ -1,0 +1,215 @@
+"""Config checks across keys, which a JSON schema cannot express: each problem is one line
+naming the key, the value and what is allowed, found when the config loads, before any job."""
+
+from __future__ import annotations
+
+import json
+
+from sievedem import theory
+from sievedem.theory import RAYLEIGH_LIMIT  # why 55%: see there
+
+
+def _error(key: str, value, why: str) -> str:
+    return f"config error: {key} = {json.dumps(value)} is not allowed: {why}"
+
+
+def wildcard(value) -> str:
+    """How a list value names case folders and wildcards (`10.0000001` -> `10`)."""
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _lists(config: dict) -> dict[str, list]:
+    """The lists whose items become case names, wildcards or file names."""
+    p, geo = config["preliminary"], config["geometry"]
+    lists = {
+        "preliminary.shapes": p["shapes"],
+        "preliminary.sieve_configs": p["sieve_configs"],
+        "preliminary.particle_counts": p["particle_counts"],
+        "preliminary.stroke_angles_deg": p["stroke_angles_deg"],
+        "preliminary.particle_diameters_mm": p["particle_diameters_mm"],
+        "tube.sieves": config["tube"]["sieves"],
+        "space.sieves": config["space"]["sieves"],
+        "drop_test.particle_types": config["drop_test"]["particle_types"],
+        "geometry.iron_ore.scales": geo["iron_ore"]["scales"],
+    }
+    for name, preset in config["presets"].items():
+        lists[f"presets.{name}.calibration_particle_types"] = preset["calibration_particle_types"]
+    return lists
+
+
+def duplicate_problems(config: dict) -> list[str]:
+    problems = []
+    for key, values in _lists(config).items():
+        seen: dict[str, object] = {}
+        for v in values:
+            name = wildcard(v)
+            if name in seen:
+                problems.append(
+                    _error(
+                        key,
+                        values,
+                        f"{seen[name]} and {v} both become `{name}` in case "
+                        "names: every item must differ after formatting",
+                    )
+                )
+                break
+            seen[name] = v
+    return problems
+
+
+def range_problems(config: dict) -> list[str]:
+    problems = []
+    for key in ("restitution_range", "friction_range"):
+        low, high = config["calibration"][key]
+        if not low < high:
+            problems.append(
+                _error(f"calibration.{key}", [low, high], "must be [low, high] with low < high")
+            )
+    return problems
+
+
+def render_case_problems(config: dict) -> list[str]:
+    p = config["preliminary"]
+    grid = {
+        "shape": p["shapes"],
+        "sieve_config": p["sieve_configs"],
+        "n_particles": p["particle_counts"],
+        "stroke_angle_deg": p["stroke_angles_deg"],
+    }
+    problems = []
+    for key, value in p["render_case"].items():
+        allowed = [wildcard(v) for v in grid[key]]
+        if wildcard(value) not in allowed:
+            problems.append(
+                _error(
+                    f"preliminary.render_case.{key}",
+                    value,
+                    f"must be one of the grid's values: {', '.join(allowed)}",
+                )
+            )
+    return problems
+
+
+def cut_size_problems(config: dict) -> list[str]:
+    """The preliminary grid's efficiency needs undersize particles, its retained % oversize."""
+    diameters = config["preliminary"]["particle_diameters_mm"]
+    cut = config["geometry"]["preliminary_sieves"]["cut_size_mm"]
+    if min(diameters) < cut < max(diameters) and cut not in diameters:
+        return []
+    return [
+        _error(
+            "preliminary.particle_diameters_mm",
+            diameters,
+            f"must straddle the cut size geometry.preliminary_sieves.cut_size_mm = {cut:g} mm "
+            "(some smaller, some larger, none equal)",
+        )
+    ]
+
+
+def chamber_problems(config: dict) -> list[str]:
+    """Along x: the plate's start, then the side entry, then the counting plane."""
+    ch = config["geometry"]["zero_g_chamber"]
+    start, (x0, x1), count = ch["sieve_start_mm"], ch["inlet_mm"], ch["counting_plane_mm"]
+    key = "geometry.zero_g_chamber"
+    if not x0 < x1:
+        return [_error(f"{key}.inlet_mm", [x0, x1], "must be [start, end] with start < end")]
+    if not 0 < start < x0:
+        return [
+            _error(
+                f"{key}.sieve_start_mm",
+                start,
+                f"the plate must start between the chamber's closed end (0) and the "
+                f"inlet (inlet_mm[0] = {x0:g})",
+            )
+        ]
+    if not x1 < count:
+        return [
+            _error(
+                f"{key}.counting_plane_mm",
+                count,
+                f"the counting plane must lie beyond the inlet's end (inlet_mm[1] = {x1:g})",
+            )
+        ]
+    return []
+
+
+def space_timeline_problems(config: dict) -> list[str]:
+    from sievedem import space
+
+    geo = config["geometry"]
+    bodies = {pt: config["particle_types"][pt]["diameter_mm"] for pt in space.PARTICLE_TYPES}
+    bodies["iron_ore"] = space.clump_diameter_mm(geo["iron_ore"])
+    pt = max(bodies, key=bodies.get)
+    try:
+        space.timeline(config["space"], geo["zero_g_chamber"], bodies[pt], pt)
+    except space.SpaceCaseError as error:
+        why = str(error).split(": ", 1)[1]
+        return [_error("space.fill_time_s", config["space"]["fill_time_s"], f"{pt}: {why}")]
+    return []
+
+
+def smallest_spheres(config: dict) -> dict[str, dict[str, dict]]:
+    """Per stage with a `timestep_s`: each simulated particle's smallest sphere and material."""
+    p, types = config["preliminary"], config["particle_types"]
+    ore = config["geometry"]["iron_ore"]
+    tube_types = {
+        pt: dict(c, diameter_mm=ore["edge_sphere_mm"] * min(ore["scales"]))
+        if pt == "iron_ore"
+        else c
+        for pt, c in types.items()
+    }
+    return {
+        "preliminary": {
+            "preliminary sphere": {
+                "diameter_mm": min(p["particle_diameters_mm"]),
+                "density_kg_m3": p["density_kg_m3"],
+                "poisson_ratio": p["poisson_ratio"],
+            }
+        },
+        "drop_test": {pt: types[pt] for pt in config["drop_test"]["particle_types"]},
+        "tube": tube_types,
+        "space": tube_types,
+    }
+
+
+def rayleigh_fraction(particle: dict, youngs_modulus_pa: float, timestep_s: float) -> float:
+    """The time step as a fraction of Eq. 10's Rayleigh time, with the shear modulus LIGGGHTS
+    derives from the simulation's Young's modulus (G = E / (2 (1 + nu)))."""
+    nu = particle["poisson_ratio"]
+    t_r = theory.rayleigh_timestep(
+        particle["diameter_mm"] * 1e-3,
+        particle["density_kg_m3"],
+        youngs_modulus_pa / (2 * (1 + nu)),
+        nu,
+    )
+    return timestep_s / t_r
+
+
+def timestep_problems(config: dict) -> list[str]:
+    problems = []
+    youngs = config["materials"]["youngs_modulus_pa"]
+    for stage, spheres in smallest_spheres(config).items():
+        dt = config[stage]["timestep_s"]
+        fractions = {name: rayleigh_fraction(c, youngs, dt) for name, c in spheres.items()}
+        name = max(fractions, key=fractions.get)
+        if fractions[name] > RAYLEIGH_LIMIT:
+            limit = dt / fractions[name] * RAYLEIGH_LIMIT
+            problems.append(
+                _error(
+                    f"{stage}.timestep_s",
+                    dt,
+                    f"it is {100 * fractions[name]:.0f}% of the Rayleigh time of the {name} "
+                    f"(Eq. 10); at most {100 * RAYLEIGH_LIMIT:.0f}%, i.e. <= {limit:.3g} s",
+                )
+            )
+    return problems
+
+
+def problems(config: dict) -> list[str]:
+    """Every cross-key problem of a schema-valid config, one line each (a check that needs
+    what an earlier one refused is skipped)."""
+    found = [*range_problems(config), *duplicate_problems(config)]
+    if not found:
+        found += render_case_problems(config)
+    found += [*cut_size_problems(config), *chamber_problems(config), *timestep_problems(config)]
+    return found or space_timeline_problems(config)

@@ -1,0 +1,73 @@
+"""The reproduction summary says what each number is, and its digest leads with evidence."""
+
+import subprocess
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from conftest import REPO, stale_cubes
+from sievedem import summary
+
+
+def rows(**columns):
+    base = {
+        "table": "T",
+        "row": "r",
+        "column": "c",
+        "thesis_value": 10.0,
+        "ours": 12.0,
+        "difference": 2.0,
+        "ci_low": np.nan,
+        "ci_high": np.nan,
+        "kind": "simulated",
+        "parameter_set": "",
+    }
+    return pd.DataFrame([{**base, **columns}])
+
+
+def test_digest_leads_with_simulated_then_computed_and_lists_input_checks_apart():
+    table = pd.concat(
+        [
+            rows(table="Tables 2, 3, 5, 12", kind="fitted", difference=0.1),
+            rows(table="Section 2.3.5 (Eq. 2-5)", kind="computed", difference=0.01),
+            rows(table="Table 18", parameter_set="thesis", difference=-9.0),
+            rows(table="Table 18", parameter_set="calibrated", difference=1.0),
+            rows(table="Tables 14-17", kind="transcription", difference=0.2),
+        ],
+        ignore_index=True,
+    )
+    text = summary.markdown(table, "smoke")
+    evidence, checks = text.split("## Checks of our inputs")
+    assert evidence.index("| Table 18 |") < evidence.index("| Section 2.3.5 (Eq. 2-5) |")
+    assert "| Tables 2, 3, 5, 12 | `c` | fitted |" in checks
+    assert "| Tables 14-17 | `c` | transcription |" in checks
+    assert "Tables 2, 3, 5, 12" not in evidence.split("## The reproduction")[1]
+    # each parameter set has its own statistics: 9 pp for Table 10's pairs, 1 pp for ours
+    assert "| Table 18 | `c` | simulated | thesis | 1 | 9 | 9 |" in evidence
+    assert "| Table 18 | `c` | simulated | calibrated | 1 | 1 | 1 |" in evidence
+
+
+def test_table22_digest_counts_cells_within_the_thesis_7pp():
+    table = pd.concat(
+        [
+            rows(table="Table 22", parameter_set="thesis", ours=8.0),
+            rows(table="Table 22", parameter_set="thesis", ours=7.0),
+        ],
+        ignore_index=True,
+    )
+    assert "within 7 pp of the experiment in 1 of 2 cells" in summary.markdown(table, "smoke")
+
+
+def test_a_smoke_folder_with_cubes_of_other_code_is_refused(tmp_path):
+    head = subprocess.run(
+        ["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True
+    ).stdout.strip()
+    cubes = tmp_path / "results/cubes"
+    cubes.mkdir(parents=True)
+    for name, commit in (("ours.nc", head), ("old.nc", "0" * 40)):
+        ds = xr.Dataset(
+            {"x": ("i", [1.0])}, attrs={"history": f"now: snakemake; git {commit} (clean)"}
+        )
+        ds.to_netcdf(cubes / name)
+    assert stale_cubes(tmp_path) == {"old.nc": "0" * 40}
