@@ -15,7 +15,7 @@ presets:
     calibration_compare_methods: false  # calibration.method only
   demo:
     particle_count_scale: 0.25
-    simulated_time_scale: 0.25
+    simulated_time_scale: 1.0      # all 8 strokes: curves comparable with Appendix E's
     replicates: 1
     calibration_points: 5
     calibration_particle_types: [yellow_pellet]
@@ -101,6 +101,7 @@ preliminary:
   simulated_time_s: 0.5                                  # Section 2.2.1
   insertion_velocity_m_s: [0.0, 0.0, -0.1]               # our choice: a slow drift to the sieve
   neighbor_skin_mm: 2.0                                  # liggghts-facts: 2 mm was fastest
+  frame: box                                             # issue 14: box (inertial force) | lab (moving meshes)
   allow_invalid_cases: false                             # oversize below / lost particles fail
   render_case: {shape: square, sieve_config: flat, n_particles: 1800, stroke_angle_deg: 45}  # Figure 22
 

@@ -71,8 +71,7 @@ def test_diff_compares_coordinates_fidelity_and_config(tmp_path):
     a = make(tmp_path, "a", [10.0, 20.0])
     b = make(tmp_path, "b", [10.0, 20.0], angles=(0.0, 30.0))
     assert archive.diff(a, b) == [
-        "results/cubes/x.nc coordinate stroke_angle_deg: 1 of 2 values differ, "
-        "max |difference| 15"
+        "results/cubes/x.nc coordinate stroke_angle_deg: 1 of 2 values differ, max |difference| 15"
     ]
     c = make(tmp_path, "c", [10.0, 20.0], fidelity="demo")
     lines = archive.diff(a, c)

@@ -118,16 +118,10 @@ def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
     import pandas as pd
 
     summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
-    assert list(summary.columns[:8]) == [
-        "table",
-        "row",
-        "column",
-        "thesis_value",
-        "ours",
-        "difference",
-        "ci_low",
-        "ci_high",
-    ]
+    from sievedem.summary import COLUMNS
+
+    assert list(summary.columns) == [*COLUMNS, "fidelity"]
+    assert COLUMNS[:3] == ["table", "row", "column"] and "kind" in COLUMNS
     tables = set(summary.table)
     for name in (
         "Table 18",

@@ -39,10 +39,11 @@ def wildcards(shape="rectangular", sieve_config="flat", n="200", angle="90", rep
     }
 
 
-def params(config, preset_name="thesis", **kw):
+def params(config, preset_name="thesis", frame="box", **kw):
     preset = dict(config["presets"][preset_name], fidelity=preset_name)
+    prelim = dict(config["preliminary"], frame=frame)
     return preliminary.case_params(
-        config["preliminary"], config["materials"], box(config), preset, wildcards(**kw)
+        prelim, config["materials"], box(config), preset, wildcards(**kw)
     )
 
 
@@ -52,11 +53,11 @@ def test_grid_is_168_cases(config):
 
 
 def test_stroke_direction_follows_the_angle(config):
-    flat = params(config, angle="0")["amplitude_m"]
-    upright = params(config, angle="90")["amplitude_m"]
+    flat = params(config, angle="0")["_amplitude_m"]
+    upright = params(config, angle="90")["_amplitude_m"]
     assert flat == pytest.approx([0.0283, 0, 0], abs=1e-9)
     assert upright == pytest.approx([0, 0, 0.0283], abs=1e-9)
-    diagonal = params(config, angle="45")["amplitude_m"]
+    diagonal = params(config, angle="45")["_amplitude_m"]
     assert diagonal[0] == pytest.approx(0.0200, abs=1e-4)  # "20 mm + 20 mm at 45 deg"
     assert diagonal[2] == pytest.approx(0.0200, abs=1e-4)
 
@@ -65,7 +66,7 @@ def test_thesis_counts_times_and_sizes(config):
     p200, p1800 = params(config, n="200"), params(config, n="1800")
     assert (p200["n_particles"], p1800["n_particles"]) == (200, 1800)
     assert p200["n_steps"] == 100_000  # 0.5 s at 5e-6 s: 8 strokes at 16 Hz
-    assert p200["_strokes"] == 8 and p200["period_s"] == pytest.approx(1 / 16)
+    assert p200["_strokes"] == 8 and p200["_period_s"] == pytest.approx(1 / 16)
     assert p200["distribution"] == "4 pts1 0.25 pts2 0.25 pts3 0.25 pts4 0.25"
     assert "radius constant 0.001\n" in p200["templates"] + "\n"  # 2 mm spheres
 
@@ -74,13 +75,40 @@ def test_render_puts_the_case_into_the_script(repo, config):
     from sievedem import liggghts
 
     template = (repo / "workflow/templates/preliminary.liggghts").read_text()
-    script = liggghts.render(template, preliminary.template_params(params(config, angle="0")))
+    lab = params(config, angle="0", frame="lab")
+    script = liggghts.render(template, preliminary.template_params(lab))
     wiggles = re.findall(r"mesh (\w+) wiggle amplitude (\S+) (\S+) (\S+) period (\S+)", script)
     assert [w[0] for w in wiggles] == ["box", "sieve", "cplane"]  # all three move together
     for w in wiggles:
         assert [float(v) for v in w[1:]] == pytest.approx([0.0283, 0.0, 0.0, 0.0625])
+    assert "addforce" not in script
     assert "particles_in_region 200 " in script
     assert "numberbased" in script and "timestep        5e-06" in script
+
+
+def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, config):
+    from sievedem import liggghts
+
+    template = (repo / "workflow/templates/preliminary.liggghts").read_text()
+    p = params(config, angle="45", frame="box")
+    script = liggghts.render(template, preliminary.template_params(p))
+    assert (
+        "move/mesh" not in script
+        and "fix inertia all addforce v_inertia_x 0.0 v_inertia_z" in script
+    )
+    w = 2 * math.pi * 16
+    amp = re.search(r"variable inertia_z atom mass\*(\S+)\*sin\((\S+)\*time\)", script)
+    assert float(amp.group(1)) == pytest.approx(0.0283 / math.sqrt(2) * w**2, rel=1e-3)
+    assert float(amp.group(2)) == pytest.approx(w)
+    # the box starts at full speed A w: in its frame the particles start with minus that
+    lab = params(config, angle="45", frame="lab")["insertion_velocity_m_s"]
+    speed = 0.0283 / math.sqrt(2) * w
+    assert p["insertion_velocity_m_s"] == pytest.approx(
+        [lab[0] - speed, lab[1], lab[2] - speed], abs=1e-4
+    )
+    assert preliminary.box_offset(p, 0.37) == [0.0, 0.0, 0.0]
+    lab_params = params(config, angle="90", frame="lab")
+    assert preliminary.box_offset(lab_params, 1 / 64)[2] == pytest.approx(0.0283)  # a quarter
 
 
 def test_presets_scale_cost_not_physics(config):
@@ -91,8 +119,8 @@ def test_presets_scale_cost_not_physics(config):
         "restitution",
         "friction",
         "youngs_modulus_pa",
-        "amplitude_m",
-        "period_s",
+        "_amplitude_m",
+        "_period_s",
         "_diameters_m",
     ):
         assert smoke[key] == thesis[key]

@@ -14,17 +14,29 @@ def cfg(repo):
 
 def test_the_plate_meets_the_stream_after_the_fill_and_ends_at_the_counting_plane(cfg):
     chamber = cfg["geometry"]["zero_g_chamber"]
-    t = space.timeline(cfg["space"], chamber, 6.0, "test")
+    t = space.timeline(cfg["space"], chamber)
     speed = cfg["space"]["sieve_speed_m_s"]
     travel_mm = chamber["counting_plane_mm"] - chamber["sieve_start_mm"]
     assert t["end_s"] - t["fill_s"] == pytest.approx(travel_mm * 1e-3 / speed)  # 0.5 s at 1 m/s
     assert t["fill_s"] < t["impact_s"] < t["end_s"]
 
 
-def test_a_fill_too_short_to_clear_the_duct_is_refused_by_name(cfg):
+def test_a_fill_too_short_to_clear_the_duct_is_found(cfg):
+    chamber = cfg["geometry"]["zero_g_chamber"]
+    assert space.fill_problem(cfg["space"], chamber, 10.6) is None
     short = dict(cfg["space"], fill_time_s=cfg["space"]["insertion_window_s"])
-    with pytest.raises(space.SpaceCaseError, match="iron_ore_square.*space.fill_time_s"):
-        space.timeline(short, cfg["geometry"]["zero_g_chamber"], 10.6, "iron_ore_square_r0")
+    assert "raise space.fill_time_s" in space.fill_problem(short, chamber, 10.6)
+
+
+def test_the_largest_iron_ore_body_is_the_largest_clump_at_its_largest_scale(cfg):
+    from sievedem import iron_ore
+
+    ore = cfg["geometry"]["iron_ore"]
+    exact = max(
+        iron_ore.enclosing_diameter(iron_ore.template_spheres(t, ore["edge_sphere_mm"]))
+        for t in ore["templates"]
+    ) * max(ore["scales"])
+    assert space.largest_body_mm(cfg)["iron_ore"] == pytest.approx(exact, abs=1e-6)
 
 
 def test_calibrated_parameters_need_every_particle_type():

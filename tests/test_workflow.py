@@ -179,6 +179,7 @@ def test_a_space_edit_reruns_only_the_space_stage(smoke_run):
         "space_figure",
         "space_snapshot_figure",
         "reproduction_summary",
+        "study_cost",
         "all",
     }, jobs
 
@@ -342,5 +343,6 @@ def test_the_preliminary_restitution_reruns_only_the_preliminary_stage(smoke_run
         "preliminary_figures",
         "preliminary_snapshot_figure",
         "reproduction_summary",
+        "study_cost",
         "all",
     }, jobs

@@ -120,7 +120,10 @@ def config_of(path) -> dict:
 
 def extract(path, name: str, dest) -> None:
     """One member of the archive to `dest` (atomically)."""
-    data = sievedem_members(path)[name]
+    members = sievedem_members(path)
+    if name not in members:
+        raise ArchiveError(path, f"no {name} in it")
+    data = members[name]
     with atomic_path(dest) as tmp:
         Path(tmp).write_bytes(data)
 

@@ -108,6 +108,16 @@ def n_rounds(method: str, axis_e: list[float], axis_mu: list[float]) -> int:
     return 1 if method == "grid" else adaptive_rounds(axis_e, axis_mu)
 
 
+def most_pairs(method: str, axis_e: list[float], axis_mu: list[float]) -> int:
+    """The most pairs a method runs per particle type: every pair of the grid; the adaptive
+    search's first sub-grid, then at most 8 new neighbours a round (25 on 9 x 9)."""
+    if method == "grid":
+        return len(axis_e) * len(axis_mu)
+    rounds = adaptive_rounds(axis_e, axis_mu)
+    step = 2 ** (rounds - 1)
+    return len(_sub(axis_e, step)) * len(_sub(axis_mu, step)) + 8 * (rounds - 1)
+
+
 def plan(
     method: str,
     axis_e: list[float],

@@ -11,6 +11,8 @@ from typing import Any
 import jsonschema
 import yaml
 
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml: 10x faster
+
 
 class ConfigError(ValueError):
     """A config value is missing, unknown or out of range."""
@@ -108,7 +110,7 @@ def _range_checks(config: dict) -> list[str]:
 
 def validate_config(config: dict, schema_path: str | Path) -> dict:
     """Validate `config` in place (defaults filled) or raise ConfigError, one line per problem."""
-    schema = yaml.safe_load(Path(schema_path).read_text())
+    schema = yaml.load(Path(schema_path).read_text(), Loader=_YAML_LOADER)
     validator = jsonschema.validators.validator_for(schema)(schema)
     _whole_number_floats(config, validator)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))

@@ -136,15 +136,11 @@ def chamber_problems(config: dict) -> list[str]:
 def space_timeline_problems(config: dict) -> list[str]:
     from sievedem import space
 
-    geo = config["geometry"]
-    bodies = {pt: config["particle_types"][pt]["diameter_mm"] for pt in space.PARTICLE_TYPES}
-    bodies["iron_ore"] = space.clump_diameter_mm(geo["iron_ore"])
-    pt = max(bodies, key=bodies.get)
-    try:
-        space.timeline(config["space"], geo["zero_g_chamber"], bodies[pt], pt)
-    except space.SpaceCaseError as error:
-        why = str(error).split(": ", 1)[1]
-        return [_error("space.fill_time_s", config["space"]["fill_time_s"], f"{pt}: {why}")]
+    chamber = config["geometry"]["zero_g_chamber"]
+    for pt, body_mm in sorted(space.largest_body_mm(config).items(), key=lambda kv: -kv[1]):
+        why = space.fill_problem(config["space"], chamber, body_mm)
+        if why:
+            return [_error("space.fill_time_s", config["space"]["fill_time_s"], f"{pt}: {why}")]
     return []
 
 

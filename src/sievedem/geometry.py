@@ -12,14 +12,17 @@ an aperture exactly when the sieve's cut size says it should.
 
 from __future__ import annotations
 
+# trimesh, shapely and triangle are imported where they are used: the Snakefile imports this
+# module for the sieve specs and layout checks, and should not pay for the meshing libraries
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
-import shapely
-import triangle
-import trimesh
+
+if TYPE_CHECKING:
+    import trimesh
 
 from sievedem.io import atomic_path, write_table
 from sievedem.liggghts import write_mesh_record
@@ -182,6 +185,8 @@ def aperture_set(spec: dict, segments: int) -> tuple[list[Aperture], dict]:
     margin_mm, long_axis ("x" or "y") and, for tapered apertures, taper: {height_mm,
     wall_angle_deg}.
     """
+    import shapely
+
     outlet, inlet = aperture_outlines(spec, segments)
     extent = tuple(np.ptp(inlet, axis=0))
     problem = pitch_problem(spec, extent)
@@ -234,6 +239,8 @@ def plate_with_holes(
     `min_angle_deg` (LIGGGHTS refuses elements sharper than its `curvature`, 0.256 deg), and
     never on a hole's outline, which the funnel walls of extruded apertures share.
     """
+    import triangle
+
     rings = [rectangle_ring(size, edge_step), *holes]
     vertices, segments, offset = [], [], 0
     for ring in rings:
@@ -259,6 +266,8 @@ def sieve_mesh(
     height_mm: float = 0.0,
 ):
     """The sieve surface in its own frame (metres): plate at z = 0, funnel outlets at -height."""
+    import trimesh
+
     verts2d, faces = plate_with_holes(
         plate_mm, [a.top for a in apertures], edge_step_mm, min_angle_deg
     )
@@ -284,6 +293,8 @@ def sieve_mesh(
 
 def quad(corners: np.ndarray) -> trimesh.Trimesh:
     """Two triangles from four corners (metres) in order around the quad."""
+    import trimesh
+
     return trimesh.Trimesh(corners, [[0, 1, 2], [0, 2, 3]], process=False)
 
 
@@ -295,6 +306,8 @@ def rectangle(centre, u, v) -> trimesh.Trimesh:
 
 def box_walls(lo, hi, skip: tuple[str, ...] = ()) -> trimesh.Trimesh:
     """The six inner faces of an axis-aligned box (metres), minus those named in `skip`."""
+    import trimesh
+
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     c, h = (lo + hi) / 2, (hi - lo) / 2
     faces = []
@@ -325,6 +338,8 @@ def mesh_problems(mesh: trimesh.Trimesh, name: str) -> list[str]:
 
 def save_stl(mesh: trimesh.Trimesh, path, name: str) -> None:
     """Check, then write an ASCII STL (LIGGGHTS reads ASCII; metres: no scale factor needed)."""
+    import trimesh
+
     problems = mesh_problems(mesh, name)
     if problems:
         raise GeometryError("; ".join(problems))
@@ -368,6 +383,8 @@ def sieve_spec(geometry: dict, family: str, shape: str, config: str) -> dict:
 
 def check_bars(apertures: list[Aperture], bar_mm: float, name: str) -> None:
     """Every bar between two apertures is at least `bar_mm` wide."""
+    import shapely
+
     grown = [
         shapely.Polygon(a.top).buffer(bar_mm / 2 - 1e-6, join_style="mitre") for a in apertures
     ]
@@ -460,6 +477,8 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     sieve at x = sieve_distance. The box is closed behind the sieve (a catch box) so that no
     particle leaves the domain.
     """
+    import trimesh
+
     wy, wz = (s / 2 for s in rig["box_inner_mm"])
     x_sieve = rig["sieve_distance_mm"]
     # closed lid: the drop itself is not simulated (particles start below it, at the impact
@@ -499,6 +518,8 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
 def zero_g_chamber(ch: dict) -> dict[str, trimesh.Trimesh]:
     """Section 2.5.2, Figure 45: square tube along x with a side entry in its floor, a counting
     plane ahead of the sieve's path and a curved end that traps what the sieve sweeps along."""
+    import trimesh
+
     h = ch["cross_section_mm"] / 2 * MM
     x_in0, x_in1 = (x * MM for x in ch["inlet_mm"])
     x_end = (ch["counting_plane_mm"] + ch["trap_length_mm"]) * MM
@@ -537,6 +558,8 @@ def zero_g_chamber(ch: dict) -> dict[str, trimesh.Trimesh]:
 
 def half_cylinder_end(x_end: float, h: float, segments: int) -> trimesh.Trimesh:
     """The curved end: a half cylinder (axis along y) closing the tube, with its two side caps."""
+    import trimesh
+
     phi = np.linspace(-np.pi / 2, np.pi / 2, segments + 1)
     arc = np.column_stack([x_end + h * np.cos(phi), h * np.sin(phi)])  # (x, z)
     verts, faces = [], []

@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import minimize
 
 from sievedem.io import atomic_path
 
@@ -46,6 +45,8 @@ def template_spheres(template: dict, edge_sphere_mm: float) -> np.ndarray:
 
 def enclosing_diameter(spheres: np.ndarray) -> float:
     """Diameter of the smallest sphere enclosing all spheres (a convex problem)."""
+    from scipy.optimize import minimize
+
     centres, radii = spheres[:, :3], spheres[:, 3]
 
     def reach(c):
@@ -59,6 +60,14 @@ def enclosing_diameter(spheres: np.ndarray) -> float:
         options={"xatol": 1e-9, "fatol": 1e-10, "maxiter": 20000},
     )
     return 2 * float(min(best.fun, reach(start)))
+
+
+def enclosing_diameter_bound(spheres: np.ndarray) -> float:
+    """An upper bound of `enclosing_diameter` without optimising: the sphere about the clump's
+    centre of mass (exact for a centrally symmetric clump, as our slabs are). For checks that
+    must be cheap, such as the config's."""
+    centres, radii = spheres[:, :3], spheres[:, 3]
+    return 2 * float(np.max(np.linalg.norm(centres - centres.mean(axis=0), axis=1) + radii))
 
 
 def _fibonacci_directions(n: int) -> np.ndarray:
@@ -77,6 +86,8 @@ def width_along(spheres: np.ndarray, direction: np.ndarray) -> float:
 
 def min_caliper_diameter(spheres: np.ndarray, n_directions: int = 4000) -> float:
     """The clump's smallest width over all directions (sampled, then refined locally)."""
+    from scipy.optimize import minimize
+
     directions = _fibonacci_directions(n_directions)
     widths = [width_along(spheres, d) for d in directions]
     best = directions[int(np.argmin(widths))]

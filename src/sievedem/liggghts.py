@@ -7,6 +7,7 @@ So an interrupted or failed run never leaves a file that Snakemake would accept 
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import re
@@ -339,9 +340,14 @@ def read_dump(path):
 
 def prime_seeds(start: int, count: int) -> list[int]:
     """`count` primes above `start`: LIGGGHTS wants a distinct prime > 10000 per random seed."""
+    return list(_prime_seeds(start, count))
+
+
+@functools.cache  # every case of a replicate asks for the same seeds while the DAG is built
+def _prime_seeds(start: int, count: int) -> tuple[int, ...]:
     seeds, n = [], max(start, 10001)
     while len(seeds) < count:
         n += 1
         if n % 2 and all(n % d for d in range(3, int(n**0.5) + 1, 2)):
             seeds.append(n)
-    return seeds
+    return tuple(seeds)

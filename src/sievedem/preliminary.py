@@ -96,6 +96,13 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         r_max + 0.001,
         half[2] - r_max,
     ]
+    frame = prelim["frame"]
+    # in the box's frame the box starts at rest: particles enter with the lab velocity minus
+    # the box's at t = 0 (the wiggle A sin(w t) starts at full speed A w)
+    omega = 2 * math.pi / period
+    entry_velocity = np.asarray(prelim["insertion_velocity_m_s"], float)
+    if frame == "box":
+        entry_velocity = entry_velocity - stroke * omega
     return {
         "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],
         "skin_m": prelim["neighbor_skin_mm"] * 1e-3,
@@ -111,10 +118,9 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         + " ".join(f"pts{i} {share!r}" for i in range(1, len(diameters) + 1)),
         "feed_region_m": feed,
         "seed_insertion": seeds[-1],
-        "insertion_velocity_m_s": [float(v) for v in prelim["insertion_velocity_m_s"]],
+        "insertion_velocity_m_s": [float(v) for v in entry_velocity],
         "n_particles": inserted_count(int(wildcards["n_particles"]), len(diameters), preset),
-        "amplitude_m": stroke.tolist(),
-        "period_s": period,
+        "stroke_motion": stroke_motion(frame, stroke, period),
         "thermo_every": max(1, n_steps // 100),
         "n_steps": n_steps,
         # not in the template: what the parser needs to know
@@ -122,7 +128,36 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "_cut_size_m": box["cut_size_mm"] * 1e-3,
         "_strokes": n_strokes,
         "_diameters_m": diameters.tolist(),
+        "_frame": frame,
+        "_amplitude_m": stroke.tolist(),
+        "_period_s": period,
     }
+
+
+def stroke_motion(frame: str, amplitude_m: np.ndarray, period_s: float) -> str:
+    """The stroke x(t) = A sin(w t) along the stroke direction, as LIGGGHTS commands.
+
+    `lab`: the box, the sieve and the counting plane move as meshes. `box`: they stay put and
+    every particle feels the frame's inertial force -m a(t) = m A w^2 sin(w t); relative
+    velocities, and so every contact, are the same, at a fraction of the moving-mesh cost.
+    """
+    amplitude_m = [float(v) for v in amplitude_m]  # numpy scalars repr as "np.float64(...)"
+    a = [repr(v) for v in amplitude_m]
+    if frame == "lab":
+        return "\n".join(
+            f"fix move_{mesh} all move/mesh mesh {mesh} wiggle amplitude {' '.join(a)} "
+            f"period {period_s!r}"
+            for mesh in ("box", "sieve", "cplane")
+        )
+    omega = 2 * math.pi / period_s
+    lines, forces = [], []
+    for axis, amp in zip("xyz", amplitude_m, strict=True):
+        if amp == 0.0:
+            forces.append("0.0")
+            continue
+        lines.append(f"variable inertia_{axis} atom mass*{amp * omega**2!r}*sin({omega!r}*time)")
+        forces.append(f"v_inertia_{axis}")
+    return "\n".join([*lines, f"fix inertia all addforce {' '.join(forces)}"])
 
 
 def physics(prelim: dict) -> dict:
@@ -147,9 +182,13 @@ def template_params(params: dict) -> dict:
     return {k: v for k, v in params.items() if not k.startswith("_")}
 
 
-def box_offset_z(params: dict, time_s: float) -> float:
-    """The box's vertical displacement at `time_s` (wiggle: A sin(2 pi t / T))."""
-    return params["amplitude_m"][2] * math.sin(2 * math.pi * time_s / params["period_s"])
+def box_offset(params: dict, time_s: float) -> list[float]:
+    """Where the box is at `time_s` in the simulation's frame: A sin(2 pi t / T) in the lab's,
+    always at rest in its own."""
+    if params["_frame"] == "box":
+        return [0.0, 0.0, 0.0]
+    phase = math.sin(2 * math.pi * time_s / params["_period_s"])
+    return [a * phase for a in params["_amplitude_m"]]
 
 
 def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
@@ -162,13 +201,13 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
         return np.abs(np.asarray(diameter)[:, None] - diameters[None, :]).argmin(axis=1)
 
     undersize = diameters < cut
-    below = final.z.to_numpy() < params["_counting_z_m"] + box_offset_z(params, end_time)
+    below = final.z.to_numpy() < params["_counting_z_m"] + box_offset(params, end_time)[2]
     final_size = size_class(2 * final.radius)
     fed = np.bincount(final_size, minlength=len(diameters))
     passed_size = size_class(passed.diameter_m) if len(passed) else np.zeros(0, int)
     passed_by_size = np.bincount(passed_size, minlength=len(diameters))
     stroke_index = np.minimum(
-        (passed.time_s.to_numpy() / params["period_s"]).astype(int), params["_strokes"] - 1
+        (passed.time_s.to_numpy() / params["_period_s"]).astype(int), params["_strokes"] - 1
     )
     under_passed = undersize[passed_size]
     by_stroke = np.bincount(stroke_index[under_passed], minlength=params["_strokes"])
@@ -409,7 +448,6 @@ def snapshot(final_dump, params: dict, wildcards: dict, fidelity: str):
 
     final = liggghts.read_dump(final_dump)
     end = params["n_steps"] * params["timestep_s"]
-    phase = math.sin(2 * math.pi * end / params["period_s"])
     ds = xr.Dataset(
         {
             "x": cube.variable(final.x, "particle", "m", "particle centre x"),
@@ -421,7 +459,8 @@ def snapshot(final_dump, params: dict, wildcards: dict, fidelity: str):
             "case": case_name(**wildcards),
             "fidelity": fidelity,
             "time_s": end,
-            "box_offset_m": json.dumps([a * phase for a in params["amplitude_m"]]),
+            "box_offset_m": json.dumps(box_offset(params, end)),
+            "frame": params["_frame"],
         },
     )
     return ds

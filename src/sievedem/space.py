@@ -29,26 +29,36 @@ def case_name(particle_type, sieve, restitution, friction, replicate) -> str:
     return f"{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}"
 
 
-def timeline(space: dict, chamber: dict, body_mm: float, case: str) -> dict:
+def timeline(space: dict, chamber: dict) -> dict:
     """Times (s) of the fill, the plate's impact at the inlet's middle and its arrival at the
-    counting plane; refuses a fill so short that a particle is still in the duct when the plate
-    passes the inlet (the plate would sweep over it and it would count as screened)."""
-    v_plate, v_in = space["sieve_speed_m_s"], space["insertion_speed_m_s"]
-    start, (x0, x1) = chamber["sieve_start_mm"], chamber["inlet_mm"]
-    reach_inlet = space["fill_time_s"] + (x0 - start) * 1e-3 / v_plate
-    rise_mm = (reach_inlet - space["insertion_window_s"]) * v_in * 1e3
-    need_mm = chamber["inlet_depth_mm"] + body_mm
-    if rise_mm < need_mm:
-        raise SpaceCaseError(
-            f"case {STAGE}/{case}: the last particle rises only {rise_mm:.1f} mm before the sieve "
-            f"plate passes the inlet, {need_mm:.1f} mm are needed to leave the duct "
-            "(raise space.fill_time_s or lower space.insertion_window_s)"
-        )
+    counting plane."""
+    v_plate, start, (x0, x1) = (
+        space["sieve_speed_m_s"],
+        chamber["sieve_start_mm"],
+        chamber["inlet_mm"],
+    )
     return {
         "fill_s": space["fill_time_s"],
         "impact_s": space["fill_time_s"] + ((x0 + x1) / 2 - start) * 1e-3 / v_plate,
         "end_s": space["fill_time_s"] + (chamber["counting_plane_mm"] - start) * 1e-3 / v_plate,
     }
+
+
+def fill_problem(space: dict, chamber: dict, body_mm: float) -> str | None:
+    """Why the fill is too short, or None: a particle still in the duct when the plate passes the
+    inlet would be swept over and count as screened. Checked when the config loads."""
+    v_plate, v_in = space["sieve_speed_m_s"], space["insertion_speed_m_s"]
+    start, x0 = chamber["sieve_start_mm"], chamber["inlet_mm"][0]
+    reach_inlet = space["fill_time_s"] + (x0 - start) * 1e-3 / v_plate
+    rise_mm = (reach_inlet - space["insertion_window_s"]) * v_in * 1e3
+    need_mm = chamber["inlet_depth_mm"] + body_mm
+    if rise_mm >= need_mm:
+        return None
+    return (
+        f"the last particle rises only {rise_mm:.1f} mm before the sieve plate passes the "
+        f"inlet, {need_mm:.1f} mm are needed to leave the duct (raise space.fill_time_s or "
+        "lower space.insertion_window_s)"
+    )
 
 
 def case_params(
@@ -58,17 +68,15 @@ def case_params(
     materials: dict,
     chamber: dict,
     clumps: list[dict],
-    body_mm: float,
     preset: dict,
     wildcards: dict,
 ) -> dict:
-    """Template parameters of one space case (SI). `body_mm`: the largest body's diameter."""
-    name = case_name(**wildcards)
+    """Template parameters of one space case (SI)."""
     n_types = len(clumps) if particle_type == "iron_ore" else 1
     seeds = liggghts.prime_seeds(15485863 + 10007 * int(wildcards["replicate"]), n_types + 2)
     templates = particles.template_params(particle, particle_type, clumps, seeds)
     n_particles = particles.count(space["particle_count"], preset, particle_type, len(clumps))
-    times = timeline(space, chamber, body_mm, name)
+    times = timeline(space, chamber)
     dt = space["timestep_s"]
     fill, impact, end = (int(round(times[k] / dt)) for k in ("fill_s", "impact_s", "end_s"))
     h = chamber["cross_section_mm"] / 2
@@ -158,14 +166,18 @@ def run(
     return row
 
 
-def clump_diameter_mm(iron_ore_config: dict) -> float:
-    """The largest clump's enclosing diameter at its largest scale."""
+def largest_body_mm(config: dict) -> dict[str, float]:
+    """Each particle type's largest body (mm): a pellet's diameter; for iron ore the largest
+    clump at its largest scale (the cheap enclosing-sphere bound: exact for our slabs)."""
     from sievedem import iron_ore
 
-    return max(
-        iron_ore.enclosing_diameter(iron_ore.template_spheres(t, iron_ore_config["edge_sphere_mm"]))
-        for t in iron_ore_config["templates"]
-    ) * max(iron_ore_config["scales"])
+    ore = config["geometry"]["iron_ore"]
+    bodies = {pt: config["particle_types"][pt]["diameter_mm"] for pt in PARTICLE_TYPES}
+    bodies["iron_ore"] = max(
+        iron_ore.enclosing_diameter_bound(iron_ore.template_spheres(t, ore["edge_sphere_mm"]))
+        for t in ore["templates"]
+    ) * max(ore["scales"])
+    return bodies
 
 
 def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
@@ -182,9 +194,6 @@ def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
         config["materials"],
         geo["zero_g_chamber"],
         clump_files(geo["iron_ore"]) if iron_ore else [],
-        clump_diameter_mm(geo["iron_ore"])
-        if iron_ore
-        else config["particle_types"][pt]["diameter_mm"],
         preset,
         wildcards,
     )

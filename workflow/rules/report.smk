@@ -14,6 +14,7 @@ SUMMARY_TABLES = [
 REPORT_OUTPUTS = [
     "results/tables/reproduction_summary.csv",
     "results/report/summary.md",
+    "results/tables/study_cost.csv",
 ]
 
 
@@ -78,6 +79,38 @@ ARCHIVED_CUBES = [
     "results/cubes/space.nc",
     *(f"results/cubes/space_snapshot_{s}.nc" for s in SPACE["sieves"]),
 ]
+
+
+if FROM_ARCHIVE:
+
+    rule study_cost:  # what the archived run cost, as it measured it
+        localrule: True
+        input:
+            FROM_ARCHIVE,
+        output:
+            "results/tables/study_cost.csv",
+        log:
+            "results/logs/report/study_cost.log",
+        script:
+            "../scripts/report.py"
+
+else:
+
+    rule study_cost:  # the plan priced by the cost model beside what this run measured
+        localrule: True
+        input:
+            cubes=ARCHIVED_CUBES,
+            model="resources/cost_model.csv",
+            table10=thesis_data("table10_best_parameters"),
+        output:
+            reported("results/tables/study_cost.csv", "study_cost", "7 Summary"),
+        params:  # what the plan reads: not the figures, the theory or the time limits
+            config=canonical({k: v for k, v in config.items()
+                              if k not in ("figures", "theory", "case_runtime_min", "from_archive")}),
+        log:
+            "results/logs/report/study_cost.log",
+        script:
+            "../scripts/report.py"
 
 
 if not FROM_ARCHIVE:

@@ -224,7 +224,7 @@ properties:
     required: [shapes, sieve_configs, particle_counts, stroke_angles_deg, particle_diameters_mm,
                restitution, friction, density_kg_m3, poisson_ratio, timestep_s,
                gravity_m_s2, frequency_hz, stroke_amplitude_mm, simulated_time_s,
-               insertion_velocity_m_s, neighbor_skin_mm, allow_invalid_cases, render_case]
+               insertion_velocity_m_s, neighbor_skin_mm, allow_invalid_cases, render_case, frame]
     properties:
       shapes:
         type: array
@@ -269,6 +269,10 @@ properties:
         items: {type: number, minimum: -10, maximum: 10}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
       allow_invalid_cases: {type: boolean}
+      frame:
+        description: box (static meshes, inertial force) or lab (moving meshes)
+        type: string
+        enum: [box, lab]
       render_case:
         description: the case whose end state Figure 22 shows
         type: object

@@ -37,4 +37,25 @@ def unpack():
     archive.extract(job.input[0], f"results/cubes/{job.wildcards.cube}.nc", job.output[0])
 
 
-{"reproduction_summary": summary, "archive": make_archive, "unpack_cube": unpack}[job.rule]()
+def study_cost():
+    from sievedem import archive, cost, io, tube
+
+    if job.input[0].endswith(".tar.gz"):  # from an archive: the cost its own run measured
+        archive.extract(job.input[0], "results/tables/study_cost.csv", job.output[0])
+        return
+    import pandas as pd
+
+    table10 = tube.thesis_parameters(job.input.table10)
+    plan = cost.plan(job.params.config, table10)
+    plan["predicted_cpu_s"] = cost.price(plan, pd.read_csv(job.input.model))
+    measured = cost.measured_cases("results", table10)
+    table = cost.stage_table(plan, measured, cores=2)  # the -j2 the README runs
+    io.write_table(table, job.output[0], job.params.config["fidelity"], job.log[0])
+
+
+{
+    "reproduction_summary": summary,
+    "archive": make_archive,
+    "unpack_cube": unpack,
+    "study_cost": study_cost,
+}[job.rule]()

@@ -1,0 +1,253 @@
+"""What the study costs: a per-case CPU model fitted to measured runs, the plan of a config
+priced with it, and what a finished run measured (bench/study_cost.py, results/tables/
+study_cost.csv).
+
+The model, per case family (stage, particle kind, release, sieve configuration, frame):
+cpu_s = start_s + steps * (step_s + body_step_s * bodies), fitted by least squares to the
+Snakemake benchmarks of a run (`cpu_time`: the job's Python and LIGGGHTS together).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+STAGES = ("drop_test", "preliminary", "tube", "calibration", "space")
+COLUMNS = [
+    "stage",
+    "jobs",
+    "predicted_cpu_h",
+    "predicted_wall_min",
+    "measured_cpu_h",
+    "measured_wall_min",
+]
+
+
+def family(stage: str, case: dict) -> str:
+    """Cases that cost alike: same stage, particle kind, release, sieve configuration, frame."""
+    if stage == "preliminary":
+        return f"preliminary:{case['sieve_config']}:{case.get('frame', 'box')}"
+    if stage in ("tube", "calibration"):
+        kind = "iron_ore" if case["particle_type"] == "iron_ore" else "pellet"
+        return f"tube:{kind}:{case['release']}"
+    if stage == "space":
+        return f"space:{'iron_ore' if case['particle_type'] == 'iron_ore' else 'pellet'}"
+    return stage
+
+
+# --- what a run measured ------------------------------------------------------------------------
+
+
+def measured_cases(results: str | Path, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
+    """Every LIGGGHTS case of a finished run: stage, family, steps, bodies, CPU and wall time
+    (Snakemake's benchmark) and when it started and ended (the benchmark's mtime is its end).
+    Tube batch cases away from Table 10's pairs (`table10`) are the calibration's."""
+    results = Path(results)
+    tables = {
+        "drop_test": ("drop_test/{case}/rebound.csv", None),
+        "preliminary": ("preliminary/{case}/case.csv", "n_inserted"),
+        "tube": ("tube/{case}/case.csv", "n_released"),
+        "space": ("space/{case}/case.csv", "n_inserted"),
+    }
+    rows = []
+    for stage, (pattern, bodies_column) in tables.items():
+        for bench in sorted((results / "benchmarks" / stage).glob("*.tsv")):
+            case_csv = results / "sims" / pattern.format(case=bench.stem)
+            if not case_csv.is_file():
+                continue  # a case that failed or was removed
+            case = pd.read_csv(case_csv).iloc[0].to_dict()
+            timing = pd.read_csv(bench, sep="\t").iloc[-1]
+            name = stage
+            if stage == "tube" and case["release"] == "batch":
+                pair = (f"{case['restitution']:g}", f"{case['friction']:g}")
+                name = "tube" if table10.get(case["particle_type"]) == pair else "calibration"
+            end = bench.stat().st_mtime
+            rows.append(
+                {
+                    "stage": name,
+                    "family": family(name, case),
+                    "case": bench.stem,
+                    "steps": int(case["steps"]),
+                    "bodies": int(case[bodies_column]) if bodies_column else 1,
+                    "cpu_s": float(timing["cpu_time"]),
+                    "wall_s": float(timing["s"]),
+                    "liggghts_s": float(case.get("wall_time_s", math.nan)),
+                    "start": end - float(timing["s"]),
+                    "end": end,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+# --- the model ----------------------------------------------------------------------------------
+
+
+def fit(cases: pd.DataFrame) -> pd.DataFrame:
+    """Per family: start_s, step_s, body_step_s (each >= 0) from measured cases."""
+    rows = []
+    for fam, g in cases.groupby("family"):
+        design = np.column_stack([np.ones(len(g)), g.steps, g.steps * g.bodies]).astype(float)
+        coef = _nonnegative_lstsq(design, g.cpu_s.to_numpy(float))
+        rows.append(
+            {
+                "family": fam,
+                "start_s": coef[0],
+                "step_s": coef[1],
+                "body_step_s": coef[2],
+                "cases": len(g),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def _nonnegative_lstsq(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Least squares with every coefficient >= 0 (drop a negative one and refit)."""
+    active = list(range(a.shape[1]))
+    while True:
+        coef = np.zeros(a.shape[1])
+        if active:
+            coef[active] = np.linalg.lstsq(a[:, active], b, rcond=None)[0]
+        negative = [i for i in active if coef[i] < 0]
+        if not negative:
+            return coef
+        active.remove(min(negative, key=lambda i: coef[i]))
+
+
+def price(plan: pd.DataFrame, model: pd.DataFrame) -> pd.Series:
+    """Predicted CPU seconds of each planned case (NaN for a family the model has not seen)."""
+    m = model.set_index("family").reindex(plan.family)
+    return pd.Series(
+        m.start_s.to_numpy()
+        + plan.steps.to_numpy()
+        * (m.step_s.to_numpy() + m.body_step_s.to_numpy() * plan.bodies.to_numpy()),
+        index=plan.index,
+    )
+
+
+def wall_minutes(cpu_s: pd.Series, cores: int) -> float:
+    """Wall time of independent jobs on `cores`: the longer of the even share and the longest."""
+    if cpu_s.empty:
+        return 0.0
+    if cpu_s.isna().any():
+        return math.nan  # a family the model has not seen
+    return max(cpu_s.sum() / cores, cpu_s.max()) / 60
+
+
+# --- the table ----------------------------------------------------------------------------------
+
+
+def stage_table(plan: pd.DataFrame, measured: pd.DataFrame | None, cores: int = 2) -> pd.DataFrame:
+    """One row per stage and a total: jobs, predicted CPU-h and wall (at `cores`), measured
+    CPU-h and wall (from the stage's first case start to its last case end; the total from
+    the run's first case to its last)."""
+    rows = []
+    for stage in [s for s in STAGES if s in set(plan.stage)]:
+        p = plan[plan.stage == stage]
+        m = measured[measured.stage == stage] if measured is not None else None
+        rows.append(_row(stage, p, m, cores))
+    rows.append(_row("total", plan, measured, cores))
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def _row(stage: str, p: pd.DataFrame, m: pd.DataFrame | None, cores: int) -> dict:
+    has = m is not None and len(m) > 0
+    return {
+        "stage": stage,
+        "jobs": len(m) if has else len(p),
+        "predicted_cpu_h": p.predicted_cpu_s.sum(skipna=False) / 3600,
+        "predicted_wall_min": wall_minutes(p.predicted_cpu_s, cores),
+        "measured_cpu_h": m.cpu_s.sum() / 3600 if has else math.nan,
+        "measured_wall_min": (m.end.max() - m.start.min()) / 60 if has else math.nan,
+    }
+
+
+# --- the plan of a config -----------------------------------------------------------------------
+
+
+def plan(config: dict, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
+    """Every LIGGGHTS case a config asks for, with its family, steps and bodies. The adaptive
+    calibration's rounds depend on its results: it is planned at its most (every neighbour new),
+    and the runs at the calibrated pairs as many as at Table 10's."""
+    from sievedem import calibration, drop_test, preliminary, space, tube
+    from sievedem.config import preset as preset_of
+
+    preset = preset_of(config)
+    rows = []
+
+    def add(stage, wildcards, steps, bodies):
+        rows.append(
+            {
+                "stage": stage,
+                "family": family(stage, wildcards),
+                "steps": int(steps),
+                "bodies": int(bodies),
+            }
+        )
+
+    for pt in config["drop_test"]["particle_types"]:
+        p = drop_test.case_params(
+            config["particle_types"][pt], config["drop_test"], config["materials"]
+        )
+        add("drop_test", {}, p["n_steps"], 1)
+    prelim = preliminary.physics(config["preliminary"])
+    for wc in preliminary.case_grid(prelim, preset["replicates"]):
+        p = preliminary.rule_params(prelim, config, preset, wc)
+        add("preliminary", {**wc, "frame": prelim["frame"]}, p["n_steps"], p["n_particles"])
+
+    def tube_case(stage, pt, sieve, release, pair, replicate):
+        wc = {
+            "particle_type": pt,
+            "sieve": sieve,
+            "release": release,
+            "restitution": pair[0],
+            "friction": pair[1],
+            "replicate": str(replicate),
+        }
+        p = tube.rule_params(config, preset, wc)
+        add(stage, wc, p["n_steps"], p["n_particles"])
+
+    sieves, replicates = config["tube"]["sieves"], range(preset["replicates"])
+    for pt, pair in table10.items():
+        for sieve in sieves:
+            for release in tube.RELEASES:
+                for r in replicates:
+                    tube_case("tube", pt, sieve, release, pair, r)
+                    if pt in preset["calibration_particle_types"]:  # the calibrated pair's runs
+                        tube_case("tube", pt, sieve, release, pair, r)
+    cal = config["calibration"]
+    axes = [
+        calibration.grid_values(*cal[f"{a}_range"], preset["calibration_points"])
+        for a in ("restitution", "friction")
+    ]
+    methods = calibration.METHODS if preset["calibration_compare_methods"] else [cal["method"]]
+    pairs = max(calibration.most_pairs(m, *axes) for m in methods)
+    for pt in preset["calibration_particle_types"]:
+        for _ in range(pairs):
+            for sieve in sieves:
+                for r in replicates:
+                    tube_case("calibration", pt, sieve, "batch", table10[pt], r)
+    for wc in [
+        {
+            "particle_type": pt,
+            "sieve": s,
+            "restitution": table10[pt][0],
+            "friction": table10[pt][1],
+            "replicate": str(r),
+        }
+        for pt in space.PARTICLE_TYPES
+        for s in config["space"]["sieves"]
+        for r in replicates
+    ]:
+        p = space.rule_params(config, preset, wc)
+        add("space", wc, p["fill_steps"] + p["impact_steps"] + p["rest_steps"], p["n_particles"])
+    return pd.DataFrame(rows)
+
+
+def outside_liggghts(measured: pd.DataFrame, cores: int = 2) -> float:
+    """The share of the run's core time (first case start to last case end, times `cores`)
+    in which no LIGGGHTS ran: job start-up, parsing, cubes, figures and idle cores."""
+    span = measured.end.max() - measured.start.min()
+    return 1.0 - measured.liggghts_s.sum() / (cores * span)

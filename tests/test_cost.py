@@ -1,0 +1,71 @@
+"""The cost model: a fit that recovers known costs, a plan that counts the study's jobs, and
+a stage table whose measured wall runs from the first case's start to the last case's end."""
+
+import copy
+
+import pandas as pd
+import pytest
+import yaml
+
+from sievedem import cost, tube
+
+
+def cases(family, steps, bodies, start_s, step_s, body_step_s, stage="preliminary"):
+    cpu = [start_s + s * (step_s + body_step_s * b) for s, b in zip(steps, bodies, strict=True)]
+    return pd.DataFrame(
+        {"stage": stage, "family": family, "steps": steps, "bodies": bodies, "cpu_s": cpu}
+    )
+
+
+def test_the_fit_recovers_a_known_cost_per_step_and_body():
+    measured = cases("f", [1000, 100000, 100000, 2000], [10, 200, 1800, 50], 0.4, 1e-4, 2e-7)
+    model = cost.fit(measured).set_index("family").loc["f"]
+    assert model.start_s == pytest.approx(0.4, rel=1e-6)
+    assert model.step_s == pytest.approx(1e-4, rel=1e-6)
+    assert model.body_step_s == pytest.approx(2e-7, rel=1e-6)
+    planned = pd.DataFrame({"family": ["f", "unseen"], "steps": [50000, 10], "bodies": [600, 1]})
+    price = cost.price(planned, cost.fit(measured))
+    assert price.iloc[0] == pytest.approx(0.4 + 50000 * (1e-4 + 2e-7 * 600))
+    assert price.isna().iloc[1]
+
+
+def test_a_negative_coefficient_is_dropped_not_kept():
+    measured = cases("f", [1000, 2000, 4000], [10, 10, 10], 0.0, 1e-3, 0.0)
+    measured.loc[0, "cpu_s"] += 0.05  # noise that a free fit would turn into a negative term
+    model = cost.fit(measured).iloc[0]
+    assert min(model.start_s, model.step_s, model.body_step_s) >= 0
+
+
+def test_the_stage_table_measures_wall_from_first_start_to_last_end():
+    plan = pd.DataFrame({"stage": ["preliminary"] * 2 + ["space"], "predicted_cpu_s": [60, 60, 30]})
+    measured = pd.DataFrame(
+        {
+            "stage": ["preliminary", "preliminary", "space"],
+            "cpu_s": [50.0, 70.0, 20.0],
+            "start": [0.0, 10.0, 100.0],
+            "end": [60.0, 100.0, 130.0],
+        }
+    )
+    table = cost.stage_table(plan, measured, cores=2).set_index("stage")
+    assert list(table.columns) == cost.COLUMNS[1:]
+    assert table.loc["preliminary", "predicted_wall_min"] == pytest.approx(1.0)  # 120 s on 2
+    assert table.loc["preliminary", "measured_wall_min"] == pytest.approx(100 / 60)
+    assert table.loc["total", "measured_wall_min"] == pytest.approx(130 / 60)
+    assert table.loc["total", "measured_cpu_h"] == pytest.approx(140 / 3600)
+    assert table.loc["space", "predicted_wall_min"] == pytest.approx(0.5)  # its longest job
+
+
+def test_the_plan_counts_every_case_of_the_thesis_study(repo):
+    from sievedem.config import validate_config
+
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    validate_config(config, repo / "workflow/schemas/config.schema.yaml")
+    table10 = tube.thesis_parameters(repo / "resources/thesis/table10_best_parameters.csv")
+    plan = cost.plan(config, table10)
+    jobs = plan.groupby("stage").size()
+    assert jobs["preliminary"] == 168 and jobs["drop_test"] == 3 and jobs["space"] == 16
+    assert jobs["calibration"] == 4 * 25 * 4  # types x the adaptive search's most pairs x sieves
+    assert (plan.steps > 0).all() and (plan.bodies > 0).all()
+    demo = copy.deepcopy(config)
+    demo["fidelity"] = "demo"
+    assert (cost.plan(demo, table10).query("stage == 'preliminary'").steps == 100_000).all()
