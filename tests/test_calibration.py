@@ -108,3 +108,36 @@ def test_cube_and_best_table_report_both_methods_beside_table10():
     assert best.finds_grid_optimum.all()
     assert (best.restitution == best.thesis_restitution).all()
     assert (best.friction == 0.1).all()
+
+
+def test_a_diverged_case_makes_its_pair_no_result_and_no_leader(tmp_path):
+    """Bodies blown out of the closed rig (lost_spheres > 0): the pair's objective is NaN, it
+    is never the best, and the adaptive search does not refine around it."""
+    paths = []
+    for i, (e, mu, sieve, passed, lost) in enumerate(
+        [(0.1, 0.9, s, 0, 24 if s == "square" else 0) for s in EXPERIMENT]
+        + [(0.5, 0.5, s, round(EXPERIMENT[s] / 2), 0) for s in EXPERIMENT]
+    ):
+        path = tmp_path / f"{i}.csv"
+        pd.DataFrame(
+            [
+                {
+                    "restitution": e,
+                    "friction": mu,
+                    "sieve": sieve,
+                    "passed_count": passed,
+                    "n_released": 50,
+                    "lost_spheres": lost,
+                    "liggghts_version": "3.8.0",
+                    "input_sha256": "x",
+                }
+            ]
+        ).to_csv(path, index=False)
+        paths.append(path)
+    runs = calibration.read_runs(paths)
+    diverged = runs[runs.restitution == 0.1]
+    assert diverged.dem_passed_pct.isna().sum() == 1 and diverged.diverged_cases.sum() == 1
+    table = calibration.objectives(runs, EXPERIMENT)
+    assert table.set_index("restitution").max_deviation_pct.isna().loc[0.1]
+    assert calibration.best(table).restitution == 0.5
+    assert calibration.best(table.iloc[::-1]).restitution == 0.5

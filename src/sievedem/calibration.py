@@ -23,7 +23,8 @@ def objectives(runs: pd.DataFrame, experiment: dict) -> pd.DataFrame:
     """Per (restitution, friction): max deviation (Eq. 7) and mean |difference| over sieves.
 
     `runs` has restitution, friction, sieve, dem_passed_pct; `experiment` maps sieve to the
-    experiment's batch efficiency (%). Pairs not run on every sieve are left out.
+    experiment's batch efficiency (%). Pairs not run on every sieve are left out; a pair with a
+    diverged case (dem_passed_pct NaN) has NaN objectives and is never the best.
     """
     sieves = set(experiment)
     rows = []
@@ -41,7 +42,7 @@ def objectives(runs: pd.DataFrame, experiment: dict) -> pd.DataFrame:
             {
                 "restitution": e,
                 "friction": mu,
-                "max_deviation_pct": max(dev),
+                "max_deviation_pct": float(np.max(dev)),  # NaN if a sieve's case diverged
                 "mean_abs_diff_pp": float(np.mean(diff)),
             }
         )
@@ -52,7 +53,9 @@ def objectives(runs: pd.DataFrame, experiment: dict) -> pd.DataFrame:
 
 def best(table: pd.DataFrame) -> pd.Series:
     """The pair with the smallest max deviation (then the smallest mean difference)."""
-    ranked = table.sort_values(["max_deviation_pct", "mean_abs_diff_pp", "restitution", "friction"])
+    ranked = table.dropna(subset=["max_deviation_pct"]).sort_values(
+        ["max_deviation_pct", "mean_abs_diff_pp", "restitution", "friction"]
+    )
     return ranked.iloc[0]
 
 
@@ -81,7 +84,8 @@ def adaptive_points(
     if round_number == 0:
         return [(e, mu) for e in _sub(axis_e, step) for mu in _sub(axis_mu, step)]
     done = set(zip(evaluated.restitution, evaluated.friction, strict=True))
-    leaders = evaluated.sort_values(["max_deviation_pct", "mean_abs_diff_pp"]).head(keep)
+    ranked = evaluated.dropna(subset=["max_deviation_pct"])  # a diverged pair leads nowhere
+    leaders = ranked.sort_values(["max_deviation_pct", "mean_abs_diff_pp"]).head(keep)
     new = []
     for e, mu in zip(leaders.restitution, leaders.friction, strict=True):
         i, j = axis_e.index(e), axis_mu.index(mu)
@@ -149,14 +153,18 @@ def read_runs(case_csvs) -> pd.DataFrame:
     """Tube case tables pooled over replicates: restitution, friction, sieve, passed_count,
     n_released, n_cases, dem_passed_pct, liggghts_version."""
     cases = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
+    if "lost_spheres" not in cases:
+        cases["lost_spheres"] = 0
     pooled = cases.groupby(["restitution", "friction", "sieve"], as_index=False).agg(
         passed_count=("passed_count", "sum"),
         n_released=("n_released", "sum"),
         n_cases=("passed_count", "size"),
+        diverged_cases=("lost_spheres", lambda lost: int((lost > 0).sum())),
         liggghts_version=("liggghts_version", "first"),
         input_sha256=("input_sha256", lambda h: ",".join(sorted(map(str, h)))),
     )
-    return pooled.assign(dem_passed_pct=100 * pooled.passed_count / pooled.n_released)
+    pct = 100 * pooled.passed_count / pooled.n_released
+    return pooled.assign(dem_passed_pct=pct.where(pooled.diverged_cases == 0))
 
 
 def search_runs(method: str, particle_type: str, plans, case_csvs) -> pd.DataFrame:

@@ -61,6 +61,7 @@ class RunResult:
     atoms_final: int | None
     liggghts_version: str
     input_sha256: str
+    atoms_lost: int = 0  # particles (spheres) that left the domain, when deletion was allowed
 
     @property
     def steps_per_s(self) -> float:
@@ -218,6 +219,7 @@ def run_case(
         atoms_final=atoms[-1] if atoms else None,
         liggghts_version=_version(stdout),
         input_sha256=inputs_sha256(script, files),
+        atoms_lost=lost,
     )
 
 

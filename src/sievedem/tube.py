@@ -11,6 +11,7 @@ followed in a track dump and judged here). `single` release switches particle-pa
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 from sievedem import liggghts, particles
@@ -172,6 +173,7 @@ def run(
         script,
         outputs=[TRACK],
         stdout_log=log,
+        allow_deletion=True,  # a diverged case is recorded as one, below
         extra_files=meshes,
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,
@@ -186,9 +188,17 @@ def run(
             f"case {case}: {bodies} of {params['n_particles']} particles were inserted "
             "(release face too crowded?)"
         )
+    if result.atoms_lost:  # bodies blown out of the closed rig: the integration diverged
+        logging.getLogger("sievedem.tube").warning(
+            "case %s diverged: %d sphere(s) left the closed rig; recorded as diverged, never "
+            "used as a result (calibration objective and tube cube: NaN)",
+            case,
+            result.atoms_lost,
+        )
     row = {
         **wildcards,
         "n_released": bodies,
+        "lost_spheres": result.atoms_lost,
         "passed_count": passed,
         "returned_count": returned,
         "passed_pct": 100.0 * passed / bodies,
@@ -317,13 +327,16 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     dem_lo, dem_hi = np.full(shape, np.nan), np.full(shape, np.nan)
     restitution, friction = np.full(shape, np.nan), np.full(shape, np.nan)
     scripts = np.full(shape, "", dtype=object)
+    diverged = np.zeros(shape, dtype=np.int32)
     grouped = cases.groupby(["particle_type", "sieve", "release", "parameter_set"])
     for key, rows in grouped:
         i = tuple(coords[d].index(k) for d, k in zip(coords, key, strict=True))
         scripts[i] = cube.scripts_sha256(rows)
+        diverged[i] = int((rows.get("lost_spheres", 0) > 0).sum())
         k, n = rows.passed_count.sum(), rows.n_released.sum()
-        dem[i] = 100 * k / n
-        dem_lo[i], dem_hi[i] = (100 * v for v in wilson_interval(k, n))
+        if not diverged[i]:
+            dem[i] = 100 * k / n
+            dem_lo[i], dem_hi[i] = (100 * v for v in wilson_interval(k, n))
         restitution[i], friction[i] = rows.restitution.iloc[0], rows.friction.iloc[0]
     bins = np.asarray(FLIGHT_BINS_DEG)
     centres = (bins[:-1] + bins[1:]) / 2
@@ -372,6 +385,9 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
             deviation, dims, pct, "Eq. 7: |experiment - DEM| / experiment"
         ),
         "thesis_dem_pct": cube.variable(thesis_dem, dims[:2], pct, "thesis Table 18 (its DEM)"),
+        "diverged_cases": cube.variable(
+            diverged, dims, "1", "cases whose bodies left the closed rig (dem_passed_pct: NaN)"
+        ),
         "restitution": cube.variable(restitution, dims, "1", "coefficient of restitution used"),
         "friction": cube.variable(friction, dims, "1", "coefficient of friction used"),
         "input_sha256": cube.variable(
