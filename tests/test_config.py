@@ -276,6 +276,6 @@ def test_whole_number_floats_plan_the_integer_cases(workdir):
         "  render_case: {shape: square, sieve_config: flat, "
         "n_particles: 600, stroke_angle_deg: 45}\n"
     )
-    proc = snakemake(workdir, "-n", "--configfile", "floats.yaml", "results/cubes/preliminary.nc")
+    proc = snakemake(workdir, "-n", "results/cubes/preliminary.nc", "--configfile", "floats.yaml")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "_n200_" in proc.stdout and "n200.0" not in proc.stdout
