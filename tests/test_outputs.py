@@ -175,8 +175,11 @@ def test_table22_thesis_columns_are_the_printed_table(smoke_run, repo):
         assert (merged.thesis_experiment_pct == merged.experiment_pct).all()
         assert (merged.thesis_dem_pct == merged.dem_pct).all()
         assert (merged.thesis_difference_pp == merged.difference_pp_y).all()
-    assert (ours.difference_pp >= 0).all()
-    assert (ours.within_7pp == (ours.difference_pp <= 7)).all()
+    simulated = ours.dropna(subset=["difference_pp"])
+    assert len(simulated) >= 16  # Table 10's pairs everywhere, calibrated ones where calibrated
+    assert (simulated.difference_pp >= 0).all()
+    assert (simulated.within_7pp == (simulated.difference_pp <= 7)).all()
+    assert ours.within_7pp[ours.difference_pp.isna()].isna().all()
 
 
 def test_a_bad_archive_stops_from_archive_with_one_line(workdir):

@@ -56,16 +56,20 @@ def history_commit(history: str) -> str | None:
     return m.group(1) if m else None
 
 
+def history() -> str:
+    """When, by which command and from which commit a cube was made."""
+    now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    # the Snakefile exports its command line; a script job's own argv is a temporary file
+    return f"{now}: {os.environ.get('SIEVEDEM_COMMAND', ' '.join(sys.argv))}; git {git_state()}"
+
+
 def provenance(title: str, fidelity: str, section: dict, liggghts_version: str) -> dict:
     """Global attributes every cube carries (strings and numbers only; structures as JSON)."""
-    now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     return {
         "Conventions": "CF-1.10",
         "title": title,
         "source": f"sievedem {sievedem.__version__}",
-        # the Snakefile exports its command line; a script job's own argv is a temporary file
-        "history": f"{now}: {os.environ.get('SIEVEDEM_COMMAND', ' '.join(sys.argv))}; "
-        f"git {git_state()}",
+        "history": history(),
         "fidelity": fidelity,
         "config_json": json.dumps(section, sort_keys=True),
         "config_sha256": section_sha256(section),

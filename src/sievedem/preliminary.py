@@ -458,6 +458,7 @@ def snapshot(final_dump, params: dict, wildcards: dict, fidelity: str):
         attrs={
             "case": case_name(**wildcards),
             "fidelity": fidelity,
+            "history": cube.history(),
             "time_s": end,
             "box_offset_m": json.dumps(box_offset(params, end)),
             "frame": params["_frame"],

@@ -232,6 +232,7 @@ def snapshot(impact_dump, params: dict, wildcards: dict, fidelity: str):
         attrs={
             "case": case_name(**wildcards),
             "fidelity": fidelity,
+            "history": cube.history(),
             "time_s": params["_impact_s"],
             "sieve_offset_m": json.dumps([params["_plate_shift_m"], 0.0, 0.0]),
         },

@@ -454,7 +454,8 @@ def comparison_tables(ds, table22_csv):
     )
     t22 = printed.merge(ours, on=["particle_type", "sieve"], how="right")
     t22["difference_pp"] = (t22.dem_passed_pct - t22.experiment_passed_pct).abs()
-    t22["within_7pp"] = t22.difference_pp <= THESIS_CLAIM_PP
+    # empty where a cell was not simulated (a parameter set's particle type not calibrated)
+    t22["within_7pp"] = (t22.difference_pp <= THESIS_CLAIM_PP).where(t22.difference_pp.notna())
     columns = [
         "particle_type",
         "sieve",
