@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from sievedem.config import wildcard
 from sievedem.theory import deviation_pct
 
 
@@ -136,11 +137,6 @@ def plan(
     else:
         pairs = adaptive_points(axis_e, axis_mu, evaluated, round_number, keep)
     return pd.DataFrame(pairs, columns=["restitution", "friction"]).assign(round=round_number)
-
-
-def wildcard(value: float) -> str:
-    """A parameter as it appears in a case's name (0.1, not 0.100000)."""
-    return f"{value:g}"
 
 
 def read_plans(paths) -> pd.DataFrame:

@@ -123,6 +123,12 @@ def validate_config(config: dict, schema_path: str | Path) -> dict:
     return config
 
 
+def wildcard(value) -> str:
+    """How a config value names case folders and wildcards (`10.0000001` -> `10`): the one
+    formatting every case name uses, so the config's duplicate check sees what the paths see."""
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
 def preset(config: dict) -> dict:
     """The cost factors of the fidelity in force."""
     return dict(config["presets"][config["fidelity"]], fidelity=config["fidelity"])

@@ -6,16 +6,12 @@ from __future__ import annotations
 import json
 
 from sievedem import theory
+from sievedem.config import wildcard
 from sievedem.theory import RAYLEIGH_LIMIT  # why 55%: see there
 
 
 def _error(key: str, value, why: str) -> str:
     return f"config error: {key} = {json.dumps(value)} is not allowed: {why}"
-
-
-def wildcard(value) -> str:
-    """How a list value names case folders and wildcards (`10.0000001` -> `10`)."""
-    return f"{value:g}" if isinstance(value, float) else str(value)
 
 
 def _lists(config: dict) -> dict[str, list]:

@@ -278,10 +278,10 @@ def write_mesh_record(path: str | Path) -> None:
     """Keep the mesh's fingerprint beside it (`<mesh>.stl.json`), for the cases to check."""
     import json
 
-    record = Path(f"{path}{MESH_RECORD_SUFFIX}")
-    tmp = record.with_name(f".{record.name}.tmp-{os.getpid()}")
-    tmp.write_text(json.dumps(mesh_fingerprint(path), sort_keys=True))
-    os.replace(tmp, record)
+    from sievedem.io import atomic_path  # here: io imports pandas, the run path needs none
+
+    with atomic_path(f"{path}{MESH_RECORD_SUFFIX}") as tmp:
+        tmp.write_text(json.dumps(mesh_fingerprint(path), sort_keys=True))
 
 
 def check_mesh(case: str, name: str, path: str | Path) -> None:

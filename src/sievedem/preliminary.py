@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from sievedem import liggghts
+from sievedem.config import wildcard
 from sievedem.theory import RAYLEIGH_LIMIT
 
 STAGE = "preliminary"
@@ -37,8 +38,8 @@ def case_grid(prelim: dict, replicates: int) -> list[dict]:
         {
             "shape": s,
             "sieve_config": c,
-            "n_particles": str(n),
-            "stroke_angle_deg": f"{a:g}",
+            "n_particles": wildcard(n),
+            "stroke_angle_deg": wildcard(a),
             "replicate": str(r),
         }
         for s in prelim["shapes"]

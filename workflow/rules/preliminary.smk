@@ -2,6 +2,7 @@
 import os
 
 from sievedem import preliminary
+from sievedem.config import wildcard
 
 PRELIM = config["preliminary"]
 PRELIM_CASES = preliminary.case_grid(PRELIM, PRESET["replicates"])
@@ -12,8 +13,7 @@ PRELIM_CASE_DIR = (
 FIGURE_NUMBERS = preliminary.FIGURE_NUMBER
 PRELIM_SHAPES = [s for s in FIGURE_NUMBERS if s in PRELIM["shapes"]]
 PRELIM_FIGURES = [f"results/figures/fig{FIGURE_NUMBERS[s]}_{s}.png" for s in PRELIM_SHAPES]
-RENDER_CASE = {k: f"{v:g}" if isinstance(v, float) else str(v)
-               for k, v in PRELIM["render_case"].items()} | {"replicate": "0"}
+RENDER_CASE = {k: wildcard(v) for k, v in PRELIM["render_case"].items()} | {"replicate": "0"}
 PRELIMINARY_OUTPUTS = [
     "results/cubes/preliminary.nc",
     "results/tables/preliminary_efficiency.csv",
