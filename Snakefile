@@ -69,6 +69,8 @@ localrules:
     preliminary_figures,
     preliminary_snapshot,
     preliminary_snapshot_figure,
+    preliminary_insertion_sweep,
+    insertion_sweep,
     preliminary_tables,
     rayleigh_timesteps,
     render_iron_ore,

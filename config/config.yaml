@@ -103,7 +103,19 @@ preliminary:
   neighbor_skin_mm: 2.0                                  # liggghts-facts: 2 mm was fastest
   frame: box                                             # issue 14: box (inertial force) | lab (moving meshes)
   allow_invalid_cases: false                             # oversize below / lost particles fail
+  max_lost_pct: 1.0                                      # our choice: pinched through a wall, counted
   render_case: {shape: square, sieve_config: flat, n_particles: 1800, stroke_angle_deg: 45}  # Figure 22
+
+# The sweep that sets preliminary.insertion_velocity_m_s (issue 15): the speed toward the sieve
+# at which the first-stroke share of the screened particles, averaged over this small set, is
+# Section 5's "approximately 20% - 25%". Its own target: `snakemake -j2 insertion_sweep`.
+preliminary_insertion_sweep:
+  speeds_m_s: [0.1, 0.5, 1.0, 2.0]                       # our choice: the range to look at
+  shapes: [square, rectangular, circular, oval]          # our choice: every shape,
+  sieve_configs: [flat, extruded]                        # both configurations (Section 5 averages)
+  particle_counts: [200]                                 # the cheapest count
+  stroke_angles_deg: [0, 45, 90]                         # both ends of the range and the middle
+  target_first_stroke_share_pct: [20.0, 25.0]            # Section 5 (conclusions)
 
 # The vertical-tube experiment in DEM (Sections 2.3, 2.4, Table 11).
 tube:

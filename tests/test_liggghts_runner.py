@@ -109,6 +109,14 @@ def test_lost_particles_fail_the_case(tmp_path):
     assert not (case_dir / "final.dump").exists()
 
 
+def test_losses_within_the_allowance_count_and_beyond_it_fail(tmp_path):
+    script = liggghts.render(BOX, params(speed=10.0), "leaky")
+    result = liggghts.run_case("leaky", tmp_path / "a", script, expected_atoms=2, max_lost=2)
+    assert result.atoms_lost == 2 and result.atoms_final == 0
+    with pytest.raises(LiggghtsError, match=r"2 particle\(s\) lost .*at most 1 may be"):
+        liggghts.run_case("leaky", tmp_path / "b", script, expected_atoms=2, max_lost=1)
+
+
 def test_a_missing_expected_output_fails_the_case(tmp_path):
     script = liggghts.render(BOX, params(), "no-output")
     with pytest.raises(LiggghtsError, match="case no-output: LIGGGHTS wrote no result.txt"):

@@ -123,7 +123,7 @@ def run_case(
     outputs: Iterable[str] = (),
     stdout_log: str | Path | None = None,
     expected_atoms: int | None = None,
-    allow_deletion: bool = False,
+    max_lost: int | None = 0,
     extra_files: Mapping[str, str | Path] | None = None,
     executable: str = "liggghts",
     rayleigh_limit: float | None = None,
@@ -133,8 +133,8 @@ def run_case(
 
     `extra_files` are copied (name -> source) into the scratch folder first (meshes, templates);
     each STL among them must match the record the geometry stage wrote beside it. The atom count
-    in thermo output must never fall (particles lost; `thermo_modify lost ignore` hides it)
-    unless `allow_deletion`, and must end at `expected_atoms` when given. With
+    in thermo output may fall by at most `max_lost` (particles lost; `thermo_modify lost ignore`
+    hides it; None: any number), and must end at `expected_atoms` less those lost when given. With
     `rayleigh_limit`, the thermo column of `f_dt_check[1]` (fix check/timestep/gran: the time
     step as a fraction of the Rayleigh time) must stay at or below it. A run longer than `timeout_s`
     is killed and is an error.
@@ -191,15 +191,16 @@ def run_case(
     if not rows:
         raise LiggghtsError(f"case {case}: LIGGGHTS wrote no thermo rows (nothing was run?)")
     atoms = [int(r["Atoms"]) for r in rows if "Atoms" in r]
-    if (expected_atoms is not None or not allow_deletion) and not atoms:
+    if (expected_atoms is not None or max_lost is not None) and not atoms:
         raise LiggghtsError(f"case {case}: thermo output has no Atoms column to check losses")
     lost = sum(a - b for a, b in pairwise(atoms) if b < a)
-    if lost and not allow_deletion:
+    if max_lost is not None and lost > max_lost:
         raise LiggghtsError(
             f"case {case}: {lost} particle(s) lost from the domain "
-            f"(atom count fell to {atoms[-1]} from a peak of {max(atoms)})"
+            f"(atom count fell to {atoms[-1]} from a peak of {max(atoms)}; at most {max_lost} "
+            "may be)"
         )
-    if expected_atoms is not None and (not atoms or atoms[-1] != expected_atoms):
+    if expected_atoms is not None and (not atoms or atoms[-1] != expected_atoms - lost):
         found = atoms[-1] if atoms else "none"
         raise LiggghtsError(f"case {case}: expected {expected_atoms} particles, found {found}")
     if rayleigh_limit is not None:

@@ -98,6 +98,7 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         half[2] - r_max,
     ]
     frame = prelim["frame"]
+    n_inserted = inserted_count(int(wildcards["n_particles"]), len(diameters), preset)
     # in the box's frame the box starts at rest: particles enter with the lab velocity minus
     # the box's at t = 0 (the wiggle A sin(w t) starts at full speed A w)
     omega = 2 * math.pi / period
@@ -120,7 +121,7 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "feed_region_m": feed,
         "seed_insertion": seeds[-1],
         "insertion_velocity_m_s": [float(v) for v in entry_velocity],
-        "n_particles": inserted_count(int(wildcards["n_particles"]), len(diameters), preset),
+        "n_particles": n_inserted,
         "stroke_motion": stroke_motion(frame, stroke, period),
         "thermo_every": max(1, n_steps // 100),
         "n_steps": n_steps,
@@ -130,6 +131,7 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "_strokes": n_strokes,
         "_diameters_m": diameters.tolist(),
         "_frame": frame,
+        "_max_lost": math.floor(n_inserted * prelim["max_lost_pct"] / 100),
         "_amplitude_m": stroke.tolist(),
         "_period_s": period,
     }
@@ -159,6 +161,52 @@ def stroke_motion(frame: str, amplitude_m: np.ndarray, period_s: float) -> str:
         lines.append(f"variable inertia_{axis} atom mass*{amp * omega**2!r}*sin({omega!r}*time)")
         forces.append(f"v_inertia_{axis}")
     return "\n".join([*lines, f"fix inertia all addforce {' '.join(forces)}"])
+
+
+def with_insertion_speed(prelim: dict, speed_m_s: float) -> dict:
+    """`prelim` with the particles entering at `speed_m_s` straight toward the sieve (-z)."""
+    return {**prelim, "insertion_velocity_m_s": [0.0, 0.0, -float(speed_m_s)]}
+
+
+def insertion_sweep_grid(sweep: dict, replicates: int) -> list[dict]:
+    """The insertion sweep's cases: its own small grid, each at every speed (wildcards)."""
+    grid = case_grid(sweep, replicates)
+    return [{**c, "insertion_speed_m_s": wildcard(v)} for v in sweep["speeds_m_s"] for c in grid]
+
+
+def insertion_sweep_tables(case_csvs, target_pct, chosen_speed_m_s):
+    """Per case and per speed: the first-stroke share of the screened particles (Section 5:
+    "approximately 20% - 25% of screened particles were screened in the first stroke").
+
+    The per-speed share is the mean over the set's cases of each case's share (cases that
+    passed nothing have none); `in_target` says whether it lies in `target_pct` (low, high).
+    """
+    cases = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
+    first = cases.passed_count_by_stroke.map(lambda v: json.loads(v)[0])
+    cases["first_stroke_share_pct"] = np.where(
+        cases.passed_count > 0, 100.0 * first / cases.passed_count.clip(lower=1), np.nan
+    )
+    cases = cases[
+        ["insertion_speed_m_s", "shape", "sieve_config", "n_particles", "stroke_angle_deg"]
+        + ["replicate", "passed_count", "undersize_fed", "passed_pct", "retained_pct"]
+        + ["first_stroke_share_pct", "wall_time_s"]
+    ].sort_values(["insertion_speed_m_s", "shape", "sieve_config", "stroke_angle_deg"])
+    by_speed = cases.groupby("insertion_speed_m_s")
+    speeds = pd.DataFrame(
+        {
+            "cases": by_speed.size(),
+            "first_stroke_share_pct": by_speed.first_stroke_share_pct.mean(),
+            "first_stroke_share_min_pct": by_speed.first_stroke_share_pct.min(),
+            "first_stroke_share_max_pct": by_speed.first_stroke_share_pct.max(),
+            "passed_pct_mean": by_speed.passed_pct.mean(),
+            "retained_pct_mean": by_speed.retained_pct.mean(),
+            "cpu_s": by_speed.wall_time_s.sum(),
+        }
+    ).reset_index()
+    low, high = target_pct
+    speeds["in_target"] = speeds.first_stroke_share_pct.between(low, high)
+    speeds["chosen"] = np.isclose(speeds.insertion_speed_m_s, chosen_speed_m_s)
+    return speeds, cases.reset_index(drop=True)
 
 
 def physics(prelim: dict) -> dict:
@@ -253,7 +301,7 @@ def run(
     """Run one case in LIGGGHTS; write its one-row summary (lists as JSON) to `out_csv`."""
     from sievedem.io import write_table
 
-    case = f"{STAGE}/" + case_name(**wildcards)
+    case = f"{Path(case_dir).parent.name}/{Path(case_dir).name}"  # stage folder / case folder
     script = liggghts.render(Path(template).read_text(), template_params(params), case)
     result = liggghts.run_case(
         case,
@@ -262,7 +310,7 @@ def run(
         outputs=[PASSED, FINAL],
         stdout_log=log,
         expected_atoms=None if allow_invalid else params["n_particles"],
-        allow_deletion=allow_invalid,
+        max_lost=None if allow_invalid else params["_max_lost"],
         extra_files=meshes,
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,
@@ -394,7 +442,10 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
             "oversize particles found below the sieve (must be 0)",
         ),
         "lost_count": cube.variable(
-            counts["lost_count"], rdims, "1", "particles lost from the domain (must be 0)"
+            counts["lost_count"],
+            rdims,
+            "1",
+            "particles lost from the domain (pinched through a wall; preliminary.max_lost_pct)",
         ),
         "wall_time_s": cube.variable(
             _grid(table, "wall_time_s", coords), rdims, "s", "LIGGGHTS wall time"

@@ -124,7 +124,7 @@ def first_stroke_figure(ds: xr.Dataset, path) -> None:
                     color=COLOURS.get(config),
                     label=f"{config}, {n}",
                 )
-        ax.axhspan(20, 30, color="grey", alpha=0.15, label="thesis: 20-30%")
+        ax.axhspan(20, 25, color="grey", alpha=0.15, label="thesis Section 5: 20-25%")
         ax.set_title(shape)
         ax.set_xlabel("stroke angle (deg)")
         ax.set_xticks(ds.stroke_angle_deg.values)
@@ -137,6 +137,42 @@ def first_stroke_figure(ds: xr.Dataset, path) -> None:
         f"First-stroke share of the screened particles (fidelity "
         f"{ds.attrs.get('fidelity', '?')}, {len(ds.stroke)} stroke(s) simulated)"
     )
+    fig.tight_layout()
+    save(fig, path)
+
+
+def insertion_sweep_figure(speeds: pd.DataFrame, cases: pd.DataFrame, target_pct, path) -> None:
+    """The insertion sweep: first-stroke share (what the choice reads) and passed % per speed."""
+    fig, (share_ax, passed_ax) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for (config, _, _), case in cases.groupby(["sieve_config", "shape", "stroke_angle_deg"]):
+        style = dict(color=COLOURS.get(config), alpha=0.35, lw=0.8, marker=".")
+        share_ax.plot(case.insertion_speed_m_s, case.first_stroke_share_pct, **style)
+        passed_ax.plot(case.insertion_speed_m_s, case.passed_pct, **style)
+    share_ax.plot(
+        speeds.insertion_speed_m_s,
+        speeds.first_stroke_share_pct,
+        "k-o",
+        lw=2,
+        label="mean of the set",
+    )
+    share_ax.axhspan(*target_pct, color="grey", alpha=0.2, label="thesis Section 5: 20-25%")
+    for config in cases.sieve_config.unique():
+        share_ax.plot([], [], color=COLOURS.get(config), label=f"one case ({config})")
+    chosen = speeds[speeds.chosen]
+    for ax in (share_ax, passed_ax):
+        for speed in chosen.insertion_speed_m_s:
+            ax.axvline(speed, color="tab:red", ls="--", lw=1)
+        ax.set_xlabel("insertion speed toward the sieve (m/s)")
+        ax.grid(alpha=0.3)
+        ax.set_ylim(0, 100)
+    passed_ax.plot(speeds.insertion_speed_m_s, speeds.passed_pct_mean, "k-o", lw=2)
+    share_ax.set_ylabel("% of the passed that passed in stroke 1")
+    passed_ax.set_ylabel("passed (% of undersize)")
+    share_ax.legend(fontsize=7)
+    share_ax.set_title("first-stroke share (the choice)")
+    passed_ax.set_title("passed % (not used by the choice); red: config value")
+    n = cases.groupby("insertion_speed_m_s").size().max()
+    fig.suptitle(f"Preliminary insertion sweep: {n} cases per speed, LIGGGHTS")
     fig.tight_layout()
     save(fig, path)
 

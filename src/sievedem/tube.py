@@ -173,7 +173,7 @@ def run(
         script,
         outputs=[TRACK],
         stdout_log=log,
-        allow_deletion=True,  # a diverged case is recorded as one, below
+        max_lost=None,  # a diverged case is recorded as one, below
         extra_files=meshes,
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,

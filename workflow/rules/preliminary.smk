@@ -54,6 +54,70 @@ rule preliminary_case:
         "../scripts/preliminary.py"
 
 
+SWEEP = config["preliminary_insertion_sweep"]
+SWEEP_CASE_DIR = (
+    "results/sims/preliminary_insertion/"
+    "{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}_r{replicate}"
+)
+SWEEP_OUTPUTS = {
+    "speeds": "results/tables/preliminary_insertion_sweep.csv",
+    "cases": "results/tables/preliminary_insertion_sweep_cases.csv",
+    "figure": "results/figures/preliminary_insertion_sweep.png",
+}
+
+
+use rule preliminary_case as preliminary_insertion_case with:
+    output:
+        summary=os.path.join(SWEEP_CASE_DIR, "case.csv"),
+        dump=os.path.join(SWEEP_CASE_DIR, "final.dump"),
+    params:
+        case=lambda wc: canonical(
+            preliminary.rule_params(
+                preliminary.with_insertion_speed(PRELIM_PHYSICS, wc.insertion_speed_m_s),
+                config,
+                PRESET,
+                dict(wc),
+            )
+        ),
+        case_dir=lambda wc: SWEEP_CASE_DIR.format(**wc),
+        allow_invalid=PRELIM["allow_invalid_cases"],
+        fidelity=FIDELITY,
+    log:
+        "results/logs/preliminary_insertion/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}_r{replicate}.log",
+    benchmark:
+        "results/benchmarks/preliminary_insertion/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}_r{replicate}.tsv"
+    wildcard_constraints:
+        n_particles=r"\d+",
+        stroke_angle_deg=r"[0-9.]+",
+        insertion_speed_m_s=r"[0-9.]+",
+        replicate=r"\d+",
+
+
+rule preliminary_insertion_sweep:
+    input:
+        cases=[
+            os.path.join(SWEEP_CASE_DIR, "case.csv").format(**c)
+            for c in preliminary.insertion_sweep_grid(SWEEP, PRESET["replicates"])
+        ],
+    output:
+        **SWEEP_OUTPUTS,
+    params:
+        target=SWEEP["target_first_stroke_share_pct"],
+        chosen_speed=-PRELIM["insertion_velocity_m_s"][2],
+        figures=slice_of("figures"),
+        fidelity=FIDELITY,
+    log:
+        "results/logs/preliminary_insertion/sweep.log",
+    script:
+        "../scripts/preliminary.py"
+
+
+rule insertion_sweep:
+    """The sweep that sets preliminary.insertion_velocity_m_s (not part of `all`)."""
+    input:
+        SWEEP_OUTPUTS.values(),
+
+
 rule preliminary_cube:
     input:
         cases=unless_archived(

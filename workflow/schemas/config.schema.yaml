@@ -4,7 +4,8 @@ description: >
   The whole study's parameters. Every key has a type and a range; unknown keys are rejected.
 type: object
 additionalProperties: false
-required: [fidelity, presets, materials, particle_types, theory, drop_test, preliminary, tube,
+required: [fidelity, presets, materials, particle_types, theory, drop_test, preliminary,
+           preliminary_insertion_sweep, tube,
            case_runtime_min,
            calibration, space, figures, geometry]
 
@@ -218,13 +219,49 @@ properties:
       simulated_time_s: {$ref: "#/definitions/positive"}
       plate_poisson_ratio: {$ref: "#/definitions/poisson_ratio"}
 
+  preliminary_insertion_sweep:
+    type: object
+    additionalProperties: false
+    required: [speeds_m_s, shapes, sieve_configs, particle_counts, stroke_angles_deg,
+               target_first_stroke_share_pct]
+    properties:
+      speeds_m_s:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      shapes:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/definitions/shape"}
+      sieve_configs:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [flat, extruded]}
+      particle_counts:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+      stroke_angles_deg:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0, maximum: 90}
+      target_first_stroke_share_pct:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: 0, maximum: 100}
   preliminary:
     type: object
     additionalProperties: false
     required: [shapes, sieve_configs, particle_counts, stroke_angles_deg, particle_diameters_mm,
                restitution, friction, density_kg_m3, poisson_ratio, timestep_s,
                gravity_m_s2, frequency_hz, stroke_amplitude_mm, simulated_time_s,
-               insertion_velocity_m_s, neighbor_skin_mm, allow_invalid_cases, render_case, frame]
+               insertion_velocity_m_s, neighbor_skin_mm, allow_invalid_cases, max_lost_pct, render_case, frame]
     properties:
       shapes:
         type: array
@@ -269,6 +306,7 @@ properties:
         items: {type: number, minimum: -10, maximum: 10}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
       allow_invalid_cases: {type: boolean}
+      max_lost_pct: {type: number, minimum: 0, maximum: 100}
       frame:
         description: box (static meshes, inertial force) or lab (moving meshes)
         type: string

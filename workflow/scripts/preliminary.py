@@ -68,6 +68,19 @@ def figures():
         preliminary_figures.first_stroke_figure(ds, job.output.first_stroke)
 
 
+def insertion_sweep():
+    from sievedem import io, plotting, preliminary_figures
+
+    speeds, cases = preliminary.insertion_sweep_tables(
+        job.input.cases, job.params.target, job.params.chosen_speed
+    )
+    fidelity = job.params.fidelity
+    io.write_table(speeds, job.output.speeds, fidelity)
+    io.write_table(cases, job.output.cases, fidelity)
+    plotting.configure(job.params.figures)
+    preliminary_figures.insertion_sweep_figure(speeds, cases, job.params.target, job.output.figure)
+
+
 def snapshot_figure():
     from sievedem import preliminary_figures
 
@@ -83,4 +96,5 @@ def snapshot_figure():
     "preliminary_tables": tables,
     "preliminary_figures": figures,
     "preliminary_snapshot_figure": snapshot_figure,
+    "preliminary_insertion_sweep": insertion_sweep,
 }[job.rule]()
