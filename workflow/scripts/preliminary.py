@@ -91,6 +91,7 @@ def snapshot_figure():
 
 {
     "preliminary_case": case,
+    "preliminary_insertion_case": case,
     "preliminary_cube": assemble,
     "preliminary_snapshot": snapshot,
     "preliminary_tables": tables,
