@@ -20,6 +20,8 @@ from sievedem.theory import RAYLEIGH_LIMIT
 STAGE = "tube"
 TRACK = "track.dump"
 RELEASES = ("single", "batch")
+IMPACT_OFFSET_MM = 3.0  # impact points are taken this far in front of the sieve plane
+TRACKED = ("x", "y", "z", "vx", "vz")  # body-centre columns kept from the track dump
 MESHES = ("box.stl", "deflector.stl", "sieve.stl", "release_face.stl")
 
 
@@ -77,18 +79,21 @@ def case_params(
         "particle_rate": n_particles / tube["release_window_s"],
         "impact_speed_m_s": float(tube["impact_speed_m_s"]),
         "extrude_m": tube["release_extrude_mm"] * 1e-3,
-        "dump_columns": f"{templates['_body_columns']} x vx vz",
+        "dump_columns": f"{templates['_body_columns']} x y z vx vz",
         "track_every": max(1, round(tube["track_interval_s"] / tube["timestep_s"])),
         "_pass_x_m": rig["pass_x_mm"] * 1e-3,
+        "_sieve_x_m": rig["sieve_x_mm"] * 1e-3,
+        "_impact_x_m": rig["impact_x_mm"] * 1e-3,
         "_return_x_m": rig["return_x_mm"] * 1e-3,
         "_flight_x_m": tube["flight_plane_mm"] * 1e-3,
+        "_counting": tube["counting"],
         "thermo_every": max(1, n_steps // 50),
         "n_steps": n_steps,
     }
 
 
 def read_track(path):
-    """Body centres over time from the track dump: a table of step, body, x, vx, vz."""
+    """Body centres over time from the track dump: a table of step, body, x, y, z, vx, vz."""
     import numpy as np
     import pandas as pd
 
@@ -106,12 +111,12 @@ def read_track(path):
             data = np.array([r.split() for r in rows], dtype=float).reshape(n, len(columns))
             t = pd.DataFrame(data, columns=columns)
             t["body"] = t["mol"] if "mol" in t else t["id"]
-            t = t.groupby("body", as_index=False)[["x", "vx", "vz"]].mean()  # a clump's spheres
+            t = t.groupby("body", as_index=False)[list(TRACKED)].mean()  # a clump's spheres
             tables.append(t.assign(step=step))
         else:
             i += 1
     if not tables:
-        return pd.DataFrame(columns=["body", "x", "vx", "vz", "step"])
+        return pd.DataFrame(columns=["body", *TRACKED, "step"])
     return pd.concat(tables, ignore_index=True)
 
 
@@ -131,6 +136,35 @@ def one_chance(track, pass_x: float, return_x: float) -> tuple[int, int, int]:
         elif first_back is not None:
             returned += 1
     return int(track.body.nunique()), passed, returned
+
+
+def passed_at_end(track, sieve_x: float) -> int:
+    """Bodies behind the sieve at the end, as the experiment counted them (Section 2.3.1, step
+    4): a body that bounced back, or was knocked through later, counts as it ended."""
+    last = track[track.step == track.step.max()]
+    return int((last.x > sieve_x).sum())
+
+
+def impact_points(track, impact_x: float):
+    """Where each body's centre first reaches x = impact_x on its way to the sieve: (y, z) in
+    metres, interpolated between track frames (the DEM's Figures 47 and 48); bodies that never
+    get there are left out."""
+    import numpy as np
+    import pandas as pd
+
+    rows = []
+    for body, path in track.sort_values("step").groupby("body"):
+        x = path.x.to_numpy()
+        beyond = np.flatnonzero(x >= impact_x)
+        if not len(beyond):
+            continue
+        j = beyond[0]
+        y, z = (
+            np.interp(impact_x, x[max(j - 1, 0) : j + 1], path[c].to_numpy()[max(j - 1, 0) : j + 1])
+            for c in ("y", "z")
+        )
+        rows.append({"body": int(body), "impact_y_m": float(y), "impact_z_m": float(z)})
+    return pd.DataFrame(rows, columns=["body", "impact_y_m", "impact_z_m"])
 
 
 def flight_angles(track, flight_x: float):
@@ -181,7 +215,10 @@ def run(
     track_path = Path(case_dir) / TRACK
     track = read_track(track_path)
     bodies, passed, returned = one_chance(track, params["_pass_x_m"], params["_return_x_m"])
-    angles = flight_angles(track, params["_flight_x_m"])
+    passed_end = passed_at_end(track, params["_sieve_x_m"])
+    bodies_table = flight_angles(track, params["_flight_x_m"]).merge(
+        impact_points(track, params["_impact_x_m"]), on="body", how="outer"
+    )
     track_path.unlink()  # large; what it says lives on in the case tables
     if bodies != params["n_particles"]:
         raise liggghts.LiggghtsError(
@@ -199,13 +236,16 @@ def run(
         **wildcards,
         "n_released": bodies,
         "lost_spheres": result.atoms_lost,
-        "passed_count": passed,
+        "passed_first_count": passed,
+        "passed_end_count": passed_end,
+        "passed_count": passed_end if params["_counting"] == "end" else passed,
+        "passed_pct": 100.0 * (passed_end if params["_counting"] == "end" else passed) / bodies,
+        "counting": params["_counting"],
         "returned_count": returned,
-        "passed_pct": 100.0 * passed / bodies,
-        "flight_angle_median_deg": float(angles.flight_angle_deg.median()),
+        "flight_angle_median_deg": float(bodies_table.flight_angle_deg.median()),
         **result.record(),
     }
-    write_table(angles.assign(**wildcards), flight_csv, fidelity)
+    write_table(bodies_table.assign(**wildcards), flight_csv, fidelity)
     write_table(pd.DataFrame([row]), out_csv, fidelity)
     return row
 
@@ -220,6 +260,9 @@ def rig_params(rig: dict) -> dict:
             [rig["sieve_distance_mm"] + rig["catch_depth_mm"] + margin, wy + margin, wz + margin],
         ],
         "pass_x_mm": rig["sieve_distance_mm"] + rig["counting_gap_mm"],
+        "sieve_x_mm": rig["sieve_distance_mm"],
+        # a 6 mm pellet's centre touches the sieve here; clumps' centres are 2-5 mm from theirs
+        "impact_x_mm": rig["sieve_distance_mm"] - IMPACT_OFFSET_MM,
         "return_x_mm": rig["sieve_distance_mm"] - rig["return_gap_mm"],
     }
 
@@ -328,6 +371,7 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     restitution, friction = np.full(shape, np.nan), np.full(shape, np.nan)
     scripts = np.full(shape, "", dtype=object)
     diverged = np.zeros(shape, dtype=np.int32)
+    by_count = {c: np.full(shape, np.nan) for c in ("passed_first_count", "passed_end_count")}
     grouped = cases.groupby(["particle_type", "sieve", "release", "parameter_set"])
     for key, rows in grouped:
         i = tuple(coords[d].index(k) for d, k in zip(coords, key, strict=True))
@@ -336,8 +380,18 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         k, n = rows.passed_count.sum(), rows.n_released.sum()
         if not diverged[i]:
             dem[i] = 100 * k / n
+            for c, values in by_count.items():
+                values[i] = 100 * rows[c].sum() / n
             dem_lo[i], dem_hi[i] = (100 * v for v in wilson_interval(k, n))
         restitution[i], friction[i] = rows.restitution.iloc[0], rows.friction.iloc[0]
+    # every body's impact point, the replicates' bodies one after another
+    flights["slot"] = flights.groupby(list(coords)).cumcount()
+    n_slots = int(flights.slot.max()) + 1 if len(flights) else 1
+    impact = {c: np.full([*shape, n_slots], np.nan) for c in ("impact_y_m", "impact_z_m")}
+    for row in flights.itertuples():
+        i = tuple(coords[d].index(getattr(row, d)) for d in coords) + (row.slot,)
+        for c, values in impact.items():
+            values[i] = 1e3 * getattr(row, c)
     bins = np.asarray(FLIGHT_BINS_DEG)
     centres = (bins[:-1] + bins[1:]) / 2
     angle_count = np.zeros((len(PARTICLE_TYPES), len(coords["parameter_set"]), len(centres)))
@@ -362,7 +416,34 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     pct, dims = "percent", list(coords)
     data = {
         "dem_passed_pct": cube.variable(
-            dem, dims, pct, "DEM: particles through the sieve at their one chance"
+            dem,
+            dims,
+            pct,
+            f"DEM: particles through the sieve, counted as tube.counting = "
+            f"{section['counting']!r} says",
+        ),
+        "dem_passed_end_pct": cube.variable(
+            by_count["passed_end_count"],
+            dims,
+            pct,
+            "DEM: bodies behind the sieve at the end (as the experiment counted, Section 2.3.1)",
+        ),
+        "dem_passed_first_pct": cube.variable(
+            by_count["passed_first_count"], dims, pct, "DEM: bodies through at their first chance"
+        ),
+        "impact_y_mm": cube.variable(
+            impact["impact_y_m"],
+            [*dims, "body"],
+            "mm",
+            f"where a body's centre first reaches {IMPACT_OFFSET_MM:g} mm before the sieve: "
+            "across (y)",
+        ),
+        "impact_z_mm": cube.variable(
+            impact["impact_z_m"],
+            [*dims, "body"],
+            "mm",
+            f"where a body's centre first reaches {IMPACT_OFFSET_MM:g} mm before the sieve: "
+            "height (z, 0 = the field's centre)",
         ),
         "dem_passed_pct_ci_low": cube.variable(dem_lo, dims, pct, "dem_passed_pct, 95% Wilson low"),
         "dem_passed_pct_ci_high": cube.variable(
@@ -404,6 +485,9 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         data,
         coords={
             **{k: xr.Variable(k, v, {"long_name": k.replace("_", " ")}) for k, v in coords.items()},
+            "body": xr.Variable(
+                "body", np.arange(n_slots), {"long_name": "body (replicates one after another)"}
+            ),
             "flight_angle_deg": xr.Variable(
                 "flight_angle_deg",
                 centres,

@@ -162,3 +162,50 @@ def comparison_figure(ds: xr.Dataset, path) -> None:
     fig.suptitle("Vertical tube: theory, experiment (95% Wilson) and DEM per sieve", fontsize=10)
     fig.tight_layout()
     save(fig, path)
+
+
+def impact_figure(ds: xr.Dataset, field_mm, plate_mm, path) -> None:
+    """Where each body first reaches the sieve (the DEM's Figures 47 and 48): one panel per
+    particle type, every sieve, per release, over the perforated field and the plate."""
+    types, sets = list(ds.particle_type.values), list(ds.parameter_set.values)
+    fig, axes = plt.subplots(
+        len(sets), len(types), figsize=(3.6 * len(types), 3.7 * len(sets)), squeeze=False
+    )
+    markers = {"single": ("o", 0.35), "batch": ("x", 0.5)}
+    for row, name in enumerate(sets):
+        for col, pt in enumerate(types):
+            ax = axes[row, col]
+            for size, style in ((plate_mm, "k-"), (field_mm, "b--")):
+                w, h = size[0] / 2, size[1] / 2
+                ax.plot([-w, w, w, -w, -w], [-h, -h, h, h, -h], style, lw=1)
+            for release, (marker, alpha) in markers.items():
+                sel = ds.sel(particle_type=pt, parameter_set=name, release=release)
+                y, z = sel.impact_y_mm.values.ravel(), sel.impact_z_mm.values.ravel()
+                hit = np.isfinite(z)
+                ax.scatter(
+                    y[hit],
+                    z[hit],
+                    s=6,
+                    marker=marker,
+                    alpha=alpha,
+                    color=TYPE_COLOURS[pt] if pt != "white_pellet" else "grey",
+                    label=f"{release} (n={hit.sum()}, median z {np.median(z[hit]):.0f} mm)"
+                    if hit.any()
+                    else release,
+                )
+            ax.set_aspect("equal")
+            lim = plate_mm[0] / 2 + 10
+            ax.set_xlim(-lim, lim)
+            ax.set_ylim(-lim, lim)
+            ax.set_title(f"{pt.replace('_', ' ')} ({name})", fontsize=9)
+            ax.set_xlabel("across the sieve, y (mm)")
+            if col == 0:
+                ax.set_ylabel("height, z (mm)")
+            ax.legend(fontsize=6, loc="upper right")
+    fig.suptitle(
+        "DEM impact points on the sieve, all four sieves (cf. Figures 47, 48); "
+        "solid: plate, dashed: perforated field",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    save(fig, path)

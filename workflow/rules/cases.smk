@@ -28,6 +28,7 @@ TUBE_OUTPUTS = [
     *(f"results/figures/calibration_{pt}.png" for pt in CAL_TYPES),
     "results/figures/deflection_angles.png",
     "results/figures/tube_comparison.png",
+    "results/figures/tube_impact_points.png",
 ]
 
 

@@ -165,8 +165,11 @@ rule tube_figures:
     output:
         angles=reported("results/figures/deflection_angles.png", "deflection_angles", "5 Vertical tube and calibration"),
         comparison=reported("results/figures/tube_comparison.png", "tube_comparison", "5 Vertical tube and calibration"),
+        impacts=reported("results/figures/tube_impact_points.png", "tube_impact_points", "5 Vertical tube and calibration"),
     params:
         figures=slice_of("figures"),
+        field_mm=config["geometry"]["experiment_sieves"]["field_mm"],
+        plate_mm=config["geometry"]["experiment_sieves"]["plate_mm"],
     log:
         "results/logs/tube/figures.log",
     script:

@@ -327,7 +327,8 @@ properties:
     additionalProperties: false
     required: [pellet_count, iron_ore_count, timestep_s, simulated_time_s, drop_height_m,
                impact_speed_m_s, min_simulated_time_s,
-               release_window_s, release_extrude_mm, track_interval_s, neighbor_skin_mm, sieves, flight_plane_mm]
+               release_window_s, release_extrude_mm, track_interval_s, neighbor_skin_mm, sieves, flight_plane_mm,
+               counting]
     properties:
       pellet_count: {$ref: "#/definitions/particle_count"}
       iron_ore_count: {$ref: "#/definitions/particle_count"}
@@ -351,6 +352,7 @@ properties:
         uniqueItems: true
         items: {$ref: "#/definitions/shape"}
       flight_plane_mm: {$ref: "#/definitions/length_mm"}
+      counting: {enum: [end, first]}
 
   calibration:
     type: object

@@ -131,6 +131,7 @@ def figures():
     with xr.open_dataset(job.input[0]) as ds:
         tube_figures.deflection_figure(ds, job.output.angles)
         tube_figures.comparison_figure(ds, job.output.comparison)
+        tube_figures.impact_figure(ds, job.params.field_mm, job.params.plate_mm, job.output.impacts)
 
 
 {
