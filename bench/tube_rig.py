@@ -40,9 +40,7 @@ def main() -> None:
     table10 = tube.thesis_parameters("resources/thesis/table10_best_parameters.csv")
     folders = [CASE.format(*c) for c in cases(table10)]
     targets = [f"{f}/case.csv" for f in folders]
-    subprocess.run(
-        [sys.executable, "-m", "snakemake", "-j", args.jobs, "-q", "progress", *targets], check=True
-    )
+    subprocess.run([sys.executable, "-m", "snakemake", "-j", args.jobs, *targets], check=True)
     rows = pd.concat([pd.read_csv(t) for t in targets], ignore_index=True)
     exp = tube.experiment_counts(
         "resources/thesis/table13_single_drop.csv", "resources/thesis/table14_17_batch_drops.csv"
