@@ -227,12 +227,13 @@ geometry:
     sieve_distance_mm: 130.0       # Section 2.3.1: tube centre to sieve
     tube_diameter_mm: 50.0         # our assumption (not given in the thesis)
     tube_length_mm: 300.0          # our choice: drawn stub; the 2.2 m drop is not simulated
-    deflector_mm: [100.0, 100.0]   # our choice (liggghts-facts: 100 x 100 mm)
+    deflector_mm: [230.0, 325.0]   # our inference: the box's width (y) x up the slope to the back wall
+    deflector_lower_edge_mm: [130.0, -115.0]  # Section 3.2.2: its lower edge at the sieve's (x, z)
     deflector_angle_deg: 45.0      # Section 2.3.1
     counting_gap_mm: 10.0          # counting plane this far behind the sieve
     return_gap_mm: 12.0            # our choice: a particle back through this plane had its chance
     release_face_mm: [20.0, 20.0]  # our choice: release jitter over the deflector (liggghts-facts)
-    release_height_mm: 70.0        # our choice: release this far above the deflector's centre
+    release_height_mm: 70.0        # our choice: release this far above where the tube axis meets the deflector
     catch_depth_mm: 100.0          # closed catch box behind the sieve (no particle leaves)
   zero_g_chamber:                  # Section 2.5.2, Figure 45
     cross_section_mm: 200.0        # Section 2.5.2: 200 x 200 mm square tube along x

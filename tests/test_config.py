@@ -132,6 +132,18 @@ BAD_CONFIGS = [
         ["preliminary.particle_diameters_mm", "none equal"],
     ),
     (
+        {"geometry": {"tube_rig": {"deflector_lower_edge_mm": [140.0, -115.0]}}},
+        ["geometry.tube_rig.deflector_lower_edge_mm = [140.0, -115.0]", "must lie in the box"],
+    ),
+    (
+        {"geometry": {"tube_rig": {"deflector_mm": [230.0, 400.0]}}},
+        ["geometry.tube_rig.deflector_mm = [230.0, 400.0]", "pokes out of the box"],
+    ),
+    (
+        {"geometry": {"tube_rig": {"release_height_mm": 120.0}}},
+        ["geometry.tube_rig.release_height_mm = 120.0", "between the deflector"],
+    ),
+    (
         {"geometry": {"zero_g_chamber": {"inlet_mm": [300.0, 200.0]}}},
         ["geometry.zero_g_chamber.inlet_mm = [300.0, 200.0]", "start < end"],
     ),

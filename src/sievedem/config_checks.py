@@ -197,11 +197,54 @@ def timestep_problems(config: dict) -> list[str]:
     return problems
 
 
+def tube_rig_problems(config: dict) -> list[str]:
+    """The deflector and the release face inside the box, the release above the deflector."""
+    import math
+
+    rig = config["geometry"]["tube_rig"]
+    key = "geometry.tube_rig"
+    wz = rig["box_inner_mm"][1] / 2
+    x_low, z_low = rig["deflector_lower_edge_mm"]
+    if not (-rig["box_back_mm"] <= x_low <= rig["sieve_distance_mm"] and -wz <= z_low <= wz):
+        return [
+            _error(
+                f"{key}.deflector_lower_edge_mm",
+                [x_low, z_low],
+                f"must lie in the box: x in [-{rig['box_back_mm']:g}, "
+                f"{rig['sieve_distance_mm']:g}], z in [-{wz:g}, {wz:g}]",
+            )
+        ]
+    angle = math.radians(rig["deflector_angle_deg"])
+    length = rig["deflector_mm"][1]
+    x_top, z_top = x_low - length * math.cos(angle), z_low + length * math.sin(angle)
+    if x_top < -rig["box_back_mm"] - 1e-6 or z_top > wz + 1e-6:
+        return [
+            _error(
+                f"{key}.deflector_mm",
+                rig["deflector_mm"],
+                f"the plate's upper edge (x {x_top:.1f}, z {z_top:.1f} mm) pokes out of the box",
+            )
+        ]
+    z_hit = z_low + x_low * math.tan(angle)
+    z_release = z_hit + rig["release_height_mm"]
+    if not z_hit < z_release < wz:
+        return [
+            _error(
+                f"{key}.release_height_mm",
+                rig["release_height_mm"],
+                f"the release face (z {z_release:g} mm) must lie between the deflector at the "
+                f"tube axis (z {z_hit:g}) and the lid (z {wz:g})",
+            )
+        ]
+    return []
+
+
 def problems(config: dict) -> list[str]:
     """Every cross-key problem of a schema-valid config, one line each (a check that needs
     what an earlier one refused is skipped)."""
     found = [*range_problems(config), *duplicate_problems(config)]
     if not found:
         found += render_case_problems(config)
-    found += [*cut_size_problems(config), *chamber_problems(config), *timestep_problems(config)]
+    found += [*cut_size_problems(config), *chamber_problems(config), *tube_rig_problems(config)]
+    found += timestep_problems(config)
     return found or space_timeline_problems(config)

@@ -470,12 +470,19 @@ def sieve_box(box: dict, taper_height_mm: float) -> dict[str, trimesh.Trimesh]:
     return meshes
 
 
+def deflector_hit_z_mm(rig: dict) -> float:
+    """Height where the tube axis (x = 0) meets the deflector plate (mm)."""
+    x_low, z_low = rig["deflector_lower_edge_mm"]
+    return z_low + x_low * math.tan(math.radians(rig["deflector_angle_deg"]))
+
+
 def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     """Section 2.3.1, Figure 27: box, 45 deg deflector, tube stub, counting plane (metres).
 
-    Origin: the tube axis at the deflector's centre; particles fly along +x to the upright
-    sieve at x = sieve_distance. The box is closed behind the sieve (a catch box) so that no
-    particle leaves the domain.
+    Origin: on the tube axis at the height of the sieve's centre; particles fly along +x to the
+    upright sieve at x = sieve_distance. The deflector rises at its angle from its lower edge
+    (`deflector_lower_edge_mm`, x and z) away from the sieve. The box is closed behind the sieve
+    (a catch box) so that no particle leaves the domain.
     """
     import trimesh
 
@@ -489,9 +496,10 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     )
     angle = math.radians(rig["deflector_angle_deg"])
     half_u, half_v = (s / 2 * MM for s in rig["deflector_mm"])
-    deflector = rectangle(
-        [0, 0, 0], [0, half_u, 0], [half_v * math.cos(angle), 0, -half_v * math.sin(angle)]
-    )
+    # up the slope from its lower edge, away from the sieve
+    up = np.array([-math.cos(angle), 0.0, math.sin(angle)])
+    x_low, z_low = (v * MM for v in rig["deflector_lower_edge_mm"])
+    deflector = rectangle(np.array([x_low, 0.0, z_low]) + half_v * up, [0, half_u, 0], half_v * up)
     tube = trimesh.creation.cylinder(
         radius=rig["tube_diameter_mm"] / 2 * MM, height=rig["tube_length_mm"] * MM, sections=32
     )
@@ -504,7 +512,8 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     x_return = (x_sieve - rig["return_gap_mm"]) * MM
     returning = rectangle([x_return, 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
     fx, fy = (s / 2 * MM for s in rig["release_face_mm"])
-    release = rectangle([0, 0, rig["release_height_mm"] * MM], [fx, 0, 0], [0, fy, 0])
+    z_release = deflector_hit_z_mm(rig) + rig["release_height_mm"]
+    release = rectangle([0, 0, z_release * MM], [fx, 0, 0], [0, fy, 0])
     return {
         "box": walls,
         "deflector": deflector,

@@ -509,7 +509,7 @@ properties:
         type: object
         additionalProperties: false
         required: [box_inner_mm, box_back_mm, sieve_distance_mm, tube_diameter_mm,
-                   tube_length_mm, deflector_mm, deflector_angle_deg, counting_gap_mm,
+                   tube_length_mm, deflector_mm, deflector_lower_edge_mm, deflector_angle_deg, counting_gap_mm,
                    catch_depth_mm, return_gap_mm, release_face_mm, release_height_mm]
         properties:
           box_inner_mm: {$ref: "#/definitions/size2_mm"}
@@ -518,6 +518,11 @@ properties:
           tube_diameter_mm: {$ref: "#/definitions/length_mm"}
           tube_length_mm: {$ref: "#/definitions/length_mm"}
           deflector_mm: {$ref: "#/definitions/size2_mm"}
+          deflector_lower_edge_mm:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: number}
           deflector_angle_deg:
             type: number
             exclusiveMinimum: 0
