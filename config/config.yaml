@@ -107,7 +107,7 @@ preliminary:
   render_case: {shape: square, sieve_config: flat, n_particles: 1800, stroke_angle_deg: 45}  # Figure 22
 
 # The sweep that sets preliminary.insertion_velocity_m_s (issue 15): the speed toward the sieve
-# at which the first-stroke share of the screened particles, averaged over this small set, is
+# at which the first-stroke share of the screened particles, pooled over this small set, is
 # Section 5's "approximately 20% - 25%". Its own target: `snakemake -j2 insertion_sweep`.
 preliminary_insertion_sweep:
   speeds_m_s: [0.1, 0.5, 1.0, 2.0]                       # our choice: the range to look at

@@ -111,6 +111,30 @@ def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, 
     assert preliminary.box_offset(lab_params, 1 / 64)[2] == pytest.approx(0.0283)  # a quarter
 
 
+def test_the_insertion_sweep_pools_the_first_stroke_share_and_marks_the_choice(config, tmp_path):
+    sweep = config["preliminary_insertion_sweep"]
+    grid = preliminary.insertion_sweep_grid(sweep, 1)
+    assert len(grid) == len(sweep["speeds_m_s"]) * len(preliminary.case_grid(sweep, 1))
+    slow = preliminary.with_insertion_speed(config["preliminary"], 0.5)
+    assert slow["insertion_velocity_m_s"] == [0.0, 0.0, -0.5]  # toward the sieve
+    paths = []
+    # speed 1: 3 passed, all in stroke 1 (case share 100%), and 97 passed, 17 in stroke 1
+    for i, (speed, by_stroke) in enumerate([(1.0, [3, 0]), (1.0, [17, 80]), (0.5, [1, 9])]):
+        row = {**wildcards(angle=str(15 * i)), "insertion_speed_m_s": speed}
+        row |= {"passed_count": sum(by_stroke), "undersize_fed": 100, "wall_time_s": 1.0}
+        row |= {"passed_count_by_stroke": json.dumps(by_stroke), "retained_pct": 0.0}
+        row["passed_pct"] = float(sum(by_stroke))
+        paths.append(tmp_path / f"{i}.csv")
+        pd.DataFrame([row]).to_csv(paths[-1], index=False)
+    speeds, cases = preliminary.insertion_sweep_tables(paths, (15.0, 25.0), 1.0)
+    fast = speeds.set_index("insertion_speed_m_s").loc[1.0]
+    assert fast.first_stroke_share_pct == pytest.approx(20.0)  # (3 + 17) / (3 + 97)
+    assert fast.first_stroke_share_case_mean_pct == pytest.approx((100 + 17 / 97 * 100) / 2)
+    assert fast.in_target and fast.chosen and fast.cases == 2
+    assert speeds.set_index("insertion_speed_m_s").loc[0.5, "in_target"] == False  # noqa: E712
+    assert len(cases) == 3
+
+
 def test_presets_scale_cost_not_physics(config):
     thesis, smoke = params(config), params(config, "smoke")
     assert smoke["n_particles"] < thesis["n_particles"] and smoke["n_steps"] < thesis["n_steps"]

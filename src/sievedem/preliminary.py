@@ -178,24 +178,31 @@ def insertion_sweep_tables(case_csvs, target_pct, chosen_speed_m_s):
     """Per case and per speed: the first-stroke share of the screened particles (Section 5:
     "approximately 20% - 25% of screened particles were screened in the first stroke").
 
-    The per-speed share is the mean over the set's cases of each case's share (cases that
-    passed nothing have none); `in_target` says whether it lies in `target_pct` (low, high).
+    The per-speed share is pooled over the set: the particles that passed in stroke 1 as a
+    share of all that passed (a case that passes 3 has a share of 0, 33, 67 or 100%, so a mean
+    of the cases' shares would weigh noise); `first_stroke_share_case_mean_pct` is that mean,
+    for comparison. `in_target` says whether the pooled share lies in `target_pct`.
     """
     cases = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
     first = cases.passed_count_by_stroke.map(lambda v: json.loads(v)[0])
+    cases["first_stroke_count"] = first
     cases["first_stroke_share_pct"] = np.where(
         cases.passed_count > 0, 100.0 * first / cases.passed_count.clip(lower=1), np.nan
     )
     cases = cases[
         ["insertion_speed_m_s", "shape", "sieve_config", "n_particles", "stroke_angle_deg"]
-        + ["replicate", "passed_count", "undersize_fed", "passed_pct", "retained_pct"]
+        + ["replicate", "passed_count", "first_stroke_count", "undersize_fed", "passed_pct"]
+        + ["retained_pct"]
         + ["first_stroke_share_pct", "wall_time_s"]
     ].sort_values(["insertion_speed_m_s", "shape", "sieve_config", "stroke_angle_deg"])
     by_speed = cases.groupby("insertion_speed_m_s")
     speeds = pd.DataFrame(
         {
             "cases": by_speed.size(),
-            "first_stroke_share_pct": by_speed.first_stroke_share_pct.mean(),
+            "first_stroke_share_pct": 100
+            * by_speed.first_stroke_count.sum()
+            / by_speed.passed_count.sum().clip(lower=1),
+            "first_stroke_share_case_mean_pct": by_speed.first_stroke_share_pct.mean(),
             "first_stroke_share_min_pct": by_speed.first_stroke_share_pct.min(),
             "first_stroke_share_max_pct": by_speed.first_stroke_share_pct.max(),
             "passed_pct_mean": by_speed.passed_pct.mean(),

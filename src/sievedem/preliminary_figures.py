@@ -153,7 +153,7 @@ def insertion_sweep_figure(speeds: pd.DataFrame, cases: pd.DataFrame, target_pct
         speeds.first_stroke_share_pct,
         "k-o",
         lw=2,
-        label="mean of the set",
+        label="pooled over the set",
     )
     share_ax.axhspan(*target_pct, color="grey", alpha=0.2, label="thesis Section 5: 20-25%")
     for config in cases.sieve_config.unique():
