@@ -4,9 +4,9 @@ At Table 10's pairs, every particle type on the square and rectangular sieves in
 releases, plus the yellow pellet at e = 0.1 (Appendix D: the thesis's DEM still passes 0-6%).
 Prints passed (first chance and at the end) beside the experiment, and draws the impact points
 (tube_figures.impact_figure) to OUT.png. Run from a workflow folder (a clone of this
-repository) before and after a rig change:
+repository) before and after a rig change (bench/tube_rig_before.yaml: the rig before issue 16):
 
-    .venv/bin/python bench/tube_rig.py OUT [-j 2]
+    .venv/bin/python bench/tube_rig.py OUT [-j 2] [--configfile bench/tube_rig_before.yaml]
 """
 
 from __future__ import annotations
@@ -35,12 +35,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out", help="path stem of the table (.csv) and figure (.png)")
     parser.add_argument("-j", "--jobs", default="2")
+    parser.add_argument("--configfile", help="a YAML file over config/config.yaml (a rig variant)")
     args = parser.parse_args()
     config = yaml.safe_load(Path("config/config.yaml").read_text())
+    extra = ["--configfile", args.configfile] if args.configfile else []
     table10 = tube.thesis_parameters("resources/thesis/table10_best_parameters.csv")
     folders = [CASE.format(*c) for c in cases(table10)]
     targets = [f"{f}/case.csv" for f in folders]
-    subprocess.run([sys.executable, "-m", "snakemake", "-j", args.jobs, *targets], check=True)
+    subprocess.run(
+        [sys.executable, "-m", "snakemake", "-j", args.jobs, *extra, *targets], check=True
+    )
     rows = pd.concat([pd.read_csv(t) for t in targets], ignore_index=True)
     exp = tube.experiment_counts(
         "resources/thesis/table13_single_drop.csv", "resources/thesis/table14_17_batch_drops.csv"

@@ -34,14 +34,17 @@ def test_one_chance_counts_a_first_pass_and_not_a_second_chance():
 
 def test_the_end_count_and_the_impact_points_come_from_the_tracks():
     frames = pd.DataFrame(
-        [  # body 1 flies 0.10 -> 0.14 m (impact at 0.127 m halfway: z -0.02), body 2 bounces back
+        [  # body 1 flies 0.10 -> 0.154 m (impact at 0.127 m halfway: z -0.02) and is bounced
+            # back by the catch box; body 2 comes back off the sieve
             {"body": 1, "step": 0, "x": 0.10, "y": 0.0, "z": 0.00},
             {"body": 1, "step": 1, "x": 0.154, "y": 0.01, "z": -0.04},
+            {"body": 1, "step": 2, "x": 0.12, "y": 0.01, "z": -0.04},
             {"body": 2, "step": 0, "x": 0.12, "y": 0.0, "z": 0.00},
             {"body": 2, "step": 1, "x": 0.11, "y": 0.0, "z": 0.00},
+            {"body": 2, "step": 2, "x": 0.11, "y": 0.0, "z": 0.00},
         ]
     )
-    assert tube.passed_at_end(frames, sieve_x=0.13) == 1
+    assert tube.passed_at_end(frames, pass_x=0.14) == 1  # body 1 was collected
     points = tube.impact_points(frames, impact_x=0.127)
     assert points.body.tolist() == [1]  # body 2 never got there
     assert points.impact_z_m.iloc[0] == pytest.approx(-0.02)
@@ -109,7 +112,7 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
     n = params["n_particles"]
     assert row["n_released"] == n
     assert row["passed_first_count"] + row["returned_count"] == n  # each had its one chance
-    assert row["passed_count"] == row["passed_end_count"] <= n  # tube.counting: end
+    assert row["passed_first_count"] <= row["passed_count"] == row["passed_end_count"] <= n
     bodies = pd.read_csv(tmp_path / "flight.csv")
     half_plate = cfg["geometry"]["experiment_sieves"]["plate_mm"][0] / 2e3
     assert bodies.impact_z_m.notna().sum() == n  # every pellet reached the sieve

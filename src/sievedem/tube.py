@@ -82,7 +82,6 @@ def case_params(
         "dump_columns": f"{templates['_body_columns']} x y z vx vz",
         "track_every": max(1, round(tube["track_interval_s"] / tube["timestep_s"])),
         "_pass_x_m": rig["pass_x_mm"] * 1e-3,
-        "_sieve_x_m": rig["sieve_x_mm"] * 1e-3,
         "_impact_x_m": rig["impact_x_mm"] * 1e-3,
         "_return_x_m": rig["return_x_mm"] * 1e-3,
         "_flight_x_m": tube["flight_plane_mm"] * 1e-3,
@@ -138,11 +137,13 @@ def one_chance(track, pass_x: float, return_x: float) -> tuple[int, int, int]:
     return int(track.body.nunique()), passed, returned
 
 
-def passed_at_end(track, sieve_x: float) -> int:
-    """Bodies behind the sieve at the end, as the experiment counted them (Section 2.3.1, step
-    4): a body that bounced back, or was knocked through later, counts as it ended."""
-    last = track[track.step == track.step.max()]
-    return int((last.x > sieve_x).sum())
+def passed_at_end(track, pass_x: float) -> int:
+    """Bodies that got through the sieve by the end, as the experiment counted them (Section
+    2.3.1, step 4): whatever reached the plane behind the sieve (x > pass_x) at any time,
+    first approach or later (after bouncing back, or knocked through by another). The sieve was
+    on the box's open face, so what passed was collected; our closed catch box is there only to
+    keep bodies in the domain, and a body its walls bounce back still counts."""
+    return int(track[track.x > pass_x].body.nunique())
 
 
 def impact_points(track, impact_x: float):
@@ -215,7 +216,7 @@ def run(
     track_path = Path(case_dir) / TRACK
     track = read_track(track_path)
     bodies, passed, returned = one_chance(track, params["_pass_x_m"], params["_return_x_m"])
-    passed_end = passed_at_end(track, params["_sieve_x_m"])
+    passed_end = passed_at_end(track, params["_pass_x_m"])
     bodies_table = flight_angles(track, params["_flight_x_m"]).merge(
         impact_points(track, params["_impact_x_m"]), on="body", how="outer"
     )
@@ -260,7 +261,6 @@ def rig_params(rig: dict) -> dict:
             [rig["sieve_distance_mm"] + rig["catch_depth_mm"] + margin, wy + margin, wz + margin],
         ],
         "pass_x_mm": rig["sieve_distance_mm"] + rig["counting_gap_mm"],
-        "sieve_x_mm": rig["sieve_distance_mm"],
         # a 6 mm pellet's centre touches the sieve here; clumps' centres are 2-5 mm from theirs
         "impact_x_mm": rig["sieve_distance_mm"] - IMPACT_OFFSET_MM,
         "return_x_mm": rig["sieve_distance_mm"] - rig["return_gap_mm"],
