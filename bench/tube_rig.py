@@ -43,7 +43,7 @@ def main() -> None:
     folders = [CASE.format(*c) for c in cases(table10)]
     targets = [f"{f}/case.csv" for f in folders]
     subprocess.run(
-        [sys.executable, "-m", "snakemake", "-j", args.jobs, *extra, *targets], check=True
+        [sys.executable, "-m", "snakemake", "-j", args.jobs, *targets, *extra], check=True
     )
     rows = pd.concat([pd.read_csv(t) for t in targets], ignore_index=True)
     exp = tube.experiment_counts(

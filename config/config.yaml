@@ -101,6 +101,7 @@ preliminary:
   simulated_time_s: 0.5                                  # Section 2.2.1
   insertion_velocity_m_s: [0.0, 0.0, -0.1]               # our choice: a slow drift to the sieve
   neighbor_skin_mm: 2.0                                  # liggghts-facts: 2 mm was fastest
+  contact_interval_s: 2.5e-4                             # our choice: particles near the sieve sampled
   frame: box                                             # issue 14: box (inertial force) | lab (moving meshes)
   allow_invalid_cases: false                             # oversize below / lost particles fail
   max_lost_pct: 1.0                                      # our choice: pinched through a wall, counted

@@ -237,6 +237,11 @@ def test_a_real_case_parses_and_adds_up(repo, config, tmp_path, geometry_files):
     assert row["retained_count"] <= row["passed_count"]
     assert row["oversize_below_count"] == 0
     assert row["steps_per_s"] > 0
+    # whoever passed touched the sieve first; not more passed at first contact than passed
+    assert row["passed_count"] <= row["first_contact_count"] <= row["undersize_fed"]
+    assert 0 <= row["first_contact_passed_count"] <= row["passed_count"]
+    assert list(tmp_path.glob(f"*/{preliminary.PASSED}"))  # the case folder is there, but
+    assert not list(tmp_path.glob(f"*/{preliminary.CONTACT}"))  # its contact dump was deleted
 
 
 @pytest.mark.liggghts
@@ -290,6 +295,8 @@ def test_cube_dims_units_and_provenance(repo, config, tmp_path):
                 "passed_count_by_stroke": json.dumps([2] + [0] * (n_strokes - 1)),
                 "oversize_below_count": 0,
                 "lost_count": 0,
+                "first_contact_count": 4,
+                "first_contact_passed_count": 1,
                 "wall_time_s": 1.0,
                 "steps_per_s": 2000.0,
                 "steps": 2000,
@@ -341,4 +348,6 @@ def test_cube_dims_units_and_provenance(repo, config, tmp_path):
         assert back.attrs["liggghts_version"] == "LIGGGHTS-PUBLIC 3.8.0"
         assert back.passed_pct.encoding.get("zlib") is True
         assert math.isclose(back.first_stroke_share_pct.values.max(), 100.0)
+        # 1 of the 2 passed of each replicate passed at its first contact
+        assert np.allclose(back.first_contact_share_pct.values, 50.0)
     assert np.isfinite(ds.passed_pct.values).all()

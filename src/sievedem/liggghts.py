@@ -341,6 +341,28 @@ def read_dump(path):
     return pd.DataFrame(data.reshape(-1, len(columns)), columns=columns)
 
 
+def read_dump_frames(path):
+    """Every frame of a `dump custom` file as one DataFrame, with the frame's `step` column."""
+    import numpy as np
+    import pandas as pd
+
+    lines = Path(path).read_text().splitlines()
+    rows, steps, columns, i = [], [], [], 0
+    while i < len(lines):
+        if not lines[i].startswith("ITEM: TIMESTEP"):
+            i += 1
+            continue
+        n = int(lines[i + 3])
+        columns = lines[i + 8].split()[2:]  # after the box bounds: "ITEM: ATOMS id ..."
+        rows += lines[i + 9 : i + 9 + n]
+        steps += [int(lines[i + 1])] * n
+        i += 9 + n
+    if not rows:
+        return pd.DataFrame(columns=[*columns, "step"])
+    data = np.array(" ".join(rows).split(), dtype=float).reshape(len(rows), len(columns))
+    return pd.DataFrame(data, columns=columns).assign(step=np.array(steps))
+
+
 def prime_seeds(start: int, count: int) -> list[int]:
     """`count` primes above `start`: LIGGGHTS wants a distinct prime > 10000 per random seed."""
     return list(_prime_seeds(start, count))

@@ -20,6 +20,9 @@ from sievedem.theory import RAYLEIGH_LIMIT
 STAGE = "preliminary"
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26
 PASSED = "passed.txt"
+CONTACT = "contact.dump"  # parsed into the case table, then deleted
+CONTACT_TOLERANCE_M = 0.001  # a particle within 1 mm of the sieve's top touches it
+LEFT_MARGIN_M = 0.002  # its bottom this far above the sieve's top: the interaction is over
 FINAL = "final.dump"  # also a declared output: Figure 22's snapshot reads it
 MESHES = ("box.stl", "sieve.stl", "counting_plane.stl")
 
@@ -98,6 +101,8 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         half[2] - r_max,
     ]
     frame = prelim["frame"]
+    moving = frame == "lab"
+    undersize_r_max = diameters[diameters < box["cut_size_mm"] * 1e-3].max(initial=r_max) / 2
     n_inserted = inserted_count(int(wildcards["n_particles"]), len(diameters), preset)
     # in the box's frame the box starts at rest: particles enter with the lab velocity minus
     # the box's at t = 0 (the wiggle A sin(w t) starts at full speed A w)
@@ -124,6 +129,10 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "n_particles": n_inserted,
         "stroke_motion": stroke_motion(frame, stroke, period),
         "thermo_every": max(1, n_steps // 100),
+        "contact_every": max(1, round(prelim["contact_interval_s"] / prelim["timestep_s"])),
+        # the slab the contact dump keeps, in the simulation's frame (the lab's moves the sieve)
+        "contact_z_max_m": undersize_r_max + LEFT_MARGIN_M + 0.001 + abs(stroke[2] * moving),
+        "contact_z_min_m": box["counting_z_mm"] * 1e-3 - 0.002 - abs(stroke[2] * moving),
         "n_steps": n_steps,
         # not in the template: what the parser needs to know
         "_counting_z_m": box["counting_z_mm"] * 1e-3,
@@ -283,6 +292,33 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
     }
 
 
+def first_contacts(frames: pd.DataFrame, params: dict) -> dict:
+    """Each undersize particle's first contact with the sieve (its bottom within 1 mm of the
+    sieve's top) and whether it passed then: it reached the counting plane before its bottom
+    rose 2 mm above the sieve's top or it left the dumped slab (Section 2.2.5: "20 - 30% of the
+    particles which were screened were screened during the first interaction with the sieve").
+    """
+    cut_r = params["_cut_size_m"] / 2
+    under = frames[frames.radius < cut_r]
+    touched = passed_then = 0
+    for _, path in under.sort_values("step").groupby("id"):
+        steps = path.step.to_numpy()
+        t = steps * params["timestep_s"]
+        top = np.array([box_offset(params, ti)[2] for ti in t]) if params["_frame"] == "lab" else 0
+        height = path.z.to_numpy() - top  # centre above the sieve's top
+        contact = np.flatnonzero(height - path.radius.to_numpy() <= CONTACT_TOLERANCE_M)
+        if not len(contact):
+            continue
+        touched += 1
+        k = contact[0]
+        gone = np.diff(steps[k:], prepend=steps[k]) > params["contact_every"]  # left the slab
+        left = (height[k:] - path.radius.to_numpy()[k:] > LEFT_MARGIN_M) | gone
+        through = height[k:] < params["_counting_z_m"]
+        if through.any() and (not left.any() or through.argmax() < left.argmax()):
+            passed_then += 1
+    return {"first_contact_count": touched, "first_contact_passed_count": passed_then}
+
+
 def check(case: str, result: dict, allow_invalid: bool) -> None:
     if result["oversize_below_count"] and not allow_invalid:
         raise InvalidCase(
@@ -308,13 +344,13 @@ def run(
     """Run one case in LIGGGHTS; write its one-row summary (lists as JSON) to `out_csv`."""
     from sievedem.io import write_table
 
-    case = f"{Path(case_dir).parent.name}/{Path(case_dir).name}"  # stage folder / case folder
+    case = f"{STAGE}/{Path(case_dir).name}"  # the folder names the case (a sweep's: its speed)
     script = liggghts.render(Path(template).read_text(), template_params(params), case)
     result = liggghts.run_case(
         case,
         case_dir,
         script,
-        outputs=[PASSED, FINAL],
+        outputs=[PASSED, FINAL, CONTACT],
         stdout_log=log,
         expected_atoms=None if allow_invalid else params["n_particles"],
         max_lost=None if allow_invalid else params["_max_lost"],
@@ -328,6 +364,9 @@ def run(
         params,
     )
     summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
+    contact_path = Path(case_dir) / CONTACT
+    summary |= first_contacts(liggghts.read_dump_frames(contact_path), params)
+    contact_path.unlink()  # large; its two counts live on in the case table
     check(case, summary, allow_invalid)
     row = {
         **wildcards,
@@ -381,6 +420,8 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
             "n_inserted",
             "oversize_below_count",
             "lost_count",
+            "first_contact_count",
+            "first_contact_passed_count",
         )
     }
     fed = counts["undersize_fed"].sum(axis=-1)
@@ -391,6 +432,8 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
     by_stroke = _grid(table, "passed_count_by_stroke", coords, "stroke").sum(axis=-2)
     by_size = _grid(table, "passed_count_by_size", coords, "particle_diameter_mm").sum(axis=-2)
     first_share = np.where(passed > 0, 100.0 * by_stroke[..., 0] / np.maximum(passed, 1), np.nan)
+    contact_passed = counts["first_contact_passed_count"].sum(axis=-1)
+    contact_share = np.where(passed > 0, 100.0 * contact_passed / np.maximum(passed, 1), np.nan)
 
     def thesis(path, column):
         t = pd.read_csv(path).set_index(DIMS)[column]
@@ -423,6 +466,16 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
         ),
         "first_stroke_share_pct": cube.variable(
             first_share, DIMS, pct, "share of the passed that passed in stroke 1"
+        ),
+        "first_contact_share_pct": cube.variable(
+            contact_share,
+            DIMS,
+            pct,
+            "share of the passed that passed at their first contact with the sieve "
+            "(Section 2.2.5's first interaction)",
+        ),
+        "first_contact_count": cube.variable(
+            counts["first_contact_count"], rdims, "1", "undersize particles that touched the sieve"
         ),
         "passed_pct_by_replicate": cube.variable(
             100 * counts["passed_count"] / counts["undersize_fed"],

@@ -92,31 +92,11 @@ def case_params(
 
 
 def read_track(path):
-    """Body centres over time from the track dump: a table of step, body, x, y, z, vx, vz."""
-    import numpy as np
-    import pandas as pd
-
-    lines = Path(path).read_text().splitlines()
-    tables, i = [], 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            n = int(lines[i + 3])
-            columns = lines[i + 8].split()[2:]
-            rows = lines[i + 9 : i + 9 + n]
-            i += 9 + n
-            if not rows:
-                continue
-            data = np.array([r.split() for r in rows], dtype=float).reshape(n, len(columns))
-            t = pd.DataFrame(data, columns=columns)
-            t["body"] = t["mol"] if "mol" in t else t["id"]
-            t = t.groupby("body", as_index=False)[list(TRACKED)].mean()  # a clump's spheres
-            tables.append(t.assign(step=step))
-        else:
-            i += 1
-    if not tables:
-        return pd.DataFrame(columns=["body", *TRACKED, "step"])
-    return pd.concat(tables, ignore_index=True)
+    """Body centres over time from the track dump: a table of step, body, x, y, z, vx, vz
+    (a clump's spheres averaged)."""
+    frames = liggghts.read_dump_frames(path)
+    frames["body"] = frames["mol"] if "mol" in frames else frames["id"]
+    return frames.groupby(["step", "body"], as_index=False)[list(TRACKED)].mean()
 
 
 def one_chance(track, pass_x: float, return_x: float) -> tuple[int, int, int]:
