@@ -142,6 +142,7 @@ calibration:
   restitution_range: [0.1, 0.9]                          # Section 2.4.1.6
   friction_range: [0.1, 0.9]                             # Section 2.4.1.6
   adaptive_keep: 1                                       # our choice: best pairs refined per round
+  confirm: {pairs: 2, replicates: 3}                     # issue 16: the best 2 rerun, 3 seeds pooled
 
 # The zero-g space case (Section 2.5).
 space:

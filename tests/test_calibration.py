@@ -27,6 +27,7 @@ def synthetic(pairs, optimum=(0.7, 0.1)):
 
 
 AXIS = calibration.grid_values(0.1, 0.9, 9)
+NO_CONFIRM = {"pairs": 0, "replicates": 1}
 
 
 def test_grid_is_the_thesis_0_1_to_0_9():
@@ -74,6 +75,27 @@ def test_adaptive_search_finds_the_grid_optimum_with_a_third_of_the_runs(optimum
     assert runs <= 81 / 3
 
 
+def test_the_confirmation_round_reruns_the_best_pairs_with_more_seeds(tmp_path):
+    confirm = {"pairs": 2, "replicates": 3}
+    rounds = calibration.n_rounds("adaptive", AXIS, AXIS, confirm)
+    assert rounds == calibration.adaptive_rounds(AXIS, AXIS) + 1
+    evaluated, paths = None, []
+    for r in range(rounds):
+        pairs = calibration.plan("adaptive", AXIS, AXIS, evaluated, r, 1, confirm)
+        paths.append(tmp_path / f"round{r}.csv")
+        pairs.to_csv(paths[-1], index=False)
+        batch = zip(pairs.restitution, pairs.friction, strict=True)
+        table = calibration.objectives(synthetic(batch, (0.6, 0.3)), EXPERIMENT)
+        evaluated = table if evaluated is None else pd.concat([evaluated, table])
+    last = pd.read_csv(paths[-1])
+    assert len(last) == 2 and (last.replicates == 3).all()
+    assert (last.restitution.iloc[0], last.friction.iloc[0]) == (0.6, 0.3)  # the best first
+    plans = calibration.read_plans(paths)
+    assert not plans.duplicated(["restitution", "friction"]).any()  # each pair once
+    best = plans.set_index(["restitution", "friction"]).loc[(0.6, 0.3)]
+    assert best.replicates == 3 and best["round"] < rounds - 1  # first run in the search
+
+
 def test_cube_and_best_table_report_both_methods_beside_table10():
     """A synthetic grid and adaptive search through `plan`, the cube and the best table."""
     preset = {"calibration_points": 9, "fidelity": "test"}
@@ -81,8 +103,8 @@ def test_cube_and_best_table_report_both_methods_beside_table10():
     searches = []
     for method in calibration.METHODS:
         evaluated, runs = None, []
-        for r in range(calibration.n_rounds(method, AXIS, AXIS)):
-            pairs = calibration.plan(method, AXIS, AXIS, evaluated, r, keep=1)
+        for r in range(calibration.n_rounds(method, AXIS, AXIS, NO_CONFIRM)):
+            pairs = calibration.plan(method, AXIS, AXIS, evaluated, r, 1, NO_CONFIRM)
             batch = synthetic(zip(pairs.restitution, pairs.friction, strict=True)).assign(round=r)
             runs.append(batch)
             table = calibration.objectives(batch, EXPERIMENT)

@@ -64,7 +64,9 @@ def test_the_plan_counts_every_case_of_the_thesis_study(repo):
     plan = cost.plan(config, table10)
     jobs = plan.groupby("stage").size()
     assert jobs["preliminary"] == 168 and jobs["drop_test"] == 3 and jobs["space"] == 16
-    assert jobs["calibration"] == 4 * 25 * 4  # types x the adaptive search's most pairs x sieves
+    # types x (the adaptive search's most pairs + the confirmation's 2 pairs x 2 more seeds)
+    # x sieves
+    assert jobs["calibration"] == 4 * (25 + 2 * 2) * 4
     assert (plan.steps > 0).all() and (plan.bodies > 0).all()
     demo = copy.deepcopy(config)
     demo["fidelity"] = "demo"

@@ -108,14 +108,19 @@ def _sub(axis: list[float], step: int) -> list[float]:
 METHODS = ("grid", "adaptive")
 
 
-def n_rounds(method: str, axis_e: list[float], axis_mu: list[float]) -> int:
-    """Rounds of a method: the grid is one round of every pair."""
+def search_rounds(method: str, axis_e: list[float], axis_mu: list[float]) -> int:
+    """Rounds of a method's search: the grid is one round of every pair."""
     return 1 if method == "grid" else adaptive_rounds(axis_e, axis_mu)
 
 
+def n_rounds(method: str, axis_e: list[float], axis_mu: list[float], confirm: dict) -> int:
+    """Rounds of a method: its search, then (if `confirm["pairs"]`) the confirmation round."""
+    return search_rounds(method, axis_e, axis_mu) + (1 if confirm["pairs"] else 0)
+
+
 def most_pairs(method: str, axis_e: list[float], axis_mu: list[float]) -> int:
-    """The most pairs a method runs per particle type: every pair of the grid; the adaptive
-    search's first sub-grid, then at most 8 new neighbours a round (25 on 9 x 9)."""
+    """The most pairs a method's search runs per particle type: every pair of the grid; the
+    adaptive search's first sub-grid, then at most 8 new neighbours a round (25 on 9 x 9)."""
     if method == "grid":
         return len(axis_e) * len(axis_mu)
     rounds = adaptive_rounds(axis_e, axis_mu)
@@ -130,19 +135,37 @@ def plan(
     evaluated: pd.DataFrame | None,
     round_number: int,
     keep: int,
+    confirm: dict,
+    replicates: int = 1,
 ) -> pd.DataFrame:
-    """The (restitution, friction) pairs a method runs in `round_number`."""
-    if method == "grid":
+    """The (restitution, friction) pairs a method runs in `round_number`, each with its number
+    of replicates (seeds).
+
+    After the search, the confirmation round reruns the `confirm["pairs"]` best pairs so far
+    with `confirm["replicates"]` seeds in all: 50 pellets give about +-7 pp alone, so the choice
+    among close rivals is made on pooled counts.
+    """
+    if round_number == search_rounds(method, axis_e, axis_mu):
+        ranked = evaluated.dropna(subset=["max_deviation_pct"])
+        leaders = ranked.sort_values(["max_deviation_pct", "mean_abs_diff_pp"])
+        pairs = list(zip(leaders.restitution, leaders.friction, strict=True))[: confirm["pairs"]]
+        replicates = max(replicates, confirm["replicates"])
+    elif method == "grid":
         pairs = [(e, mu) for e in axis_e for mu in axis_mu]
     else:
         pairs = adaptive_points(axis_e, axis_mu, evaluated, round_number, keep)
-    return pd.DataFrame(pairs, columns=["restitution", "friction"]).assign(round=round_number)
+    table = pd.DataFrame(pairs, columns=["restitution", "friction"])
+    return table.assign(round=round_number, replicates=replicates)
 
 
 def read_plans(paths) -> pd.DataFrame:
-    """The pairs of a search's rounds so far: restitution, friction, round."""
-    columns = ["restitution", "friction", "round"]
-    return pd.concat([pd.read_csv(p)[columns] for p in paths], ignore_index=True)
+    """The pairs of a search's rounds so far: restitution, friction, the round a pair was first
+    run in and the most replicates any round asked for it."""
+    columns = ["restitution", "friction", "round", "replicates"]
+    plans = pd.concat([pd.read_csv(p)[columns] for p in paths], ignore_index=True)
+    return plans.groupby(["restitution", "friction"], as_index=False, sort=False).agg(
+        round=("round", "min"), replicates=("replicates", "max")
+    )
 
 
 def read_runs(case_csvs) -> pd.DataFrame:
@@ -165,7 +188,7 @@ def read_runs(case_csvs) -> pd.DataFrame:
 
 def search_runs(method: str, particle_type: str, plans, case_csvs) -> pd.DataFrame:
     """One search's runs, labelled with its method, particle type and the round of each pair."""
-    rounds = read_plans(plans)
+    rounds = read_plans(plans).drop(columns="replicates")  # read_runs counts the cases
     runs = read_runs(case_csvs).merge(rounds, on=["restitution", "friction"], how="left")
     return runs.assign(method=method, particle_type=particle_type)
 

@@ -224,11 +224,12 @@ def plan(config: dict, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
     ]
     methods = calibration.METHODS if preset["calibration_compare_methods"] else [cal["method"]]
     pairs = max(calibration.most_pairs(m, *axes) for m in methods)
+    confirm = cal["confirm"]
+    extra = confirm["pairs"] * max(0, confirm["replicates"] - len(replicates))  # more seeds
     for pt in preset["calibration_particle_types"]:
-        for _ in range(pairs):
+        for r in [*list(replicates) * pairs, *[len(replicates)] * extra]:
             for sieve in sieves:
-                for r in replicates:
-                    tube_case("calibration", pt, sieve, "batch", table10[pt], r)
+                tube_case("calibration", pt, sieve, "batch", table10[pt], r)
     for wc in [
         {
             "particle_type": pt,

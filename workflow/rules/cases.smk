@@ -17,7 +17,7 @@ CAL_AXES = {
 }
 CAL_METHODS = calibration.METHODS if PRESET["calibration_compare_methods"] else [CAL["method"]]
 CAL_TYPES = PRESET["calibration_particle_types"]
-CAL_ROUNDS = {m: calibration.n_rounds(m, *CAL_AXES.values()) for m in CAL_METHODS}
+CAL_ROUNDS = {m: calibration.n_rounds(m, *CAL_AXES.values(), CAL["confirm"]) for m in CAL_METHODS}
 CAL_DIR = "results/calibration/{method}/{particle_type}"
 TUBE_OUTPUTS = [
     "results/cubes/tube.nc",
@@ -32,8 +32,9 @@ TUBE_OUTPUTS = [
 ]
 
 
-def tube_cases(pairs, releases, file="case.csv"):
-    """Case files for {particle_type: (restitution, friction)} on every sieve and replicate."""
+def tube_cases(pairs, releases, file="case.csv", replicates=None):
+    """Case files for {particle_type: (restitution, friction)} on every sieve and replicate
+    (the preset's replicates unless `replicates` says otherwise)."""
     return [
         os.path.join(TUBE_CASE_DIR, file).format(
             particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=i
@@ -41,7 +42,7 @@ def tube_cases(pairs, releases, file="case.csv"):
         for pt, (e, mu) in pairs.items()
         for s in TUBE_SIEVES
         for r in releases
-        for i in range(PRESET["replicates"])
+        for i in range(replicates or PRESET["replicates"])
     ]
 
 
@@ -63,9 +64,10 @@ def calibration_cases(method, particle_type, rounds):
     pairs = calibration.read_plans(plans)
     return [
         path
-        for e, mu in zip(pairs.restitution, pairs.friction, strict=True)
+        for e, mu, n in zip(pairs.restitution, pairs.friction, pairs.replicates, strict=True)
         for path in tube_cases(
-            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))}, ["batch"]
+            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))}, ["batch"],
+            replicates=int(n),
         )
     ]
 

@@ -48,6 +48,8 @@ checkpoint calibration_round:
     params:
         axes=CAL_AXES,
         keep=CAL["adaptive_keep"],
+        confirm=CAL["confirm"],
+        replicates=PRESET["replicates"],
         sieves=TUBE_SIEVES,
         fidelity=FIDELITY,
     log:

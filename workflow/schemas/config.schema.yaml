@@ -359,7 +359,7 @@ properties:
   calibration:
     type: object
     additionalProperties: false
-    required: [method, restitution_range, friction_range, adaptive_keep]
+    required: [method, restitution_range, friction_range, adaptive_keep, confirm]
     properties:
       method:
         type: string
@@ -378,6 +378,13 @@ properties:
         type: integer
         minimum: 1
         maximum: 9
+      confirm:
+        type: object
+        additionalProperties: false
+        required: [pairs, replicates]
+        properties:
+          pairs: {type: integer, minimum: 0}
+          replicates: {type: integer, minimum: 1}
 
   space:
     type: object

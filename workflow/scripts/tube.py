@@ -47,6 +47,8 @@ def calibration_round():
         evaluated,
         int(wc.round),
         job.params.keep,
+        job.params.confirm,
+        job.params.replicates,
     )
     io.write_table(pairs, job.output[0], job.params.fidelity, job.log[0])
 
