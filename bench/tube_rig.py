@@ -66,12 +66,15 @@ def main() -> None:
         bodies.restitution.astype(str).eq(bodies.particle_type.map(lambda p: table10[p][0]))
     ]
     bodies["slot"] = bodies.groupby(["particle_type", "sieve", "release"]).cumcount()
-    index = pd.MultiIndex.from_product(
-        [list(table10), SIEVES, tube.RELEASES, range(bodies.slot.max() + 1)],
-        names=["particle_type", "sieve", "release", "body"],
-    )
+    levels = {
+        "particle_type": list(table10),
+        "sieve": list(SIEVES),
+        "release": list(tube.RELEASES),
+        "body": list(range(bodies.slot.max() + 1)),
+    }
+    index = pd.MultiIndex.from_product(list(levels.values()), names=list(levels))
     keyed = bodies.set_index(["particle_type", "sieve", "release", "slot"]).reindex(index)
-    shape = [len(level) for level in index.levels]
+    shape = [len(level) for level in levels.values()]
     ds = xr.Dataset(
         {
             f"impact_{c}_mm": (
@@ -80,7 +83,7 @@ def main() -> None:
             )
             for c in ("y", "z")
         },
-        coords={n: list(level) for n, level in zip(index.names, index.levels, strict=True)},
+        coords=levels,
     ).expand_dims(parameter_set=["thesis"])
     plotting.configure(config["figures"])
     sieves = config["geometry"]["experiment_sieves"]
