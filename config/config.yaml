@@ -105,6 +105,7 @@ preliminary:
   frame: box                                             # issue 14: box (inertial force) | lab (moving meshes)
   allow_invalid_cases: false                             # oversize below / lost particles fail
   max_lost_pct: 1.0                                      # our choice: pinched through a wall, counted
+  max_oversize_below_pct: 1.0                            # our choice: squeezed through a slot, counted
   render_case: {shape: square, sieve_config: flat, n_particles: 1800, stroke_angle_deg: 45}  # Figure 22
 
 # The sweep that sets preliminary.insertion_velocity_m_s (issue 15): the speed toward the sieve

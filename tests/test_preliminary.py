@@ -178,6 +178,7 @@ def test_an_oversize_particle_below_the_sieve_invalidates_the_case(config):
     with pytest.raises(InvalidCase, match="case preliminary/x: 1 oversize particle"):
         preliminary.check("preliminary/x", s, allow_invalid=False)
     preliminary.check("preliminary/x", s, allow_invalid=True)
+    preliminary.check("preliminary/x", s, allow_invalid=False, max_oversize_below=1)  # squeezed
 
 
 def real_case(repo, config, tmp_path, geometry_files, preset="smoke", **kw):

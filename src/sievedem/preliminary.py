@@ -141,6 +141,7 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "_diameters_m": diameters.tolist(),
         "_frame": frame,
         "_max_lost": math.floor(n_inserted * prelim["max_lost_pct"] / 100),
+        "_max_oversize_below": math.floor(n_inserted * prelim["max_oversize_below_pct"] / 100),
         "_amplitude_m": stroke.tolist(),
         "_period_s": period,
     }
@@ -319,12 +320,13 @@ def first_contacts(frames: pd.DataFrame, params: dict) -> dict:
     return {"first_contact_count": touched, "first_contact_passed_count": passed_then}
 
 
-def check(case: str, result: dict, allow_invalid: bool) -> None:
-    if result["oversize_below_count"] and not allow_invalid:
+def check(case: str, result: dict, allow_invalid: bool, max_oversize_below: int = 0) -> None:
+    """More oversize particles below the sieve than `max_oversize_below` fail the case."""
+    if result["oversize_below_count"] > max_oversize_below and not allow_invalid:
         raise InvalidCase(
-            f"case {case}: {result['oversize_below_count']} oversize particle(s) below the sieve "
-            "(time step too large or a hole in the mesh?); set "
-            "preliminary.allow_invalid_cases: true to keep such cases"
+            f"case {case}: {result['oversize_below_count']} oversize particle(s) below the sieve, "
+            f"at most {max_oversize_below} may be (time step too large or a hole in the mesh?); "
+            "set preliminary.allow_invalid_cases: true to keep such cases"
         )
 
 
@@ -367,7 +369,7 @@ def run(
     contact_path = Path(case_dir) / CONTACT
     summary |= first_contacts(liggghts.read_dump_frames(contact_path), params)
     contact_path.unlink()  # large; its two counts live on in the case table
-    check(case, summary, allow_invalid)
+    check(case, summary, allow_invalid, params["_max_oversize_below"])
     row = {
         **wildcards,
         **{k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()},
@@ -499,7 +501,8 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
             counts["oversize_below_count"],
             rdims,
             "1",
-            "oversize particles found below the sieve (must be 0)",
+            "oversize particles found below the sieve (squeezed through; "
+            "preliminary.max_oversize_below_pct)",
         ),
         "lost_count": cube.variable(
             counts["lost_count"],

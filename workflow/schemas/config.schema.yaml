@@ -261,7 +261,8 @@ properties:
     required: [shapes, sieve_configs, particle_counts, stroke_angles_deg, particle_diameters_mm,
                restitution, friction, density_kg_m3, poisson_ratio, timestep_s,
                gravity_m_s2, frequency_hz, stroke_amplitude_mm, simulated_time_s,
-               insertion_velocity_m_s, neighbor_skin_mm, allow_invalid_cases, max_lost_pct, render_case, frame,
+               insertion_velocity_m_s, neighbor_skin_mm, allow_invalid_cases, max_lost_pct,
+               max_oversize_below_pct, render_case, frame,
                contact_interval_s]
     properties:
       shapes:
@@ -308,6 +309,7 @@ properties:
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
       allow_invalid_cases: {type: boolean}
       max_lost_pct: {type: number, minimum: 0, maximum: 100}
+      max_oversize_below_pct: {type: number, minimum: 0, maximum: 100}
       contact_interval_s: {$ref: "#/definitions/positive"}
       frame:
         description: box (static meshes, inertial force) or lab (moving meshes)
