@@ -99,7 +99,7 @@ preliminary:
   frequency_hz: 16.0                                     # Section 2.2.1: 8 strokes in 0.5 s
   stroke_amplitude_mm: 28.3                              # Section 2.2.1: 20 mm + 20 mm at 45 deg
   simulated_time_s: 0.5                                  # Section 2.2.1
-  insertion_velocity_m_s: [0.0, 0.0, -0.1]               # our choice: a slow drift to the sieve
+  insertion_velocity_m_s: [0.0, 0.0, -1.2]               # ours: from preliminary_insertion_sweep
   neighbor_skin_mm: 2.0                                  # liggghts-facts: 2 mm was fastest
   contact_interval_s: 2.5e-4                             # our choice: particles near the sieve sampled
   frame: box                                             # issue 14: box (inertial force) | lab (moving meshes)
@@ -112,7 +112,7 @@ preliminary:
 # at which the first-stroke share of the screened particles, pooled over this small set, is
 # Section 5's "approximately 20% - 25%". Its own target: `snakemake -j2 insertion_sweep`.
 preliminary_insertion_sweep:
-  speeds_m_s: [0.1, 0.5, 1.0, 2.0]                       # our choice: the range to look at
+  speeds_m_s: [0.1, 0.5, 1.0, 1.2, 2.0]                  # our choice: the range, and the choice
   shapes: [square, rectangular, circular, oval]          # our choice: every shape,
   sieve_configs: [flat, extruded]                        # both configurations (Section 5 averages)
   particle_counts: [200]                                 # the cheapest count
