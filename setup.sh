@@ -3,7 +3,8 @@
 #  1. LIGGGHTS 3.8.0 from Debian's packages `liggghts` and `liggghts-doc`, and Debian's
 #     `chromium` (to look at the HTML report headless), unless already there;
 #  2. a virtual environment (.venv, or $SIEVEDEM_VENV), created once and then reused;
-#  3. the sievedem package with its test tools, installed into it (editable).
+#  3. the sievedem package with its test tools, installed into it (editable), at the versions
+#     pinned in constraints.txt (those of the published run; `pip freeze` in its archive).
 set -euo pipefail
 cd "$(dirname "$0")"
 VENV=${SIEVEDEM_VENV:-.venv}
@@ -47,6 +48,6 @@ else
   "$PYTHON" -m venv "$VENV" || fail "could not create a virtual environment in $VENV"
 fi
 say "installing sievedem and its dependencies into $VENV"
-"$VENV/bin/python" -m pip install -q --disable-pip-version-check -e '.[test]' \
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check -c constraints.txt -e '.[test]' \
   || fail "pip could not install sievedem (see the messages above)"
 say "done: snakemake $("$VENV/bin/snakemake" --version), sievedem $("$VENV/bin/python" -c 'import sievedem; print(sievedem.__version__)')"

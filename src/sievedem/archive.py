@@ -16,6 +16,8 @@ import yaml
 from sievedem.io import atomic_path
 
 MANIFEST = "MANIFEST.sha256"
+PIP_FREEZE = "environment/pip-freeze.txt"  # setup.sh installs the same from constraints.txt
+DEB_PACKAGES = "environment/debian-packages.txt"
 CONFIG = "config.yaml"
 
 
@@ -28,12 +30,34 @@ def archive_name(fidelity: str, commit: str, date: str) -> str:
     return f"sievedem-{fidelity}-{commit}-{date}.tar.gz"
 
 
+def environment() -> dict[str, bytes]:
+    """What ran the study: the exact Python packages (`pip freeze`) and the Debian packages of
+    LIGGGHTS (`dpkg-query`), as archive members."""
+    import subprocess
+    import sys
+
+    def output(cmd) -> bytes:
+        try:
+            return subprocess.run(cmd, capture_output=True, check=True).stdout
+        except (OSError, subprocess.CalledProcessError) as exc:
+            return f"unavailable: {' '.join(cmd)}: {exc}\n".encode()
+
+    return {
+        PIP_FREEZE: output([sys.executable, "-m", "pip", "freeze", "--exclude-editable"]),
+        DEB_PACKAGES: output(
+            ["dpkg-query", "-W", "-f", "${Package}=${Version}\n", "liggghts", "liggghts-doc"]
+        ),
+    }
+
+
 def create(path, files, config: dict, root=".") -> None:
     """Write the archive: `files` (paths under `root`, kept relative), the config as
-    config.yaml and MANIFEST.sha256 (`<sha256>  <name>` per member), atomically."""
+    config.yaml, the environment (`environment()`) and MANIFEST.sha256 (`<sha256>  <name>` per
+    member), atomically."""
     root = Path(root)
     members = {str(Path(f)): (root / f).read_bytes() for f in sorted(map(str, files))}
     members[CONFIG] = yaml.safe_dump(config, sort_keys=True).encode()
+    members.update(environment())
     manifest = "".join(f"{sha256(data)}  {name}\n" for name, data in members.items())
     members[MANIFEST] = manifest.encode()
     with atomic_path(path) as tmp, tarfile.open(tmp, "w:gz") as tar:
