@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from sievedem import rerun
+
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-WORKFLOW_PARTS = ["Snakefile", "workflow", "config", "resources", "profiles"]
 
 
 @pytest.fixture(scope="session")
@@ -22,14 +22,7 @@ def repo() -> Path:
 
 def copy_workflow(dest: Path) -> Path:
     """The workflow's own files in `dest`, so runs never touch the repository's results/."""
-    dest.mkdir(parents=True)
-    for part in WORKFLOW_PARTS:
-        src = REPO / part
-        if src.is_dir():
-            shutil.copytree(src, dest / part)
-        else:
-            shutil.copy2(src, dest / part)
-    return dest
+    return rerun.copy_workflow(dest, REPO)
 
 
 @pytest.fixture

@@ -116,3 +116,17 @@ def test_an_unreadable_archive_is_one_line_for_every_command(tmp_path):
             assert proc.stderr.strip().startswith(expected), (args, proc.stderr)
             assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
             assert "Traceback" not in proc.stderr
+
+
+def test_rerun_compares_counts_and_says_when_the_input_changed():
+    import pandas as pd
+
+    from sievedem import rerun
+
+    old = pd.Series({"passed_count": 12, "input_sha256": "ab", "wall_time_s": 3.0})
+    same, report = rerun.compare(old, old.copy().replace(3.0, 9.0), "tube/x", "/tmp/x")
+    assert same and "identical" in report  # timing may differ
+    changed = pd.Series({"passed_count": 13, "input_sha256": "cd", "wall_time_s": 3.0})
+    same, report = rerun.compare(old, changed, "tube/x", "/tmp/x")
+    assert not same and "DIFFERS" in report and "the input changed" in report
+    assert rerun.case_table("drop_test", "yellow_pellet").endswith("/rebound.csv")

@@ -55,6 +55,24 @@ def test_the_archive_is_named_verified_and_complete(archived):
     assert proc.returncode == 0, proc.stderr
 
 
+def test_an_archived_case_reruns_to_the_same_counts(archived, tmp_path):
+    from sievedem import archive
+
+    names = sorted(archive.read_members(archived))
+    case = next(n for n in names if n.startswith("results/sims/preliminary/")).split("/")[3]
+    assert any(n.startswith("results/sims/tube/") for n in names)  # every stage's cases
+    command = Path(sys.executable).with_name("sievedem")
+    run = [str(command), "rerun", str(archived), f"preliminary/{case}"]
+    proc = subprocess.run(
+        [*run, "--workdir", str(tmp_path / "again")], capture_output=True, text=True
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "identical: same input, same counts" in proc.stdout
+    assert re.search(r"passed_count\s+(\d+)\s+\1\s", proc.stdout), proc.stdout
+    missing = subprocess.run([*run[:3], "preliminary/no_such_case"], capture_output=True, text=True)
+    assert missing.returncode == 1 and "no case preliminary/no_such_case" in missing.stderr
+
+
 def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tmp_path):
     elsewhere = copy_workflow(tmp_path / "other")
     # where `snakemake archive` puts it, under the very name this commit's archive rule makes

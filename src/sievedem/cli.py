@@ -1,4 +1,5 @@
-"""`sievedem archive verify PATH` and `sievedem archive diff A B`."""
+"""`sievedem archive verify PATH`, `sievedem archive diff A B` and
+`sievedem rerun ARCHIVE STAGE/CASE`."""
 
 from __future__ import annotations
 
@@ -18,10 +19,22 @@ def main(argv: list[str] | None = None) -> int:
     compare = actions.add_parser("diff", help="compare two archives' cubes variable by variable")
     compare.add_argument("a")
     compare.add_argument("b")
+    again = sub.add_parser(
+        "rerun", help="rerun one archived case with today's code; compare its counts"
+    )
+    again.add_argument("archive")
+    again.add_argument("case", help="STAGE/CASE, e.g. preliminary/square_flat_n200_a45_r0")
+    again.add_argument("--workdir", help="scratch folder (default: a new temporary one)")
     args = parser.parse_args(argv)
     try:
+        if args.command == "rerun":
+            from sievedem import rerun
+
+            identical, report = rerun.rerun(args.archive, args.case, args.workdir)
+            print(report)
+            return 0 if identical else 1
         return _run(args)
-    except archive.ArchiveError as error:
+    except (archive.ArchiveError, ValueError, RuntimeError) as error:
         print(error, file=sys.stderr)
         return 1
 

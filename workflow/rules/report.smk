@@ -113,6 +113,17 @@ else:
             "../scripts/report.py"
 
 
+def case_tables(wildcards):
+    """Every LIGGGHTS case's one-row table (the archive keeps them: `sievedem rerun`)."""
+    tables = [PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES]
+    tables += tube_cases(TABLE10, tube.RELEASES) + calibrated_cases() + space_cases()
+    for method in CAL_METHODS:
+        for pt in CAL_TYPES:
+            tables += calibration_cases(method, pt, CAL_ROUNDS[method])
+    tables += [f"results/sims/drop_test/{pt}/rebound.csv" for pt in config["drop_test"]["particle_types"]]
+    return sorted(set(tables))
+
+
 if not FROM_ARCHIVE:
     # An archive holds simulated cubes, not those of another archive (whose file may well be
     # this rule's output, results/archive/<the same name>: a cycle).
@@ -121,6 +132,7 @@ if not FROM_ARCHIVE:
             ARCHIVED_CUBES,
             ALL_OUTPUTS,
             REPORT_OUTPUTS,
+            case_tables,
         output:
             ARCHIVE,
         log:

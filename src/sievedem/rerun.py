@@ -1,0 +1,92 @@
+"""`sievedem rerun ARCHIVE STAGE/CASE`: one case of an archive again, with the archive's config
+and today's code, in a scratch copy of the workflow; its counts beside the archived ones.
+
+LIGGGHTS is deterministic for the same input, so the same code gives the same counts and the
+same `input_sha256`; a different hash means today's code renders another input for the case.
+"""
+
+from __future__ import annotations
+
+import io
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import yaml
+
+from sievedem import archive
+
+REPO = Path(__file__).resolve().parents[2]
+WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "resources", "profiles")
+# what may differ between two runs of the same input: timing and the machine
+VOLATILE = {"wall_time_s", "steps_per_s", "fidelity"}
+
+
+def copy_workflow(dest: Path, repo: Path = REPO) -> Path:
+    """The workflow's own files in `dest` (a new folder), so a run never touches `repo`'s
+    results/."""
+    dest.mkdir(parents=True)
+    for part in WORKFLOW_PARTS:
+        src = repo / part
+        if src.is_dir():
+            shutil.copytree(src, dest / part)
+        else:
+            shutil.copy2(src, dest / part)
+    return dest
+
+
+def case_table(stage: str, case: str) -> str:
+    """Where a case's one-row table lives in a run (and in its archive)."""
+    name = "rebound.csv" if stage == "drop_test" else "case.csv"
+    return f"results/sims/{stage}/{case}/{name}"
+
+
+def rerun(archive_path, stage_case: str, workdir=None) -> tuple[bool, str]:
+    """Rerun one archived case; (identical, report). ArchiveError or ValueError if the archive
+    or the case cannot be used; RuntimeError (with Snakemake's last lines) if the run fails."""
+    import pandas as pd
+
+    stage, _, case = stage_case.strip("/").partition("/")
+    target = case_table(stage, case)
+    members = archive.sievedem_members(archive_path)
+    if target not in members:
+        cases = sorted(n.split("/")[3] for n in members if n.startswith(f"results/sims/{stage}/"))
+        hint = f" (its {stage} cases: {', '.join(cases[:5])}{' ...' if len(cases) > 5 else ''})"
+        raise ValueError(f"{archive_path}: no case {stage_case}" + (hint if cases else ""))
+    work = Path(workdir) if workdir else Path(tempfile.mkdtemp(prefix="sievedem-rerun-")) / "wf"
+    copy_workflow(work)
+    config = yaml.safe_load(members[archive.CONFIG])
+    (work / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-j1", target],
+        cwd=work,
+        capture_output=True,
+        text=True,
+    )
+    if proc.returncode:
+        tail = "\n".join((proc.stdout + proc.stderr).splitlines()[-15:])
+        raise RuntimeError(f"rerun of {stage_case} failed in {work}:\n{tail}")
+    old = pd.read_csv(io.BytesIO(members[target])).iloc[0]
+    new = pd.read_csv(work / target).iloc[0]
+    return compare(old, new, stage_case, work)
+
+
+def compare(old, new, stage_case: str, work) -> tuple[bool, str]:
+    """The archived and the new row side by side; identical if every non-volatile value is."""
+    columns = [c for c in old.index if c not in VOLATILE]
+    rows, same = [], True
+    for c in columns:
+        a, b = old.get(c), new.get(c)
+        equal = str(a) == str(b)
+        same &= equal
+        rows.append(f"{c:32} {str(a)[:24]:>24}  {str(b)[:24]:>24}  {'' if equal else 'DIFFERS'}")
+    lines = [f"{stage_case} rerun in {work}", f"{'':32} {'archived':>24}  {'rerun':>24}", *rows]
+    if str(old.get("input_sha256")) != str(new.get("input_sha256")):
+        lines.append(
+            "the input changed: today's code renders another in.liggghts for this case (or reads "
+            "other meshes) from the same config, so the counts need not agree"
+        )
+    lines.append("identical: same input, same counts" if same else "NOT identical")
+    return same, "\n".join(lines)
