@@ -1,0 +1,6 @@
+# Issue 15: 3 seeds of every N = 200 preliminary case at thesis fidelity (the thesis ran one).
+presets:
+  thesis:
+    replicates: 3
+preliminary:
+  particle_counts: [200]
