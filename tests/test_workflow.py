@@ -346,3 +346,25 @@ def test_the_preliminary_restitution_reruns_only_the_preliminary_stage(smoke_run
         "study_cost",
         "all",
     }, jobs
+
+
+def test_each_stage_names_its_cases_and_paths_once():
+    from sievedem import preliminary, stages, tube
+
+    wc = {"shape": "oval", "sieve_config": "flat", "n_particles": "200"}
+    wc |= {"stroke_angle_deg": "45", "replicate": "0"}
+    assert preliminary.case_name(**wc) == "oval_flat_n200_a45_r0"
+    stage = stages.PRELIMINARY
+    assert stage.wildcards == (
+        "shape",
+        "sieve_config",
+        "n_particles",
+        "stroke_angle_deg",
+        "replicate",
+    )
+    assert (
+        stage.case_file().format(**wc) == "results/sims/preliminary/oval_flat_n200_a45_r0/case.csv"
+    )
+    assert stage.log.format(**wc) == "results/logs/preliminary/oval_flat_n200_a45_r0.log"
+    assert stages.DROP_TEST.case_file() == "results/sims/drop_test/{particle_type}/rebound.csv"
+    assert tube.case_name == stages.TUBE.case_name  # the same bound method

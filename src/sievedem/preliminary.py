@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sievedem import liggghts
+from sievedem import liggghts, stages
 from sievedem.config import wildcard
 from sievedem.theory import RAYLEIGH_LIMIT
 
-STAGE = "preliminary"
+STAGE = stages.PRELIMINARY.name
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26
 PASSED = "passed.txt"
 CONTACT = "contact.dump"  # parsed into the case table, then deleted
@@ -31,8 +31,7 @@ class InvalidCase(RuntimeError):
     """A case ran but its result breaks an invariant (oversize below the sieve, lost particles)."""
 
 
-def case_name(shape, sieve_config, n_particles, stroke_angle_deg, replicate) -> str:
-    return f"{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}"
+case_name = stages.PRELIMINARY.case_name
 
 
 def case_grid(prelim: dict, replicates: int) -> list[dict]:

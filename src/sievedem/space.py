@@ -12,10 +12,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from sievedem import liggghts, particles
+from sievedem import liggghts, particles, stages
 from sievedem.theory import RAYLEIGH_LIMIT
 
-STAGE = "space"
+STAGE = stages.SPACE.name
 FINAL, IMPACT = "final.dump", "impact.dump"
 MESHES = ("chamber.stl", "insertion_face.stl", "sieve.stl")
 PARTICLE_TYPES = ("yellow_pellet", "white_pellet", "steel_pellet", "iron_ore")
@@ -25,8 +25,7 @@ class SpaceCaseError(ValueError):
     """A space case that cannot work as configured (named, with the keys to change)."""
 
 
-def case_name(particle_type, sieve, restitution, friction, replicate) -> str:
-    return f"{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}"
+case_name = stages.SPACE.case_name
 
 
 def timeline(space: dict, chamber: dict) -> dict:

@@ -14,10 +14,10 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from sievedem import liggghts, particles
+from sievedem import liggghts, particles, stages
 from sievedem.theory import RAYLEIGH_LIMIT
 
-STAGE = "tube"
+STAGE = stages.TUBE.name
 TRACK = "track.dump"
 RELEASES = ("single", "batch")
 IMPACT_OFFSET_MM = 3.0  # impact points are taken this far in front of the sieve plane
@@ -25,8 +25,7 @@ TRACKED = ("x", "y", "z", "vx", "vz")  # body-centre columns kept from the track
 MESHES = ("box.stl", "deflector.stl", "sieve.stl", "release_face.stl")
 
 
-def case_name(particle_type, sieve, release, restitution, friction, replicate) -> str:
-    return f"{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}"
+case_name = stages.TUBE.case_name
 
 
 def particle_count(particle_type: str, tube: dict, preset: dict, n_templates: int) -> int:

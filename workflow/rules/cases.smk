@@ -3,12 +3,10 @@
 import os
 
 from sievedem import calibration, space, tube
+from sievedem import stages
 
 TUBE_SIEVES = config["tube"]["sieves"]
-TUBE_CASE_DIR = (
-    "results/sims/tube/"
-    "{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}"
-)
+TUBE_CASE_DIR = stages.TUBE.case_dir
 TABLE10 = tube.thesis_parameters(thesis_data("table10_best_parameters"))
 CAL = config["calibration"]
 CAL_AXES = {
@@ -79,7 +77,7 @@ def calibrated_cases(file="case.csv"):
 
 
 SPACE = config["space"]
-SPACE_CASE_DIR = "results/sims/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}"
+SPACE_CASE_DIR = stages.SPACE.case_dir
 SPACE_OUTPUTS = [
     "results/cubes/space.nc",
     "results/tables/table21_space.csv",

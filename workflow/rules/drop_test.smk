@@ -1,5 +1,6 @@
 # Virtual drop test (Section 2.4.1.1, Eq. 8): one real LIGGGHTS run per pellet type.
 from sievedem import drop_test
+from sievedem import stages
 
 DROP_TEST_TABLE = "results/tables/virtual_drop_test.csv"
 
@@ -8,7 +9,7 @@ rule drop_test_case:
     input:
         template="workflow/templates/drop_test.liggghts",
     output:
-        "results/sims/drop_test/{particle_type}/rebound.csv",
+        stages.DROP_TEST.case_file(),
     params:
         case=lambda wc: canonical(
             drop_test.case_params(
@@ -17,12 +18,12 @@ rule drop_test_case:
                 config["materials"],
             )
         ),
-        case_dir=lambda wc: f"results/sims/drop_test/{wc.particle_type}",
+        case_dir=lambda wc: stages.DROP_TEST.case_dir.format(**wc),
         fidelity=FIDELITY,
     log:
-        "results/logs/drop_test/{particle_type}.log",
+        stages.DROP_TEST.log,
     benchmark:
-        "results/benchmarks/drop_test/{particle_type}.tsv"
+        stages.DROP_TEST.benchmark
     resources:
         runtime=config["case_runtime_min"]["drop_test"],
     wildcard_constraints:
@@ -34,10 +35,7 @@ rule drop_test_case:
 rule drop_test_cube:
     input:
         unless_archived(
-            expand(
-                "results/sims/drop_test/{particle_type}/rebound.csv",
-                particle_type=config["drop_test"]["particle_types"],
-            )
+            expand(stages.DROP_TEST.case_file(), particle_type=config["drop_test"]["particle_types"])
         ),
     output:
         "results/cubes/drop_test.nc",

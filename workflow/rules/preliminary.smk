@@ -3,13 +3,11 @@ import os
 
 from sievedem import preliminary
 from sievedem.config import wildcard
+from sievedem import stages
 
 PRELIM = config["preliminary"]
 PRELIM_CASES = preliminary.case_grid(PRELIM, PRESET["replicates"])
-PRELIM_CASE_DIR = (
-    "results/sims/preliminary/"
-    "{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}"
-)
+PRELIM_CASE_DIR = stages.PRELIMINARY.case_dir
 FIGURE_NUMBERS = preliminary.FIGURE_NUMBER
 PRELIM_SHAPES = [s for s in FIGURE_NUMBERS if s in PRELIM["shapes"]]
 PRELIM_FIGURES = [f"results/figures/fig{FIGURE_NUMBERS[s]}_{s}.png" for s in PRELIM_SHAPES]
@@ -41,9 +39,9 @@ rule preliminary_case:
         allow_invalid=PRELIM["allow_invalid_cases"],
         fidelity=FIDELITY,
     log:
-        "results/logs/preliminary/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}.log",
+        stages.PRELIMINARY.log,
     benchmark:
-        "results/benchmarks/preliminary/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}.tsv"
+        stages.PRELIMINARY.benchmark
     resources:
         runtime=config["case_runtime_min"]["preliminary"],
     wildcard_constraints:
@@ -55,10 +53,7 @@ rule preliminary_case:
 
 
 SWEEP = config["preliminary_insertion_sweep"]
-SWEEP_CASE_DIR = (
-    "results/sims/preliminary_insertion/"
-    "{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}_r{replicate}"
-)
+SWEEP_CASE_DIR = stages.PRELIMINARY_INSERTION.case_dir
 SWEEP_OUTPUTS = {
     "speeds": "results/tables/preliminary_insertion_sweep.csv",
     "cases": "results/tables/preliminary_insertion_sweep_cases.csv",
@@ -83,9 +78,9 @@ use rule preliminary_case as preliminary_insertion_case with:
         allow_invalid=PRELIM["allow_invalid_cases"],
         fidelity=FIDELITY,
     log:
-        "results/logs/preliminary_insertion/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}_r{replicate}.log",
+        stages.PRELIMINARY_INSERTION.log,
     benchmark:
-        "results/benchmarks/preliminary_insertion/{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}_r{replicate}.tsv"
+        stages.PRELIMINARY_INSERTION.benchmark
     wildcard_constraints:
         n_particles=r"\d+",
         stroke_angle_deg=r"[0-9.]+",

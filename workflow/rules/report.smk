@@ -4,6 +4,7 @@ import datetime
 import os
 
 from sievedem import archive
+from sievedem import stages
 
 report: "../report/workflow.rst"
 
@@ -120,7 +121,7 @@ def case_tables(wildcards):
     for method in CAL_METHODS:
         for pt in CAL_TYPES:
             tables += calibration_cases(method, pt, CAL_ROUNDS[method])
-    tables += [f"results/sims/drop_test/{pt}/rebound.csv" for pt in config["drop_test"]["particle_types"]]
+    tables += [stages.DROP_TEST.case_file().format(particle_type=pt) for pt in config["drop_test"]["particle_types"]]
     return sorted(set(tables))
 
 

@@ -21,9 +21,9 @@ rule space_case:
         case_dir=lambda wc: SPACE_CASE_DIR.format(**wc),
         fidelity=FIDELITY,
     log:
-        "results/logs/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}.log",
+        stages.SPACE.log,
     benchmark:
-        "results/benchmarks/space/{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}.tsv"
+        stages.SPACE.benchmark
     resources:
         runtime=config["case_runtime_min"]["space"],
     wildcard_constraints:

@@ -22,9 +22,9 @@ rule tube_case:
         case_dir=lambda wc: TUBE_CASE_DIR.format(**wc),
         fidelity=FIDELITY,
     log:
-        "results/logs/tube/{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}.log",
+        stages.TUBE.log,
     benchmark:
-        "results/benchmarks/tube/{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}.tsv"
+        stages.TUBE.benchmark
     resources:
         runtime=config["case_runtime_min"]["tube"],
     wildcard_constraints:
