@@ -85,8 +85,10 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", plan.stdout, re.M))
     assert "unpack_cube" in jobs and "space_figure" in jobs
     assert not set(jobs) & set(SIMULATION_RULES), jobs
-    run = snakemake(elsewhere, "-j2", "--config", f"from_archive={archived}")
+    run = snakemake(elsewhere, "-j2", "all", "docs", "--config", f"from_archive={archived}")
     assert run.returncode == 0, run.stdout + run.stderr
+    for figure in ("fig23_square.png", "tube_impact_points.png", "space_efficiency.png"):
+        assert (elsewhere / "docs/figures" / figure).stat().st_size > 10_000, figure  # the README's
     from sievedem import archive
 
     original = archive.read_members(elsewhere / archived)

@@ -140,3 +140,25 @@ if not FROM_ARCHIVE:
             "results/logs/report/archive.log",
         script:
             "../scripts/report.py"
+
+
+# The README's headline figures, copied from results/figures/ (made from a published archive:
+# `snakemake -j2 docs --config from_archive=published/<archive>`) into docs/figures/.
+DOCS_FIGURES = [
+    *PRELIM_FIGURES,
+    "results/figures/tube_comparison.png",
+    "results/figures/tube_impact_points.png",
+    "results/figures/space_efficiency.png",
+]
+
+
+rule docs:
+    localrule: True
+    input:
+        DOCS_FIGURES,
+    output:
+        [f"docs/figures/{os.path.basename(f)}" for f in DOCS_FIGURES],
+    log:
+        "results/logs/report/docs.log",
+    script:
+        "../scripts/report.py"

@@ -53,7 +53,18 @@ def study_cost():
     io.write_table(table, job.output[0], job.params.config["fidelity"], job.log[0])
 
 
+def docs():
+    import shutil
+
+    from sievedem import io
+
+    for source, dest in zip(job.input, job.output, strict=True):
+        with io.atomic_path(dest) as tmp:
+            shutil.copyfile(source, tmp)
+
+
 {
+    "docs": docs,
     "reproduction_summary": summary,
     "archive": make_archive,
     "unpack_cube": unpack,
