@@ -54,7 +54,10 @@ chmod 0400 /etc/munge/munge.key
 pids=()
 stop() {
   for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  say "stopped the daemons (${pids[*]})"
+  # the SLURM executor plugin runs `scontrol show config` whenever Snakemake starts: with the
+  # config left behind and no controller it waits 9 s for one, every time; without it, none
+  rm -f /etc/slurm/slurm.conf
+  say "stopped the daemons (${pids[*]}) and removed /etc/slurm/slurm.conf"
 }
 trap stop EXIT
 runuser -u munge -- munged
