@@ -24,11 +24,44 @@ def efficiency_table(ds: xr.Dataset) -> pd.DataFrame:
         "retained_pct_ci_high",
         "thesis_retained_pct",
         "first_stroke_share_pct",
+        "first_contact_share_pct",
     ]
     table = ds[names].to_dataframe().reset_index()
     table["passed_diff_pp"] = table.passed_pct - table.thesis_passed_pct
     table["retained_diff_pp"] = table.retained_pct - table.thesis_retained_pct
     return table
+
+
+def appendix_e_statistics(ds: xr.Dataset) -> pd.DataFrame:
+    """Ours against all of Appendix E (passed and retained, each case once): per group (all
+    cases, each stroke angle, each particle count, each configuration) the mean and largest
+    |difference|, the mean signed difference (ours - thesis), the correlation and how many
+    thesis values lie inside our 95% Wilson interval."""
+    table = efficiency_table(ds)
+    rows = []
+    for quantity in ("passed", "retained"):
+        t = table.dropna(subset=[f"{quantity}_pct", f"thesis_{quantity}_pct"])
+        groups = [("all", "", t)]
+        for key in ("stroke_angle_deg", "n_particles", "sieve_config", "shape"):
+            groups += [(key, str(v), g) for v, g in t.groupby(key)]
+        for key, value, g in groups:
+            ours, thesis = g[f"{quantity}_pct"], g[f"thesis_{quantity}_pct"]
+            diff = ours - thesis
+            inside = thesis.between(g[f"{quantity}_pct_ci_low"], g[f"{quantity}_pct_ci_high"])
+            rows.append(
+                {
+                    "quantity": quantity,
+                    "group": key,
+                    "value": value,
+                    "cases": len(g),
+                    "mean_abs_diff_pp": diff.abs().mean(),
+                    "max_abs_diff_pp": diff.abs().max(),
+                    "mean_signed_diff_pp": diff.mean(),
+                    "correlation": ours.corr(thesis) if len(g) > 2 else np.nan,
+                    "thesis_inside_our_ci": int(inside.sum()),
+                }
+            )
+    return pd.DataFrame(rows)
 
 
 def best_worst_table(ds: xr.Dataset) -> pd.DataFrame:

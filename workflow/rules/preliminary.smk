@@ -16,6 +16,7 @@ PRELIMINARY_OUTPUTS = [
     "results/cubes/preliminary.nc",
     "results/tables/preliminary_efficiency.csv",
     "results/tables/preliminary_best_worst.csv",
+    "results/tables/preliminary_vs_appendix_e.csv",
     *PRELIM_FIGURES,
     "results/figures/preliminary_first_stroke.png",
     "results/figures/fig22_snapshot.png",
@@ -156,6 +157,9 @@ rule preliminary_tables:
         ),
         best_worst=reported(
             "results/tables/preliminary_best_worst.csv", "preliminary_best_worst", "4 Preliminary grid"
+        ),
+        appendix_e=reported(
+            "results/tables/preliminary_vs_appendix_e.csv", "preliminary_vs_appendix_e", "4 Preliminary grid"
         ),
     log:
         "results/logs/preliminary/tables.log",

@@ -54,6 +54,9 @@ def tables():
         fidelity = ds.attrs["fidelity"]
         io.write_table(preliminary_figures.efficiency_table(ds), job.output.efficiency, fidelity)
         io.write_table(preliminary_figures.best_worst_table(ds), job.output.best_worst, fidelity)
+        io.write_table(
+            preliminary_figures.appendix_e_statistics(ds), job.output.appendix_e, fidelity
+        )
 
 
 def figures():
