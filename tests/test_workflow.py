@@ -279,8 +279,10 @@ def test_calibration_searches_and_best_pairs(smoke_run):
     with xr.open_dataset(smoke_run / "results/cubes/calibration.nc") as ds:
         assert set(ds.dem_passed_pct.dims) == {"particle_type", "sieve", "restitution", "friction"}
         ran = ds.evaluated.sel(search_method="adaptive").sum().item()
-        assert ran * 4 == runs["adaptive"]
-        assert int(ds.dem_passed_pct.notnull().sum()) == runs["adaptive"]  # the rest is NaN
+        # n_runs counts cases: every pair on 4 sieves, and the confirmation round's 2 more
+        # seeds of its 2 best pairs (calibration.confirm)
+        assert ran * 4 + 2 * 2 * 4 == runs["adaptive"]
+        assert int(ds.dem_passed_pct.notnull().sum()) == ran * 4  # the rest is NaN
     with xr.open_dataset(smoke_run / "results/cubes/tube.nc") as ds:
         calibrated = ds.sel(parameter_set="calibrated", particle_type="yellow_pellet")
         row = best.set_index("method").loc["adaptive"]

@@ -244,7 +244,7 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
             pct,
             ["particle_type", "sieve", "restitution", "friction"],
             "percent",
-            "DEM batch efficiency (one chance per particle); NaN where not run",
+            "DEM batch efficiency (as tube.counting says), seeds pooled; NaN where not run",
         ),
         "experiment_passed_pct": cube.variable(
             exp, ["particle_type", "sieve"], "percent", "experiment batch mean (Tables 14-17)"
