@@ -201,6 +201,8 @@ def tube_rig_problems(config: dict) -> list[str]:
     """The deflector and the release face inside the box, the release above the deflector."""
     import math
 
+    from sievedem.geometry import deflector_hit_z_mm
+
     rig = config["geometry"]["tube_rig"]
     key = "geometry.tube_rig"
     wz = rig["box_inner_mm"][1] / 2
@@ -225,7 +227,7 @@ def tube_rig_problems(config: dict) -> list[str]:
                 f"the plate's upper edge (x {x_top:.1f}, z {z_top:.1f} mm) pokes out of the box",
             )
         ]
-    z_hit = z_low + x_low * math.tan(angle)
+    z_hit = deflector_hit_z_mm(rig)
     z_release = z_hit + rig["release_height_mm"]
     if not z_hit < z_release < wz:
         return [

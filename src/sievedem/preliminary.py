@@ -247,12 +247,12 @@ def template_params(params: dict) -> dict:
     return {k: v for k, v in params.items() if not k.startswith("_")}
 
 
-def box_offset(params: dict, time_s: float) -> list[float]:
-    """Where the box is at `time_s` in the simulation's frame: A sin(2 pi t / T) in the lab's,
-    always at rest in its own."""
+def box_offset(params: dict, time_s) -> list:
+    """Where the box is at `time_s` (seconds, or an array of them) in the simulation's frame:
+    A sin(2 pi t / T) in the lab's, always at rest in its own."""
     if params["_frame"] == "box":
         return [0.0, 0.0, 0.0]
-    phase = math.sin(2 * math.pi * time_s / params["_period_s"])
+    phase = np.sin(2 * math.pi * np.asarray(time_s) / params["_period_s"])
     return [a * phase for a in params["_amplitude_m"]]
 
 
@@ -299,20 +299,20 @@ def first_contacts(frames: pd.DataFrame, params: dict) -> dict:
     particles which were screened were screened during the first interaction with the sieve").
     """
     cut_r = params["_cut_size_m"] / 2
-    under = frames[frames.radius < cut_r]
+    under = frames[frames.radius < cut_r].sort_values("step")
+    top = box_offset(params, under.step.to_numpy() * params["timestep_s"])[2]
+    under = under.assign(height=under.z - top)  # centre above the sieve's top
+    under = under.assign(gap=under.height - under.radius)  # bottom above the sieve's top
     touched = passed_then = 0
-    for _, path in under.sort_values("step").groupby("id"):
-        steps = path.step.to_numpy()
-        t = steps * params["timestep_s"]
-        top = np.array([box_offset(params, ti)[2] for ti in t]) if params["_frame"] == "lab" else 0
-        height = path.z.to_numpy() - top  # centre above the sieve's top
-        contact = np.flatnonzero(height - path.radius.to_numpy() <= CONTACT_TOLERANCE_M)
+    for _, path in under.groupby("id"):
+        steps, height, gap = (path[c].to_numpy() for c in ("step", "height", "gap"))
+        contact = np.flatnonzero(gap <= CONTACT_TOLERANCE_M)
         if not len(contact):
             continue
         touched += 1
         k = contact[0]
         gone = np.diff(steps[k:], prepend=steps[k]) > params["contact_every"]  # left the slab
-        left = (height[k:] - path.radius.to_numpy()[k:] > LEFT_MARGIN_M) | gone
+        left = (gap[k:] > LEFT_MARGIN_M) | gone
         through = height[k:] < params["_counting_z_m"]
         if through.any() and (not left.any() or through.argmax() < left.argmax()):
             passed_then += 1

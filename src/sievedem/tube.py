@@ -212,14 +212,15 @@ def run(
             case,
             result.atoms_lost,
         )
+    counted = passed_end if params["_counting"] == "end" else passed  # tube.counting
     row = {
         **wildcards,
         "n_released": bodies,
         "lost_spheres": result.atoms_lost,
         "passed_first_count": passed,
         "passed_end_count": passed_end,
-        "passed_count": passed_end if params["_counting"] == "end" else passed,
-        "passed_pct": 100.0 * (passed_end if params["_counting"] == "end" else passed) / bodies,
+        "passed_count": counted,
+        "passed_pct": 100.0 * counted / bodies,
         "counting": params["_counting"],
         "returned_count": returned,
         "flight_angle_median_deg": float(bodies_table.flight_angle_deg.median()),

@@ -108,3 +108,14 @@ def space_cases():
         for s in SPACE["sieves"]
         for i in range(PRESET["replicates"])
     ]
+
+
+def case_tables(wildcards):
+    """Every LIGGGHTS case's one-row table (the archive keeps them: `sievedem rerun`)."""
+    tables = [PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES]
+    tables += tube_cases(TABLE10, tube.RELEASES) + calibrated_cases() + space_cases()
+    for method in CAL_METHODS:
+        for pt in CAL_TYPES:
+            tables += calibration_cases(method, pt, CAL_ROUNDS[method])
+    tables += [stages.DROP_TEST.case_file().format(particle_type=pt) for pt in config["drop_test"]["particle_types"]]
+    return sorted(set(tables))

@@ -4,7 +4,6 @@ import datetime
 import os
 
 from sievedem import archive
-from sievedem import stages
 
 report: "../report/workflow.rst"
 
@@ -112,17 +111,6 @@ else:
             "results/logs/report/study_cost.log",
         script:
             "../scripts/report.py"
-
-
-def case_tables(wildcards):
-    """Every LIGGGHTS case's one-row table (the archive keeps them: `sievedem rerun`)."""
-    tables = [PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES]
-    tables += tube_cases(TABLE10, tube.RELEASES) + calibrated_cases() + space_cases()
-    for method in CAL_METHODS:
-        for pt in CAL_TYPES:
-            tables += calibration_cases(method, pt, CAL_ROUNDS[method])
-    tables += [stages.DROP_TEST.case_file().format(particle_type=pt) for pt in config["drop_test"]["particle_types"]]
-    return sorted(set(tables))
 
 
 if not FROM_ARCHIVE:
