@@ -57,14 +57,14 @@ def run_one(job: tuple) -> dict:
     name = f"{preliminary.case_name(**wc)}_{frame}"
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     row = preliminary.run(
-        wc,
-        params,
-        REPO / "workflow/templates/preliminary.liggghts",
-        meshes,
-        Path(tmp) / name,
-        Path(tmp) / f"{name}.csv",
-        Path(tmp) / f"{name}.log",
-        preset["fidelity"],
+        wildcards=wc,
+        params=params,
+        template=REPO / "workflow/templates/preliminary.liggghts",
+        files=meshes,
+        case_dir=Path(tmp) / name,
+        table=Path(tmp) / f"{name}.csv",
+        log=Path(tmp) / f"{name}.log",
+        fidelity=preset["fidelity"],
         allow_invalid=True,
     )
     after = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -62,14 +62,14 @@ def main() -> None:
             )
             start = time.perf_counter()
             row = preliminary.run(
-                wc,
-                params,
-                REPO / "workflow/templates/preliminary.liggghts",
-                meshes,
-                Path(tmp) / n,
-                Path(tmp) / f"{n}.csv",
-                Path(tmp) / f"{n}.log",
-                args.preset,
+                wildcards=wc,
+                params=params,
+                template=REPO / "workflow/templates/preliminary.liggghts",
+                files=meshes,
+                case_dir=Path(tmp) / n,
+                table=Path(tmp) / f"{n}.csv",
+                log=Path(tmp) / f"{n}.log",
+                fidelity=args.preset,
                 allow_invalid=True,
             )
             total = time.perf_counter() - start

@@ -46,15 +46,15 @@ def time_tube(config, preset, particle_type, pairs, tmp) -> float:
         meshes.update(clumps(config["geometry"]["iron_ore"]))
     d = Path(tmp) / f"tube_{particle_type}"
     row = tube.run(
-        wc,
-        params,
-        REPO / "workflow/templates/tube.liggghts",
-        meshes,
-        d,
-        d / "case.csv",
-        d / "flight.csv",
-        d / "log.txt",
-        preset["fidelity"],
+        wildcards=wc,
+        params=params,
+        template=REPO / "workflow/templates/tube.liggghts",
+        files=meshes,
+        case_dir=d,
+        table=d / "case.csv",
+        flight_table=d / "flight.csv",
+        log=d / "log.txt",
+        fidelity=preset["fidelity"],
     )
     return row["wall_time_s"]
 
@@ -71,14 +71,15 @@ def time_space(config, preset, particle_type, pairs, tmp) -> float:
         meshes.update(clumps(config["geometry"]["iron_ore"]))
     d = Path(tmp) / f"space_{particle_type}"
     row = space.run(
-        wc,
-        params,
-        REPO / "workflow/templates/space.liggghts",
-        meshes,
-        d,
-        d / "case.csv",
-        d / "log.txt",
-        preset["fidelity"],
+        wildcards=wc,
+        params=params,
+        template=REPO / "workflow/templates/space.liggghts",
+        files=meshes,
+        case_dir=d,
+        table=d / "case.csv",
+        log=d / "log.txt",
+        fidelity=preset["fidelity"],
+        allow_invalid=True,
     )
     return row["wall_time_s"]
 

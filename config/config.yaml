@@ -156,6 +156,7 @@ space:
   insertion_window_s: 1.0                                # our choice: the stream enters over 1 s
   fill_time_s: 1.2                                       # our choice: sieve waits until all are in
   neighbor_skin_mm: 2.0                                  # as the tube case
+  allow_invalid_cases: false                             # keep a case with bodies neither through nor swept
 
 # The longest one LIGGGHTS case may run, in minutes, before it is killed and fails (its rule's
 # `runtime` resource, which the SLURM profile also requests): about 5x the slowest case of each

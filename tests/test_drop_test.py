@@ -54,12 +54,13 @@ def test_measured_restitution_matches_the_set_value(repo, config, tmp_path, part
         config["particle_types"][particle_type], config["drop_test"], config["materials"]
     )
     row = drop_test.run(
-        particle_type,
-        params,
-        repo / "workflow/templates/drop_test.liggghts",
+        wildcards={"particle_type": particle_type},
+        params=params,
+        template=repo / "workflow/templates/drop_test.liggghts",
+        files={},
         case_dir=tmp_path / particle_type,
-        out_csv=tmp_path / "rebound.csv",
-        stdout_log=tmp_path / "liggghts.log",
+        table=tmp_path / "rebound.csv",
+        log=tmp_path / "liggghts.log",
         fidelity="smoke",
     )
     assert row["drop_height_mm"] == pytest.approx(20.0)

@@ -69,7 +69,7 @@ def test_a_good_run_moves_its_outputs_into_place(tmp_path):
         script,
         outputs=["final.dump"],
         stdout_log=tmp_path / "run.log",
-        expected_atoms=2,
+        expected_bodies=2,
     )
     assert (case_dir / "final.dump").is_file()
     assert (case_dir / "in.liggghts").read_text() == script
@@ -111,10 +111,10 @@ def test_lost_particles_fail_the_case(tmp_path):
 
 def test_losses_within_the_allowance_count_and_beyond_it_fail(tmp_path):
     script = liggghts.render(BOX, params(speed=10.0), "leaky")
-    result = liggghts.run_case("leaky", tmp_path / "a", script, expected_atoms=2, max_lost=2)
+    result = liggghts.run_case("leaky", tmp_path / "a", script, expected_bodies=2, max_lost=2)
     assert result.atoms_lost == 2 and result.atoms_final == 0
     with pytest.raises(LiggghtsError, match=r"2 particle\(s\) lost .*at most 1 may be"):
-        liggghts.run_case("leaky", tmp_path / "b", script, expected_atoms=2, max_lost=1)
+        liggghts.run_case("leaky", tmp_path / "b", script, expected_bodies=2, max_lost=1)
 
 
 def test_a_missing_expected_output_fails_the_case(tmp_path):
@@ -125,8 +125,8 @@ def test_a_missing_expected_output_fails_the_case(tmp_path):
 
 def test_a_wrong_atom_count_fails_the_case(tmp_path):
     script = liggghts.render(BOX, params(), "short")
-    with pytest.raises(LiggghtsError, match="case short: expected 3 particles, found 2"):
-        liggghts.run_case("short", tmp_path / "case", script, expected_atoms=3)
+    with pytest.raises(LiggghtsError, match="case short: 2 of 3 particles were inserted"):
+        liggghts.run_case("short", tmp_path / "case", script, expected_bodies=3)
 
 
 def test_a_failed_rerun_keeps_nothing_stale(tmp_path):
@@ -183,6 +183,34 @@ def test_a_run_killed_by_a_signal_says_so(tmp_path):
     fake.chmod(0o755)
     with pytest.raises(LiggghtsError, match=r"case sig: LIGGGHTS killed by signal 9 after \d+ s"):
         liggghts.run_case("sig", tmp_path / "case", "run 1", executable=str(fake))
+
+
+# a stream inserting 10 bodies at a time while one leaves: the atom count never falls
+STREAM_LOG = """LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)
+Step Atoms KinEng
+0 0 0
+INFO: Particle insertion feed: inserted 10 particle templates (mass 1e-3) at step 1
+ - a total of 10 particle templates (mass 1e-3) inserted so far.
+100 10 1
+INFO: Particle insertion feed: inserted 10 particle templates (mass 1e-3) at step 101
+ - a total of 20 particle templates (mass 2e-3) inserted so far.
+200 19 1
+Loop time of 1 on 1 procs for 200 steps with 19 atoms
+"""
+
+
+def test_a_body_lost_while_the_stream_still_inserts_is_seen(tmp_path):
+    fake = tmp_path / "liggghts"
+    fake.write_text(f"#!/bin/sh\ncat <<'EOF'\n{STREAM_LOG}EOF\n")
+    fake.chmod(0o755)
+    run = dict(script="run 200", executable=str(fake), expected_bodies=20)
+    with pytest.raises(LiggghtsError, match=r"case s: 1 particle\(s\) lost from the domain"):
+        liggghts.run_case("s", tmp_path / "a", **run)
+    assert liggghts.run_case("s", tmp_path / "b", max_lost=1, **run).atoms_lost == 1
+    with pytest.raises(LiggghtsError, match="case s: 20 of 30 particles were inserted"):
+        liggghts.run_case("s", tmp_path / "c", **{**run, "expected_bodies": 30})
+    clumps = liggghts.run_case("s", tmp_path / "d", spheres_per_body=None, max_lost=None, **run)
+    assert clumps.bodies_inserted == 20 and clumps.atoms_lost == 0  # mixed clumps: falls only
 
 
 def mesh(tmp_path):

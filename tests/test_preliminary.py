@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from sievedem import preliminary
+from sievedem import preliminary, stages
 from sievedem.preliminary import InvalidCase
 
 
@@ -76,7 +76,7 @@ def test_render_puts_the_case_into_the_script(repo, config):
 
     template = (repo / "workflow/templates/preliminary.liggghts").read_text()
     lab = params(config, angle="0", frame="lab")
-    script = liggghts.render(template, preliminary.template_params(lab))
+    script = liggghts.render(template, stages.template_params(lab))
     wiggles = re.findall(r"mesh (\w+) wiggle amplitude (\S+) (\S+) (\S+) period (\S+)", script)
     assert [w[0] for w in wiggles] == ["box", "sieve", "cplane"]  # all three move together
     for w in wiggles:
@@ -91,7 +91,7 @@ def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, 
 
     template = (repo / "workflow/templates/preliminary.liggghts").read_text()
     p = params(config, angle="45", frame="box")
-    script = liggghts.render(template, preliminary.template_params(p))
+    script = liggghts.render(template, stages.template_params(p))
     assert (
         "move/mesh" not in script
         and "fix inertia all addforce v_inertia_x 0.0 v_inertia_z" in script
@@ -187,14 +187,14 @@ def real_case(repo, config, tmp_path, geometry_files, preset="smoke", **kw):
     meshes = geometry_files(wc["shape"], wc["sieve_config"])
     out = tmp_path / f"{preliminary.case_name(**wc)}.csv"
     row = preliminary.run(
-        wc,
-        p,
-        repo / "workflow/templates/preliminary.liggghts",
-        meshes,
-        tmp_path / preliminary.case_name(**wc),
-        out,
-        tmp_path / "log.txt",
-        preset,
+        wildcards=wc,
+        params=p,
+        template=repo / "workflow/templates/preliminary.liggghts",
+        files=meshes,
+        case_dir=tmp_path / preliminary.case_name(**wc),
+        table=out,
+        log=tmp_path / "log.txt",
+        fidelity=preset,
         allow_invalid=False,
     )
     return row, p

@@ -1,6 +1,7 @@
 """The zero-g space case: its timeline, its parameters and tiny real runs."""
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
@@ -73,14 +74,15 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
     }
     params = space.rule_params(cfg, preset, wc)
     row = space.run(
-        wc,
-        params,
-        "workflow/templates/space.liggghts",
-        files,
-        tmp_path / "case",
-        tmp_path / "case.csv",
-        tmp_path / "log.txt",
-        "smoke",
+        wildcards=wc,
+        params=params,
+        template="workflow/templates/space.liggghts",
+        files=files,
+        case_dir=tmp_path / "case",
+        table=tmp_path / "case.csv",
+        log=tmp_path / "log.txt",
+        fidelity="smoke",
+        allow_invalid=False,
     )
     return row, params, space.bodies(tmp_path / "case" / space.FINAL)
 
@@ -94,7 +96,21 @@ def test_a_tiny_space_case_adds_up(cfg, tmp_path, repo, monkeypatch):
     mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
     row, params, _ = run_case(cfg, tmp_path, mesh, "rectangular")
     assert row["n_inserted"] == params["n_particles"] > 0  # nothing lost, all inserted
+    assert row["stray_count"] == 0  # every body either went through or was swept along
     assert row["screened_count"] + row["counted"] == row["n_inserted"]
+    assert 0 < row["screened_count"] < row["n_inserted"]  # some pellets pass the slots, not all
+
+
+def test_bodies_are_sorted_by_where_they_end():
+    params = {"_counting_x_m": 0.55, "_floor_z_m": -0.1}
+    final = pd.DataFrame(
+        {
+            "x": [0.30, 0.54, 0.56, 0.60, 0.25],
+            "z": [0.00, -0.09, 0.00, 0.05, -0.11],  # the last one is still in the duct
+        }
+    )
+    counts = space.sort_bodies(final, params)
+    assert counts == {"n_inserted": 5, "counted": 2, "screened_count": 2, "stray_count": 1}
 
 
 @pytest.mark.liggghts

@@ -99,15 +99,15 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
     )
     meshes = {**files, "sieve.stl": sieve("rectangular")}
     row = tube.run(
-        wc,
-        params,
-        repo / "workflow/templates/tube.liggghts",
-        meshes,
-        tmp_path / "case",
-        tmp_path / "case.csv",
-        tmp_path / "flight.csv",
-        tmp_path / "log.txt",
-        "smoke",
+        wildcards=wc,
+        params=params,
+        template=repo / "workflow/templates/tube.liggghts",
+        files=meshes,
+        case_dir=tmp_path / "case",
+        table=tmp_path / "case.csv",
+        flight_table=tmp_path / "flight.csv",
+        log=tmp_path / "log.txt",
+        fidelity="smoke",
     )
     n = params["n_particles"]
     assert row["n_released"] == n
@@ -190,7 +190,7 @@ def aimed_sphere_z(sieve_mesh, folder, x_mm, y_mm, diameter_mm=6.0):
         folder / "run",
         script,
         stdout_log=log,
-        expected_atoms=1,
+        expected_bodies=1,
         extra_files={"sieve.stl": folder / "sieve.stl"},
     )
     return liggghts.parse_thermo(log.read_text())[-1]["z"]  # LIGGGHTS heads v_z "z"

@@ -209,21 +209,18 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
     types = sorted(runs.particle_type.unique())
     methods = [m for m in METHODS if m in set(runs.method)]
     sieves = list(next(iter(experiment.values())))
-    pct = np.full((len(types), len(sieves), len(axis_e), len(axis_mu)), np.nan)
-    scripts = np.full(pct.shape, "", dtype=object)
     objective = np.full((2, len(types), len(axis_e), len(axis_mu)), np.nan)
     ran = np.zeros((len(methods), len(types), len(axis_e), len(axis_mu)), dtype=np.int8)
     best_e, best_mu, best_dev, best_diff, n_runs = (
         np.full((len(methods), len(types)), np.nan) for _ in range(5)
     )
+    unique = runs.drop_duplicates(["particle_type", "restitution", "friction", "sieve"])
+    cells = {"particle_type": types, "sieve": sieves, "restitution": axis_e, "friction": axis_mu}
+    pct = cube.grid(unique, cells, "dem_passed_pct", pool="first")
+    scripts = cube.grid(unique, cells, "input_sha256", pool="first")
     for a, pt in enumerate(types):
         mine = runs[runs.particle_type == pt]
-        unique = mine.drop_duplicates(["restitution", "friction", "sieve"])
-        for r in unique.itertuples():
-            i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
-            pct[a, sieves.index(r.sieve), i, j] = r.dem_passed_pct
-            scripts[a, sieves.index(r.sieve), i, j] = r.input_sha256
-        table = objectives(unique, experiment[pt])
+        table = objectives(unique[unique.particle_type == pt], experiment[pt])
         for r in table.itertuples():
             i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
             objective[:, a, i, j] = r.max_deviation_pct, r.mean_abs_diff_pp
@@ -250,7 +247,7 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
             exp, ["particle_type", "sieve"], "percent", "experiment batch mean (Tables 14-17)"
         ),
         "input_sha256": cube.variable(
-            scripts.astype(str),
+            scripts,
             ["particle_type", "sieve", "restitution", "friction"],
             "1",
             "SHA-256 of each case's rendered input script; empty where not run",
@@ -294,12 +291,13 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
             "search_method", methods, {"long_name": "calibration method (grid | adaptive)"}
         ),
     }
-    ds = xr.Dataset(data, coords=coords)
-    ds.attrs = cube.provenance(
+    ds = cube.dataset(
+        data,
+        coords,
         "sievedem calibration of restitution and friction (thesis Section 2.4.1.6, Appendix D)",
         preset["fidelity"],
         section,
-        ", ".join(sorted(set(runs.liggghts_version))),
+        runs,
     )
     return ds
 

@@ -11,11 +11,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from sievedem import liggghts, theory
-from sievedem.io import write_table
-from sievedem.theory import RAYLEIGH_LIMIT
+from sievedem import stages, theory
 
-TRACE = "drop_trace.txt"
+(TRACE,) = stages.DROP_TEST.outputs
 
 
 def case_params(particle: dict, drop: dict, materials: dict) -> dict:
@@ -24,11 +22,16 @@ def case_params(particle: dict, drop: dict, materials: dict) -> dict:
     drop_height = drop["drop_height_mm"] / 1000
     return {
         "youngs_modulus_pa": float(materials["youngs_modulus_pa"]),
-        "particle_poisson_ratio": float(particle["poisson_ratio"]),
         "plate_poisson_ratio": float(drop["plate_poisson_ratio"]),
-        "restitution": float(particle["restitution_measured"]),
-        "friction": float(particle["friction_measured"]),
         "gravity_m_s2": float(materials["gravity_m_s2"]),
+        **{  # the pellet's measured values (Tables 6-9)
+            ours: float(particle[key])
+            for ours, key in (
+                ("particle_poisson_ratio", "poisson_ratio"),
+                ("restitution", "restitution_measured"),
+                ("friction", "friction_measured"),
+            )
+        },
         "diameter_m": 2 * radius,
         "density_kg_m3": float(particle["density_kg_m3"]),
         "start_z_m": drop_height + radius,
@@ -52,44 +55,22 @@ def rebound_height(trace: pd.DataFrame, radius_m: float) -> float:
     return float(after[: falling[0] + 1].max() - radius_m)
 
 
-def run(
-    particle_type: str,
-    params: dict,
-    template: str,
-    case_dir: str,
-    out_csv: str,
-    stdout_log: str,
-    fidelity: str,
-    *,
-    timeout_s: float | None = None,
-) -> dict:
-    """Run one drop in LIGGGHTS and write its one-row result table."""
-    case = f"drop_test/{particle_type}"
-    script = liggghts.render(Path(template).read_text(), params, case)
-    result = liggghts.run_case(
-        case,
-        case_dir,
-        script,
-        outputs=[TRACE],
-        stdout_log=stdout_log,
-        expected_atoms=1,
-        rayleigh_limit=RAYLEIGH_LIMIT,
-        timeout_s=timeout_s,
-    )
-    trace = pd.read_csv(Path(case_dir) / TRACE, sep=r"\s+")
-    radius = params["diameter_m"] / 2
-    drop_h = params["start_z_m"] - radius
-    rebound_h = rebound_height(trace, radius)
-    row = {
-        "particle_type": particle_type,
-        "restitution_set": params["restitution"],
-        "drop_height_mm": 1000 * drop_h,
-        "rebound_height_mm": 1000 * rebound_h,
-        "restitution_measured": theory.restitution_from_heights(drop_h, rebound_h),
-        **result.record(),
-    }
-    write_table(pd.DataFrame([row]), out_csv, fidelity)
-    return row
+def run(*, params: dict, **case) -> dict:
+    """Run one drop in LIGGGHTS (`stages.run_case`'s arguments) and write its one-row result."""
+
+    def parse(name: str, folder: Path, params: dict, result) -> dict:
+        trace = pd.read_csv(folder / TRACE, sep=r"\s+")
+        radius = params["diameter_m"] / 2
+        drop_h = params["start_z_m"] - radius
+        rebound_h = rebound_height(trace, radius)
+        return {
+            "restitution_set": params["restitution"],
+            "drop_height_mm": 1000 * drop_h,
+            "rebound_height_mm": 1000 * rebound_h,
+            "restitution_measured": theory.restitution_from_heights(drop_h, rebound_h),
+        }
+
+    return stages.run_case(stages.DROP_TEST, params=params, parse=parse, **case)
 
 
 COLUMNS = [
@@ -109,7 +90,7 @@ def assemble(case_csvs: list[str], fidelity: str, section: dict):
 
     table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
     dims = ["particle_type"]
-    ds = xr.Dataset(
+    ds = cube.dataset(
         {
             "restitution_set": cube.variable(table.restitution_set, dims, "1", "e in LIGGGHTS"),
             "drop_height_mm": cube.variable(table.drop_height_mm, dims, "mm", "drop height"),
@@ -123,13 +104,11 @@ def assemble(case_csvs: list[str], fidelity: str, section: dict):
                 table.input_sha256.astype(str), dims, "1", "SHA-256 of the rendered input script"
             ),
         },
-        coords={"particle_type": xr.Variable(dims, table.particle_type, {"long_name": "pellet"})},
-    )
-    ds.attrs = cube.provenance(
+        {"particle_type": xr.Variable(dims, table.particle_type, {"long_name": "pellet"})},
         "sievedem virtual drop test (thesis Section 2.4.1.1, Eq. 8)",
         fidelity,
         section,
-        ", ".join(sorted(set(table.liggghts_version))),
+        table,
     )
     return ds
 

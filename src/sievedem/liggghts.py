@@ -59,6 +59,7 @@ class RunResult:
     wall_time_s: float
     steps: int
     atoms_final: int | None
+    bodies_inserted: int
     liggghts_version: str
     input_sha256: str
     atoms_lost: int = 0  # particles (spheres) that left the domain, when deletion was allowed
@@ -122,7 +123,8 @@ def run_case(
     script: str,
     outputs: Iterable[str] = (),
     stdout_log: str | Path | None = None,
-    expected_atoms: int | None = None,
+    expected_bodies: int | None = None,
+    spheres_per_body: int | None = 1,
     max_lost: int | None = 0,
     extra_files: Mapping[str, str | Path] | None = None,
     executable: str = "liggghts",
@@ -132,9 +134,13 @@ def run_case(
     """Run `script` for `case` in `case_dir`; move `outputs` (file names) into place on success.
 
     `extra_files` are copied (name -> source) into the scratch folder first (meshes, templates);
-    each STL among them must match the record the geometry stage wrote beside it. The atom count
-    in thermo output may fall by at most `max_lost` (particles lost; `thermo_modify lost ignore`
-    hides it; None: any number), and must end at `expected_atoms` less those lost when given. With
+    each STL among them must match the record the geometry stage wrote beside it. With
+    `expected_bodies`, the case must have inserted that many bodies (LIGGGHTS's running total of
+    inserted particle templates; for `create_atoms`, the spheres at the start), and the spheres
+    lost are those missing at the end (`spheres_per_body` each; None for clumps of mixed sizes,
+    whose losses are the falls of the atom count), so that a sphere lost while insertion still
+    adds others is seen. At most `max_lost` spheres may be lost (`thermo_modify lost ignore`
+    hides it; None: any number). With
     `rayleigh_limit`, the thermo column of `f_dt_check[1]` (fix check/timestep/gran: the time
     step as a fraction of the Rayleigh time) must stay at or below it. A run longer than `timeout_s`
     is killed and is an error.
@@ -191,18 +197,24 @@ def run_case(
     if not rows:
         raise LiggghtsError(f"case {case}: LIGGGHTS wrote no thermo rows (nothing was run?)")
     atoms = [int(r["Atoms"]) for r in rows if "Atoms" in r]
-    if (expected_atoms is not None or max_lost is not None) and not atoms:
+    if (expected_bodies is not None or max_lost is not None) and not atoms:
         raise LiggghtsError(f"case {case}: thermo output has no Atoms column to check losses")
     lost = sum(a - b for a, b in pairwise(atoms) if b < a)
+    inserted = inserted_bodies(stdout, atoms, spheres_per_body)
+    if expected_bodies is not None:
+        if inserted != expected_bodies:
+            raise LiggghtsError(
+                f"case {case}: {inserted} of {expected_bodies} particles were inserted "
+                "(insertion region too crowded or insertion too short?)"
+            )
+        if spheres_per_body:
+            lost = max(lost, inserted * spheres_per_body - atoms[-1])
     if max_lost is not None and lost > max_lost:
         raise LiggghtsError(
             f"case {case}: {lost} particle(s) lost from the domain "
             f"(atom count fell to {atoms[-1]} from a peak of {max(atoms)}; at most {max_lost} "
             "may be)"
         )
-    if expected_atoms is not None and (not atoms or atoms[-1] != expected_atoms - lost):
-        found = atoms[-1] if atoms else "none"
-        raise LiggghtsError(f"case {case}: expected {expected_atoms} particles, found {found}")
     if rayleigh_limit is not None:
         check_timestep(case, rows, rayleigh_limit)
     missing = [name for name in outputs if not (work / name).is_file()]
@@ -218,10 +230,24 @@ def run_case(
         wall_time_s=wall,
         steps=_steps(rows),
         atoms_final=atoms[-1] if atoms else None,
+        bodies_inserted=inserted,
         liggghts_version=_version(stdout),
         input_sha256=inputs_sha256(script, files),
         atoms_lost=lost,
     )
+
+
+# fix insert/*'s running total, printed after each insertion
+INSERTED_TOTAL = re.compile(r"a total of (\d+) particle templates")
+
+
+def inserted_bodies(log_text: str, atoms: list[int], spheres_per_body: int | None) -> int:
+    """Bodies a run inserted: LIGGGHTS's last running total, or the spheres at the start of a
+    run that inserts none (`create_atoms`)."""
+    totals = INSERTED_TOTAL.findall(log_text)
+    if totals:
+        return int(totals[-1])
+    return atoms[0] // (spheres_per_body or 1) if atoms else 0
 
 
 def _write_log(path, stdout, stderr) -> str:

@@ -38,6 +38,7 @@ def template_params(particle: dict, particle_type: str, clumps: list[dict], seed
         + " ".join(f"pts{i} {1 / n_types!r}" for i in range(1, n_types + 1)),
         "integrator": integrator,
         "_body_columns": body,
+        "_spheres_per_body": None if particle_type == "iron_ore" else 1,  # clumps: mixed
     }
 
 

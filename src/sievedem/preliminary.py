@@ -15,16 +15,12 @@ import pandas as pd
 
 from sievedem import liggghts, stages
 from sievedem.config import wildcard
-from sievedem.theory import RAYLEIGH_LIMIT
 
 STAGE = stages.PRELIMINARY.name
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26
-PASSED = "passed.txt"
-CONTACT = "contact.dump"  # parsed into the case table, then deleted
+PASSED, FINAL, CONTACT = stages.PRELIMINARY.outputs  # the contact dump: parsed, then deleted
 CONTACT_TOLERANCE_M = 0.001  # a particle within 1 mm of the sieve's top touches it
 LEFT_MARGIN_M = 0.002  # its bottom this far above the sieve's top: the interaction is over
-FINAL = "final.dump"  # also a declared output: Figure 22's snapshot reads it
-MESHES = ("box.stl", "sieve.stl", "counting_plane.stl")
 
 
 class InvalidCase(RuntimeError):
@@ -113,11 +109,10 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],
         "skin_m": prelim["neighbor_skin_mm"] * 1e-3,
         "youngs_modulus_pa": float(materials["youngs_modulus_pa"]),
-        "poisson_ratio": float(prelim["poisson_ratio"]),
-        "restitution": float(prelim["restitution"]),
-        "friction": float(prelim["friction"]),
-        "timestep_s": float(prelim["timestep_s"]),
-        "gravity_m_s2": float(prelim["gravity_m_s2"]),
+        **{
+            key: float(prelim[key])
+            for key in ("poisson_ratio", "restitution", "friction", "timestep_s", "gravity_m_s2")
+        },
         "templates": templates,
         "seed_distribution": seeds[0],
         "distribution": f"{len(diameters)} "
@@ -243,10 +238,6 @@ def rule_params(prelim: dict, config: dict, preset: dict, wildcards: dict) -> di
     return case_params(prelim, config["materials"], box, preset, wildcards)
 
 
-def template_params(params: dict) -> dict:
-    return {k: v for k, v in params.items() if not k.startswith("_")}
-
-
 def box_offset(params: dict, time_s) -> list:
     """Where the box is at `time_s` (seconds, or an array of them) in the simulation's frame:
     A sin(2 pi t / T) in the lab's, always at rest in its own."""
@@ -330,67 +321,41 @@ def check(case: str, result: dict, allow_invalid: bool, max_oversize_below: int 
 
 
 def run(
-    wildcards: dict,
-    params: dict,
-    template: str,
-    meshes: dict,
-    case_dir,
-    out_csv,
-    log,
-    fidelity: str,
-    allow_invalid: bool,
-    *,
-    timeout_s: float | None = None,
+    *, params: dict, allow_invalid: bool, stage: stages.Stage = stages.PRELIMINARY, **case
 ) -> dict:
-    """Run one case in LIGGGHTS; write its one-row summary (lists as JSON) to `out_csv`."""
-    from sievedem.io import write_table
+    """Run one case of the grid (or of the insertion sweep: `stage`) in LIGGGHTS
+    (`stages.run_case`'s arguments); its one-row summary has lists as JSON."""
 
-    case = f"{STAGE}/{Path(case_dir).name}"  # the folder names the case (a sweep's: its speed)
-    script = liggghts.render(Path(template).read_text(), template_params(params), case)
-    result = liggghts.run_case(
-        case,
-        case_dir,
-        script,
-        outputs=[PASSED, FINAL, CONTACT],
-        stdout_log=log,
-        expected_atoms=None if allow_invalid else params["n_particles"],
+    def parse(name: str, folder: Path, params: dict, result) -> dict:
+        summary = summarise(
+            liggghts.read_massflow(folder / PASSED), liggghts.read_dump(folder / FINAL), params
+        )
+        summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
+        summary |= first_contacts(liggghts.read_dump_frames(folder / CONTACT), params)
+        check(name, summary, allow_invalid, params["_max_oversize_below"])
+        return {k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()}
+
+    return stages.run_case(
+        stage,
+        params=params,
+        parse=parse,
+        check_bodies=not allow_invalid,
         max_lost=None if allow_invalid else params["_max_lost"],
-        extra_files=meshes,
-        rayleigh_limit=RAYLEIGH_LIMIT,
-        timeout_s=timeout_s,
+        **case,
     )
-    summary = summarise(
-        liggghts.read_massflow(Path(case_dir) / PASSED),
-        liggghts.read_dump(Path(case_dir) / FINAL),
-        params,
-    )
-    summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
-    contact_path = Path(case_dir) / CONTACT
-    summary |= first_contacts(liggghts.read_dump_frames(contact_path), params)
-    contact_path.unlink()  # large; its two counts live on in the case table
-    check(case, summary, allow_invalid, params["_max_oversize_below"])
-    row = {
-        **wildcards,
-        **{k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()},
-        **result.record(),
-    }
-    write_table(pd.DataFrame([row]), out_csv, fidelity)
-    return row
 
 
 # --- the cube ---------------------------------------------------------------------------------
 
-DIMS = ["shape", "sieve_config", "n_particles", "stroke_angle_deg"]
+DIMS = list(stages.PRELIMINARY.dims)
 
 
-def _grid(table: pd.DataFrame, column: str, coords: dict, extra: str | None = None):
-    """A case-table column as an array on DIMS (+ replicate, + one list dimension)."""
-    index = pd.MultiIndex.from_product([coords[d] for d in DIMS + ["replicate"]])
-    keyed = table.set_index(DIMS + ["replicate"])[column].reindex(index)
-    if extra is None:
-        return keyed.to_numpy().reshape([len(coords[d]) for d in DIMS + ["replicate"]])
-    values = np.array([json.loads(v) for v in keyed])
-    return values.reshape([len(coords[d]) for d in DIMS + ["replicate"]] + [len(coords[extra])])
+def _lists(table: pd.DataFrame, coords: dict, column: str) -> np.ndarray:
+    """A case-table column of JSON lists on the case grid, the list as a last dimension."""
+    from sievedem import cube
+
+    cells = cube.grid(table, coords, column, pool="first")
+    return np.array([json.loads(v) for v in cells.ravel()]).reshape(*cells.shape, -1)
 
 
 def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: dict, section: dict):
@@ -398,22 +363,24 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
     import xarray as xr
 
     from sievedem import cube
-    from sievedem.stats import wilson_interval
 
-    table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
-    coords = {
+    table = cube.read_cases(case_csvs)
+    table["stroke_angle_deg"] = table.stroke_angle_deg.astype(float)
+    cases = {
         "shape": list(prelim["shapes"]),
         "sieve_config": list(prelim["sieve_configs"]),
         "n_particles": [int(n) for n in prelim["particle_counts"]],
         "stroke_angle_deg": [float(a) for a in prelim["stroke_angles_deg"]],
         "replicate": sorted(table.replicate.unique().tolist()),
+    }
+    coords = {
+        **cases,
         "stroke": list(range(1, stroke_count(prelim, preset) + 1)),
         "particle_diameter_mm": [float(d) for d in prelim["particle_diameters_mm"]],
     }
-    table["stroke_angle_deg"] = table.stroke_angle_deg.astype(float)
-    rdims = DIMS + ["replicate"]
+    rdims = list(cases)
     counts = {
-        c: _grid(table, c, coords)
+        c: cube.grid(table, cases, c)
         for c in (
             "passed_count",
             "retained_count",
@@ -427,37 +394,27 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
     }
     fed = counts["undersize_fed"].sum(axis=-1)
     passed, retained = counts["passed_count"].sum(axis=-1), counts["retained_count"].sum(axis=-1)
-    interval = np.vectorize(lambda k, n: wilson_interval(k, n), otypes=[float, float])
-    p_lo, p_hi = interval(passed, fed)
-    r_lo, r_hi = interval(retained, fed)
-    by_stroke = _grid(table, "passed_count_by_stroke", coords, "stroke").sum(axis=-2)
-    by_size = _grid(table, "passed_count_by_size", coords, "particle_diameter_mm").sum(axis=-2)
+    by_stroke = _lists(table, cases, "passed_count_by_stroke").sum(axis=-2)
+    by_size = _lists(table, cases, "passed_count_by_size").sum(axis=-2)
     first_share = np.where(passed > 0, 100.0 * by_stroke[..., 0] / np.maximum(passed, 1), np.nan)
     contact_passed = counts["first_contact_passed_count"].sum(axis=-1)
     contact_share = np.where(passed > 0, 100.0 * contact_passed / np.maximum(passed, 1), np.nan)
 
     def thesis(path, column):
-        t = pd.read_csv(path).set_index(DIMS)[column]
-        index = pd.MultiIndex.from_product([coords[d] for d in DIMS])
-        return t.reindex(index).to_numpy().reshape([len(coords[d]) for d in DIMS])
+        return cube.grid(pd.read_csv(path), {d: cases[d] for d in DIMS}, column, pool="first")
 
     pct = "percent"
     data = {
-        "passed_pct": cube.variable(
-            100 * passed / fed,
+        **cube.percent(
+            "passed_pct",
+            passed,
+            fed,
             DIMS,
-            pct,
             "undersize particles counted through the counting plane "
             "(efficiency, Eq. 6), pooled over replicates",
         ),
-        "passed_pct_ci_low": cube.variable(100 * p_lo, DIMS, pct, "passed_pct, 95% Wilson low"),
-        "passed_pct_ci_high": cube.variable(100 * p_hi, DIMS, pct, "passed_pct, 95% Wilson high"),
-        "retained_pct": cube.variable(
-            100 * retained / fed, DIMS, pct, "undersize particles below the sieve at the end"
-        ),
-        "retained_pct_ci_low": cube.variable(100 * r_lo, DIMS, pct, "retained_pct, 95% Wilson low"),
-        "retained_pct_ci_high": cube.variable(
-            100 * r_hi, DIMS, pct, "retained_pct, 95% Wilson high"
+        **cube.percent(
+            "retained_pct", retained, fed, DIMS, "undersize particles below the sieve at the end"
         ),
         "passed_count_by_stroke": cube.variable(
             by_stroke, DIMS + ["stroke"], "1", "undersize particles counted during each stroke"
@@ -510,17 +467,17 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
             "particles lost from the domain (pinched through a wall; preliminary.max_lost_pct)",
         ),
         "wall_time_s": cube.variable(
-            _grid(table, "wall_time_s", coords), rdims, "s", "LIGGGHTS wall time"
+            cube.grid(table, cases, "wall_time_s"), rdims, "s", "LIGGGHTS wall time"
         ),
         "steps_per_s": cube.variable(
-            _grid(table, "steps_per_s", coords),
+            cube.grid(table, cases, "steps_per_s"),
             rdims,
             "1/s",
             "LIGGGHTS time steps per wall-clock second",
         ),
         "input_sha256": xr.Variable(
             rdims,
-            _grid(table, "input_sha256", coords).astype(str),
+            cube.grid(table, cases, "input_sha256", pool="sha256"),
             {"long_name": "SHA-256 of the rendered in.liggghts"},
         ),
         "thesis_passed_pct": cube.variable(
@@ -543,39 +500,27 @@ def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: di
         k: xr.Variable(k, v, {"units": units[k][0], "long_name": units[k][1]})
         for k, v in coords.items()
     }
-    versions = sorted(set(table.liggghts_version))
-    ds = xr.Dataset(data, coords=ds_coords)
-    ds.attrs = cube.provenance(
+    ds = cube.dataset(
+        data,
+        ds_coords,
         "sievedem preliminary sieve-box grid (thesis Section 2.2)",
         preset["fidelity"],
         section,
-        ", ".join(versions),
+        table,
     )
     return ds
 
 
-def snapshot(final_dump, params: dict, wildcards: dict, fidelity: str):
+def snapshot(final_dump, case: dict, wildcards: dict, fidelity: str):
     """The particles of one case at its end (Figure 22), with the box's displacement then."""
-    import xarray as xr
-
     from sievedem import cube
 
-    final = liggghts.read_dump(final_dump)
-    end = params["n_steps"] * params["timestep_s"]
-    ds = xr.Dataset(
-        {
-            "x": cube.variable(final.x, "particle", "m", "particle centre x"),
-            "y": cube.variable(final.y, "particle", "m", "particle centre y"),
-            "z": cube.variable(final.z, "particle", "m", "particle centre z"),
-            "diameter_mm": cube.variable(2000 * final.radius, "particle", "mm", "diameter"),
-        },
-        attrs={
-            "case": case_name(**wildcards),
-            "fidelity": fidelity,
-            "history": cube.history(),
-            "time_s": end,
-            "box_offset_m": json.dumps(box_offset(params, end)),
-            "frame": params["_frame"],
-        },
-    )
-    return ds
+    end = case["n_steps"] * case["timestep_s"]
+    attrs = {
+        "case": case_name(**wildcards),
+        "fidelity": fidelity,
+        "time_s": end,
+        "box_offset_m": json.dumps(box_offset(case, end)),
+        "frame": case["_frame"],
+    }
+    return cube.spheres(liggghts.read_dump(final_dump), "particle", attrs)

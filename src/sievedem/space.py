@@ -3,8 +3,9 @@
 No gravity. The particles stream in from the side-entry duct in the chamber's floor (0.15 m/s
 along z); once all are in, the upright sieve plate sweeps along x at 1.0 m/s and the run ends
 when it reaches the counting plane. What the plate swept along is then beyond the counting
-plane (counted); the rest went through an aperture: screened = inserted - counted (Section
-3.4.1). A dump at the moment of impact feeds the Figure 52/53 render.
+plane (counted); what went through an aperture is behind the plate (screened, Section 3.4.1);
+each is counted directly, and a body in neither place fails the case. A dump at the moment of
+impact feeds the Figure 52/53 render.
 """
 
 from __future__ import annotations
@@ -13,11 +14,9 @@ import json
 from pathlib import Path
 
 from sievedem import liggghts, particles, stages
-from sievedem.theory import RAYLEIGH_LIMIT
 
 STAGE = stages.SPACE.name
-FINAL, IMPACT = "final.dump", "impact.dump"
-MESHES = ("chamber.stl", "insertion_face.stl", "sieve.stl")
+FINAL, IMPACT = stages.SPACE.outputs
 PARTICLE_TYPES = ("yellow_pellet", "white_pellet", "steel_pellet", "iron_ore")
 
 
@@ -88,6 +87,7 @@ def case_params(
             particle, materials, n_types, wildcards["restitution"], wildcards["friction"]
         ),
         **{k: v for k, v in templates.items() if not k.startswith("_")},
+        "_spheres_per_body": templates["_spheres_per_body"],
         "domain_m": [v * 1e-3 for pair in zip(lo, hi, strict=True) for v in pair],
         "skin_m": space["neighbor_skin_mm"] * 1e-3,
         "timestep_s": float(dt),
@@ -103,6 +103,7 @@ def case_params(
         "rest_steps": end - impact,
         "thermo_every": max(1, end // 100),
         "_counting_x_m": chamber["counting_plane_mm"] * 1e-3,
+        "_floor_z_m": -h * 1e-3,
         "_impact_s": impact * dt,
         "_plate_shift_m": (impact - fill) * dt * space["sieve_speed_m_s"],
     }
@@ -115,54 +116,36 @@ def bodies(dump):
     return table.groupby(key, as_index=False)[["x", "y", "z"]].mean()
 
 
-def run(
-    wildcards: dict,
-    params: dict,
-    template,
-    meshes: dict,
-    case_dir,
-    out_csv,
-    log,
-    fidelity: str,
-    *,
-    timeout_s: float | None = None,
-) -> dict:
-    """Run one space case; write its one-row result (screened count and %) to `out_csv`."""
-    import pandas as pd
-
-    from sievedem.io import write_table
-
-    case = f"{STAGE}/" + case_name(**wildcards)
-    template_params = {k: v for k, v in params.items() if not k.startswith("_")}
-    script = liggghts.render(Path(template).read_text(), template_params, case)
-    result = liggghts.run_case(
-        case,
-        case_dir,
-        script,
-        outputs=[FINAL, IMPACT],
-        stdout_log=log,
-        extra_files=meshes,
-        rayleigh_limit=RAYLEIGH_LIMIT,
-        timeout_s=timeout_s,
-    )
-    final = bodies(Path(case_dir) / FINAL)
-    inserted = len(final)
-    if inserted != params["n_particles"]:
-        raise liggghts.LiggghtsError(
-            f"case {case}: {inserted} of {params['n_particles']} particles were inserted "
-            "(insertion face too crowded, or space.insertion_window_s too short?)"
-        )
-    counted = int((final.x > params["_counting_x_m"]).sum())
-    row = {
-        **wildcards,
-        "n_inserted": inserted,
-        "counted": counted,
-        "screened_count": inserted - counted,
-        "screened_pct": 100.0 * (inserted - counted) / inserted,
-        **result.record(),
+def sort_bodies(final, params: dict) -> dict:
+    """The bodies at the end by where they are (Section 3.4.1): through the plate (behind it,
+    in the tube: screened), swept along beyond the counting plane (counted), and any other
+    (still in the duct, or out of the chamber). The plate ends at the counting plane."""
+    beyond = final.x > params["_counting_x_m"]
+    behind = (final.x < params["_counting_x_m"]) & (final.z > params["_floor_z_m"])
+    return {
+        "n_inserted": len(final),
+        "counted": int(beyond.sum()),
+        "screened_count": int(behind.sum()),
+        "stray_count": int((~beyond & ~behind).sum()),
     }
-    write_table(pd.DataFrame([row]), out_csv, fidelity)
-    return row
+
+
+def run(*, params: dict, allow_invalid: bool, **case) -> dict:
+    """Run one space case (`stages.run_case`'s arguments); its one-row result has the screened
+    count and %."""
+
+    def parse(name: str, folder: Path, params: dict, result) -> dict:
+        counts = sort_bodies(bodies(folder / FINAL), params)
+        if counts["stray_count"] and not allow_invalid:
+            raise SpaceCaseError(
+                f"case {name}: {counts['stray_count']} of {counts['n_inserted']} bodies neither "
+                "went through the sieve nor were swept beyond the counting plane (still in the "
+                "duct: raise space.fill_time_s); set space.allow_invalid_cases: true to keep "
+                "such cases"
+            )
+        return {**counts, "screened_pct": 100.0 * counts["screened_count"] / counts["n_inserted"]}
+
+    return stages.run_case(stages.SPACE, params=params, parse=parse, **case)
 
 
 def largest_body_mm(config: dict) -> dict[str, float]:
@@ -211,31 +194,19 @@ def parameter_pairs(source: str, table10: dict, calibrated: dict | None) -> dict
     return {pt: calibrated[pt] for pt in PARTICLE_TYPES}
 
 
-def snapshot(impact_dump, params: dict, wildcards: dict, fidelity: str):
+def snapshot(impact_dump, case: dict, wildcards: dict, fidelity: str):
     """The particles of one case as the plate meets the stream (Figures 52, 53)."""
-    import xarray as xr
-
     from sievedem import cube
 
     table = liggghts.read_dump(impact_dump)
-    return xr.Dataset(
-        {
-            "x": cube.variable(table.x, "sphere", "m", "sphere centre x"),
-            "y": cube.variable(table.y, "sphere", "m", "sphere centre y"),
-            "z": cube.variable(table.z, "sphere", "m", "sphere centre z"),
-            "diameter_mm": cube.variable(2000 * table.radius, "sphere", "mm", "diameter"),
-            "body": cube.variable(
-                table["mol"] if "mol" in table else table["id"], "sphere", "1", "body id"
-            ),
-        },
-        attrs={
-            "case": case_name(**wildcards),
-            "fidelity": fidelity,
-            "history": cube.history(),
-            "time_s": params["_impact_s"],
-            "sieve_offset_m": json.dumps([params["_plate_shift_m"], 0.0, 0.0]),
-        },
-    )
+    attrs = {
+        "case": case_name(**wildcards),
+        "fidelity": fidelity,
+        "time_s": case["_impact_s"],
+        "sieve_offset_m": json.dumps([case["_plate_shift_m"], 0.0, 0.0]),
+    }
+    body = table["mol"] if "mol" in table else table["id"]
+    return cube.spheres(table, "sphere", attrs, body=cube.variable(body, "sphere", "1", "body id"))
 
 
 OUR_CLUMPS = "our iron-ore clumps (sized from Table 19's scale-1 bounding spheres)"
@@ -249,28 +220,30 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
     import xarray as xr
 
     from sievedem import cube, theory
-    from sievedem.stats import wilson_interval
 
-    cases = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
+    cases = cube.read_cases(case_csvs)
     sieves = list(section["sieves"])
-    replicates = sorted(cases.replicate.unique())
     types = list(PARTICLE_TYPES)
-    shape2 = (len(types), len(sieves))
-    per_run = np.full((*shape2, len(replicates)), np.nan)
-    scripts = np.full((*shape2, len(replicates)), "", dtype=object)
-    pooled, low, high = (np.full(shape2, np.nan) for _ in range(3))
-    counted, inserted = np.zeros(shape2), np.zeros(shape2)
-    restitution, friction = np.full(len(types), np.nan), np.full(len(types), np.nan)
-    for (pt, sieve), rows in cases.groupby(["particle_type", "sieve"]):
-        a, b = types.index(pt), sieves.index(sieve)
-        for r in rows.itertuples():
-            per_run[a, b, replicates.index(r.replicate)] = r.screened_pct
-            scripts[a, b, replicates.index(r.replicate)] = r.input_sha256
-        k, n = rows.screened_count.sum(), rows.n_inserted.sum()
-        pooled[a, b] = 100 * k / n
-        low[a, b], high[a, b] = (100 * v for v in wilson_interval(k, n))
-        counted[a, b], inserted[a, b] = rows.counted.sum(), n
-        restitution[a], friction[a] = rows.restitution.iloc[0], rows.friction.iloc[0]
+    cells = {"particle_type": types, "sieve": sieves}
+    replicates = sorted(cases.replicate.unique())
+    runs = {**cells, "replicate": replicates}
+    per_run = cube.grid(cases, runs, "screened_pct")
+    scripts = cube.grid(cases, runs, "input_sha256", pool="sha256")
+    inserted, counted, stray = (
+        cube.grid(cases, cells, c).astype(float) for c in ("n_inserted", "counted", "stray_count")
+    )
+    screened = cube.percent(
+        "screened_pct",
+        cube.grid(cases, cells, "screened_count"),
+        inserted,
+        list(cells),
+        "bodies behind the plate at the end (Section 3.4.1), all replicates",
+    )
+    pooled = screened["screened_pct"].values
+    restitution, friction = (
+        cube.grid(cases, {"particle_type": types}, c, pool="first")
+        for c in ("restitution", "friction")
+    )
     theory_pct = np.array(
         [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
     )
@@ -284,18 +257,17 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
     within = ((ore >= range_min) & (ore <= range_max)).astype(np.int8)
     pct, dims = "percent", ["particle_type", "sieve"]
     data = {
-        "screened_pct": cube.variable(
-            pooled, dims, pct, "screened = inserted - counted (Section 3.4.1), all replicates"
-        ),
-        "screened_pct_ci_low": cube.variable(low, dims, pct, "screened_pct, 95% Wilson low"),
-        "screened_pct_ci_high": cube.variable(high, dims, pct, "screened_pct, 95% Wilson high"),
+        **screened,
         "screened_pct_replicate": cube.variable(
             per_run, [*dims, "replicate"], pct, "screened % of each run"
         ),
         "input_sha256": cube.variable(
-            scripts.astype(str), [*dims, "replicate"], "1", "SHA-256 of the rendered input script"
+            scripts, [*dims, "replicate"], "1", "SHA-256 of the rendered input script"
         ),
         "counted": cube.variable(counted, dims, "1", "bodies swept past the counting plane"),
+        "stray_count": cube.variable(
+            stray, dims, "1", "bodies neither through nor swept along (space.allow_invalid_cases)"
+        ),
         "inserted": cube.variable(inserted, dims, "1", "bodies inserted"),
         "theory_pct": cube.variable(theory_pct, ["sieve"], pct, "Eq. 2-5 (Section 2.3.5)"),
         "thesis_screened_pct": cube.variable(thesis, dims, pct, "thesis Table 21"),
@@ -330,12 +302,13 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
         "sieve": xr.Variable("sieve", sieves, {"long_name": "space-case sieve (flat)"}),
         "replicate": xr.Variable("replicate", replicates, {"long_name": "insertion seed"}),
     }
-    ds = xr.Dataset(data, coords=coords)
-    ds.attrs = cube.provenance(
+    ds = cube.dataset(
+        data,
+        coords,
         "sievedem zero-g space case (thesis Sections 2.5, 3.4)",
         preset["fidelity"],
         section,
-        ", ".join(sorted(set(cases.liggghts_version))),
+        cases,
     )
     ds.attrs["parameters"] = section["parameters"]
     return ds

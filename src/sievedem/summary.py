@@ -95,41 +95,32 @@ SOURCES = [
         "difference_pp",
         "simulated",
     ),
-    Source(
-        "calibration_best",
-        "Table 10",
-        ("particle_type", "method"),
-        "thesis_restitution",
-        "restitution",
-        "simulated",
+    *(
+        Source(
+            "calibration_best",
+            "Table 10",
+            ("particle_type", "method"),
+            f"thesis_{p}",
+            p,
+            "simulated",
+        )
+        for p in ("restitution", "friction")
     ),
-    Source(
-        "calibration_best",
-        "Table 10",
-        ("particle_type", "method"),
-        "thesis_friction",
-        "friction",
-        "simulated",
-    ),
-    Source(
-        "table21_space",
-        "Table 21",
-        ("row", "sieve"),
-        "thesis_pct",
-        "screened_pct",
-        "simulated",
-        "screened_pct_ci_low",
-        "screened_pct_ci_high",
-        where="row != 'calculated_probability'",
-    ),
-    Source(
-        "table21_space",
-        "Table 21",
-        ("row", "sieve"),
-        "thesis_pct",
-        "screened_pct",
-        "computed",
-        where="row == 'calculated_probability'",
+    *(  # Table 21's DEM rows, and its calculated-probability row
+        Source(
+            "table21_space",
+            "Table 21",
+            ("row", "sieve"),
+            "thesis_pct",
+            "screened_pct",
+            kind,
+            *interval,
+            where=f"row {test} 'calculated_probability'",
+        )
+        for kind, test, interval in (
+            ("simulated", "!=", ("screened_pct_ci_low", "screened_pct_ci_high")),
+            ("computed", "==", ()),
+        )
     ),
     Source(
         "sieve_open_areas",

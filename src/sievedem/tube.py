@@ -15,14 +15,12 @@ import logging
 from pathlib import Path
 
 from sievedem import liggghts, particles, stages
-from sievedem.theory import RAYLEIGH_LIMIT
 
 STAGE = stages.TUBE.name
-TRACK = "track.dump"
+(TRACK,) = stages.TUBE.outputs
 RELEASES = ("single", "batch")
 IMPACT_OFFSET_MM = 3.0  # impact points are taken this far in front of the sieve plane
 TRACKED = ("x", "y", "z", "vx", "vz")  # body-centre columns kept from the track dump
-MESHES = ("box.stl", "deflector.stl", "sieve.stl", "release_face.stl")
 
 
 case_name = stages.TUBE.case_name
@@ -68,6 +66,7 @@ def case_params(
             particle, materials, n_types, wildcards["restitution"], wildcards["friction"]
         ),
         **{k: v for k, v in templates.items() if not k.startswith("_")},
+        "_spheres_per_body": templates["_spheres_per_body"],
         "domain_m": [v * 1e-3 for pair in zip(*rig["domain_mm"], strict=True) for v in pair],
         "skin_m": tube["neighbor_skin_mm"] * 1e-3,
         "neigh_exclude": "exclude group all all" if wildcards["release"] == "single" else "",
@@ -159,76 +158,44 @@ def flight_angles(track, flight_x: float):
     return pd.DataFrame({"body": out.index.astype(int), "flight_angle_deg": angle})
 
 
-def run(
-    wildcards: dict,
-    params: dict,
-    template,
-    meshes: dict,
-    case_dir,
-    out_csv,
-    flight_csv,
-    log,
-    fidelity: str,
-    *,
-    timeout_s: float | None = None,
-) -> dict:
-    """Run one tube case; write its one-row result (passed count and %) to `out_csv` and each
-    body's flight angle to `flight_csv`."""
-    import pandas as pd
+def run(*, params: dict, flight_table, **case) -> dict:
+    """Run one tube case (`stages.run_case`'s arguments); its one-row result has the passed
+    count and %, and `flight_table` each body's flight angle and impact point."""
 
     from sievedem.io import write_table
 
-    case = f"{STAGE}/" + case_name(**wildcards)
-    template_params = {k: v for k, v in params.items() if not k.startswith("_")}
-    script = liggghts.render(Path(template).read_text(), template_params, case)
-    result = liggghts.run_case(
-        case,
-        case_dir,
-        script,
-        outputs=[TRACK],
-        stdout_log=log,
-        max_lost=None,  # a diverged case is recorded as one, below
-        extra_files=meshes,
-        rayleigh_limit=RAYLEIGH_LIMIT,
-        timeout_s=timeout_s,
-    )
-    track_path = Path(case_dir) / TRACK
-    track = read_track(track_path)
-    bodies, passed, returned = one_chance(track, params["_pass_x_m"], params["_return_x_m"])
-    passed_end = passed_at_end(track, params["_pass_x_m"])
-    bodies_table = flight_angles(track, params["_flight_x_m"]).merge(
-        impact_points(track, params["_impact_x_m"]), on="body", how="outer"
-    )
-    track_path.unlink()  # large; what it says lives on in the case tables
-    if bodies != params["n_particles"]:
-        raise liggghts.LiggghtsError(
-            f"case {case}: {bodies} of {params['n_particles']} particles were inserted "
-            "(release face too crowded?)"
+    def parse(name: str, folder: Path, params: dict, result) -> dict:
+        track = read_track(folder / TRACK)
+        bodies, passed, returned = one_chance(track, params["_pass_x_m"], params["_return_x_m"])
+        passed_end = passed_at_end(track, params["_pass_x_m"])
+        at_end = int(track[track.step == track.step.max()].body.nunique())
+        lost = result.atoms_lost or bodies - at_end  # clumps: a whole body lost while inserting
+        if lost:  # bodies blown out of the closed rig: the integration diverged
+            logging.getLogger("sievedem.tube").warning(
+                "case %s diverged: %d sphere(s) left the closed rig; recorded as diverged, never "
+                "used as a result (calibration objective and tube cube: NaN)",
+                name,
+                lost,
+            )
+        bodies_table = flight_angles(track, params["_flight_x_m"]).merge(
+            impact_points(track, params["_impact_x_m"]), on="body", how="outer"
         )
-    if result.atoms_lost:  # bodies blown out of the closed rig: the integration diverged
-        logging.getLogger("sievedem.tube").warning(
-            "case %s diverged: %d sphere(s) left the closed rig; recorded as diverged, never "
-            "used as a result (calibration objective and tube cube: NaN)",
-            case,
-            result.atoms_lost,
-        )
-    counted = passed_end if params["_counting"] == "end" else passed  # tube.counting
-    row = {
-        **wildcards,
-        "n_released": bodies,
-        "lost_spheres": result.atoms_lost,
-        "passed_first_count": passed,
-        "passed_end_count": passed_end,
-        "passed_count": counted,
-        "passed_pct": 100.0 * counted / bodies,
-        "counting": params["_counting"],
-        "returned_count": returned,
-        "flight_angle_median_deg": float(bodies_table.flight_angle_deg.median()),
-        **result.record(),
-    }
-    write_table(bodies_table.assign(**wildcards), flight_csv, fidelity)
-    write_table(pd.DataFrame([row]), out_csv, fidelity)
-    return row
+        write_table(bodies_table.assign(**case["wildcards"]), flight_table, case["fidelity"])
+        counted = passed_end if params["_counting"] == "end" else passed  # tube.counting
+        return {
+            "n_released": bodies,
+            "lost_spheres": lost,
+            "passed_first_count": passed,
+            "passed_end_count": passed_end,
+            "passed_count": counted,
+            "passed_pct": 100.0 * counted / bodies,
+            "counting": params["_counting"],
+            "returned_count": returned,
+            "flight_angle_median_deg": float(bodies_table.flight_angle_deg.median()),
+        }
+
+    # a diverged case is recorded as one, in parse
+    return stages.run_case(stages.TUBE, params=params, parse=parse, max_lost=None, **case)
 
 
 def rig_params(rig: dict) -> dict:
@@ -325,14 +292,12 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     import xarray as xr
 
     from sievedem import cube, theory
-    from sievedem.stats import wilson_interval
 
     def pooled(file):
         return pd.concat(
             [
-                pd.read_csv(Path(p).with_name(file)).assign(parameter_set=name)
+                cube.read_cases([Path(p).with_name(file) for p in paths], parameter_set=name)
                 for name, paths in case_sets.items()
-                for p in paths
             ],
             ignore_index=True,
         )
@@ -346,24 +311,17 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         "parameter_set": sorted(cases.parameter_set.unique()),
     }
     shape = [len(v) for v in coords.values()]
-    dem = np.full(shape, np.nan)
-    dem_lo, dem_hi = np.full(shape, np.nan), np.full(shape, np.nan)
-    restitution, friction = np.full(shape, np.nan), np.full(shape, np.nan)
-    scripts = np.full(shape, "", dtype=object)
-    diverged = np.zeros(shape, dtype=np.int32)
-    by_count = {c: np.full(shape, np.nan) for c in ("passed_first_count", "passed_end_count")}
-    grouped = cases.groupby(["particle_type", "sieve", "release", "parameter_set"])
-    for key, rows in grouped:
-        i = tuple(coords[d].index(k) for d, k in zip(coords, key, strict=True))
-        scripts[i] = cube.scripts_sha256(rows)
-        diverged[i] = int((rows.get("lost_spheres", 0) > 0).sum())
-        k, n = rows.passed_count.sum(), rows.n_released.sum()
-        if not diverged[i]:
-            dem[i] = 100 * k / n
-            for c, values in by_count.items():
-                values[i] = 100 * rows[c].sum() / n
-            dem_lo[i], dem_hi[i] = (100 * v for v in wilson_interval(k, n))
-        restitution[i], friction[i] = rows.restitution.iloc[0], rows.friction.iloc[0]
+    cases["diverged"] = (cases.get("lost_spheres", 0) > 0).astype(int)
+    diverged = np.nan_to_num(cube.grid(cases, coords, "diverged")).astype(np.int32)
+    usable = np.where(diverged == 0, 1.0, np.nan)  # a diverged cell has no result
+    released = cube.grid(cases, coords, "n_released") * usable
+    by_count = {
+        c: 100 * cube.grid(cases, coords, c) / released
+        for c in ("passed_first_count", "passed_end_count")
+    }
+    restitution = cube.grid(cases, coords, "restitution", pool="first")
+    friction = cube.grid(cases, coords, "friction", pool="first")
+    scripts = cube.grid(cases, coords, "input_sha256", pool="sha256")
     # every body's impact point, the replicates' bodies one after another
     flights["slot"] = flights.groupby(list(coords)).cumcount()
     n_slots = int(flights.slot.max()) + 1 if len(flights) else 1
@@ -379,29 +337,37 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         counts, _ = np.histogram(rows.flight_angle_deg.clip(0, 90), bins=bins)
         angle_count[PARTICLE_TYPES.index(pt), coords["parameter_set"].index(name)] = counts
     counts = experiment_counts(thesis["table13"], thesis["drops"])
-    exp_shape = shape[:3]
-    exp, exp_lo, exp_hi = (np.full(exp_shape, np.nan) for _ in range(3))
-    for a, pt in enumerate(PARTICLE_TYPES):
-        for b, sieve in enumerate(sieves):
-            for c, release in enumerate(RELEASES):
-                k, n = counts[(pt, sieve, release)]
-                exp[a, b, c] = 100 * k / n
-                exp_lo[a, b, c], exp_hi[a, b, c] = (100 * v for v in wilson_interval(k, n))
+    exp_k, exp_n = (
+        np.array(
+            [[[counts[(pt, s, r)][i] for r in RELEASES] for s in sieves] for pt in PARTICLE_TYPES]
+        )
+        for i in (0, 1)
+    )
+    experiment = cube.percent(
+        "experiment_passed_pct",
+        exp_k,
+        exp_n,
+        list(coords)[:3],
+        "vertical-tube experiment (Table 13 single, Tables 14-17 batch pooled)",
+    )
+    exp = experiment["experiment_passed_pct"].values
     theory_pct = np.array(
         [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
     )
     t18 = pd.read_csv(thesis["table18"]).set_index(["row", "sieve"]).value_pct
     thesis_dem = np.array([[t18[(pt, s)] for s in sieves] for pt in PARTICLE_TYPES])
-    deviation = 100 * np.abs(exp[..., None] - dem) / exp[..., None]
     pct, dims = "percent", list(coords)
+    dem = cube.percent(
+        "dem_passed_pct",
+        cube.grid(cases, coords, "passed_count"),
+        released,
+        dims,
+        f"DEM: particles through the sieve, counted as tube.counting = {section['counting']!r} "
+        "says",
+    )
+    deviation = 100 * np.abs(exp[..., None] - dem["dem_passed_pct"].values) / exp[..., None]
     data = {
-        "dem_passed_pct": cube.variable(
-            dem,
-            dims,
-            pct,
-            f"DEM: particles through the sieve, counted as tube.counting = "
-            f"{section['counting']!r} says",
-        ),
+        **dem,
         "dem_passed_end_pct": cube.variable(
             by_count["passed_end_count"],
             dims,
@@ -425,22 +391,7 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
             f"where a body's centre first reaches {IMPACT_OFFSET_MM:g} mm before the sieve: "
             "height (z, 0 = the field's centre)",
         ),
-        "dem_passed_pct_ci_low": cube.variable(dem_lo, dims, pct, "dem_passed_pct, 95% Wilson low"),
-        "dem_passed_pct_ci_high": cube.variable(
-            dem_hi, dims, pct, "dem_passed_pct, 95% Wilson high"
-        ),
-        "experiment_passed_pct": cube.variable(
-            exp,
-            dims[:3],
-            pct,
-            "vertical-tube experiment (Table 13 single, Tables 14-17 batch pooled)",
-        ),
-        "experiment_passed_pct_ci_low": cube.variable(
-            exp_lo, dims[:3], pct, "experiment, 95% Wilson low"
-        ),
-        "experiment_passed_pct_ci_high": cube.variable(
-            exp_hi, dims[:3], pct, "experiment, 95% Wilson high"
-        ),
+        **experiment,
         "theory_pct": cube.variable(theory_pct, ["sieve"], pct, "Eq. 2-5 (Section 2.3.5)"),
         "deviation_pct": cube.variable(
             deviation, dims, pct, "Eq. 7: |experiment - DEM| / experiment"
@@ -452,7 +403,7 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
         "restitution": cube.variable(restitution, dims, "1", "coefficient of restitution used"),
         "friction": cube.variable(friction, dims, "1", "coefficient of friction used"),
         "input_sha256": cube.variable(
-            scripts.astype(str), dims, "1", "SHA-256 of each case's rendered input script"
+            scripts, dims, "1", "SHA-256 of each case's rendered input script"
         ),
         "flight_angle_count": cube.variable(
             angle_count,
@@ -461,9 +412,9 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
             "bodies per flight-angle bin, all sieves and releases (cf. Figure 46)",
         ),
     }
-    ds = xr.Dataset(
+    ds = cube.dataset(
         data,
-        coords={
+        {
             **{k: xr.Variable(k, v, {"long_name": k.replace("_", " ")}) for k, v in coords.items()},
             "body": xr.Variable(
                 "body", np.arange(n_slots), {"long_name": "body (replicates one after another)"}
@@ -478,12 +429,10 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
                 },
             ),
         },
-    )
-    ds.attrs = cube.provenance(
         "sievedem vertical-tube experiment in DEM (thesis Sections 2.3-2.4)",
         preset["fidelity"],
         section,
-        ", ".join(sorted(set(cases.liggghts_version))),
+        cases,
     )
     return ds
 

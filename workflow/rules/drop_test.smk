@@ -7,7 +7,7 @@ DROP_TEST_TABLE = "results/tables/virtual_drop_test.csv"
 
 rule drop_test_case:
     input:
-        template="workflow/templates/drop_test.liggghts",
+        template=stages.DROP_TEST.template_path,
     output:
         stages.DROP_TEST.case_file(),
     params:

@@ -27,7 +27,7 @@ PRELIM_CASE_FILE = os.path.join(PRELIM_CASE_DIR, "{file}")
 
 rule preliminary_case:
     input:
-        template="workflow/templates/preliminary.liggghts",
+        template=stages.PRELIMINARY.template_path,
         box=f"{GEO}/preliminary/box.stl",
         sieve=f"{GEO}/preliminary/sieve_{{shape}}_{{sieve_config}}.stl",
         counting_plane=f"{GEO}/preliminary/counting_plane_{{sieve_config}}.stl",
@@ -116,7 +116,7 @@ rule insertion_sweep:
 
 rule preliminary_cube:
     input:
-        cases=unless_archived(
+        case_csvs=unless_archived(
             [PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES]
         ),
         thesis_passed=thesis_data("appendix_e_passed"),
@@ -124,7 +124,7 @@ rule preliminary_cube:
     output:
         "results/cubes/preliminary.nc",
     params:
-        preliminary=PRELIM_PHYSICS,
+        prelim=PRELIM_PHYSICS,
         preset=PRESET,
         section=PRELIM_PHYSICS,
     log:
@@ -135,7 +135,7 @@ rule preliminary_cube:
 
 rule preliminary_snapshot:
     input:
-        dump=unless_archived(PRELIM_CASE_FILE.format(**RENDER_CASE, file="final.dump")),
+        final_dump=unless_archived(PRELIM_CASE_FILE.format(**RENDER_CASE, file="final.dump")),
     output:
         "results/cubes/preliminary_snapshot.nc",
     params:

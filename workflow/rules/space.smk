@@ -8,7 +8,7 @@ from sievedem import space
 
 rule space_case:
     input:
-        template="workflow/templates/space.liggghts",
+        template=stages.SPACE.template_path,
         chamber=f"{GEO}/space/chamber.stl",
         insertion_face=f"{GEO}/space/insertion_face.stl",
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
@@ -19,6 +19,7 @@ rule space_case:
     params:
         case=lambda wc: canonical(space.rule_params(config, PRESET, dict(wc))),
         case_dir=lambda wc: SPACE_CASE_DIR.format(**wc),
+        allow_invalid=config["space"]["allow_invalid_cases"],
         fidelity=FIDELITY,
     log:
         stages.SPACE.log,
@@ -37,9 +38,9 @@ rule space_case:
 
 rule space_cube:
     input:
-        cases=unless_archived(lambda wc: space_cases()),
-        bounding="results/tables/bounding_sphere_probabilities.csv",
-        table21=thesis_data("table21_space"),
+        case_csvs=unless_archived(lambda wc: space_cases()),
+        bounding_csv="results/tables/bounding_sphere_probabilities.csv",
+        table21_csv=thesis_data("table21_space"),
     output:
         "results/cubes/space.nc",
     params:
@@ -54,7 +55,7 @@ rule space_cube:
 
 rule space_snapshot:
     input:
-        impact=unless_archived(
+        impact_dump=unless_archived(
             lambda wc: os.path.join(SPACE_CASE_DIR, "impact.dump").format(
                 **space_wildcards("iron_ore", wc.sieve)
             )

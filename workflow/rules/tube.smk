@@ -8,7 +8,7 @@ from sievedem import calibration, tube
 
 rule tube_case:
     input:
-        template="workflow/templates/tube.liggghts",
+        template=stages.TUBE.template_path,
         box=f"{GEO}/experiment/box.stl",
         deflector=f"{GEO}/experiment/deflector.stl",
         release_face=f"{GEO}/experiment/release_face.stl",

@@ -393,8 +393,9 @@ properties:
     additionalProperties: false
     required: [particle_count, insertion_speed_m_s, sieve_speed_m_s, parameters, sieves,
                timestep_s, insertion_window_s, fill_time_s,
-               neighbor_skin_mm]
+               neighbor_skin_mm, allow_invalid_cases]
     properties:
+      allow_invalid_cases: {type: boolean}
       particle_count: {$ref: "#/definitions/particle_count"}
       insertion_speed_m_s: {$ref: "#/definitions/positive"}
       sieve_speed_m_s: {$ref: "#/definitions/positive"}

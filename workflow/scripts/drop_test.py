@@ -1,21 +1,12 @@
 """The drop-test rules, each one call into sievedem.drop_test."""
 
-from sievedem import drop_test
+from sievedem import drop_test, stages
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
 
 def case():
-    drop_test.run(
-        job.wildcards.particle_type,
-        job.params.case,
-        job.input.template,
-        job.params.case_dir,
-        job.output[0],
-        job.log[0],
-        job.params.fidelity,
-        timeout_s=60 * job.resources.runtime,
-    )
+    stages.job_case(job, stages.DROP_TEST, drop_test.run)
 
 
 def assemble():

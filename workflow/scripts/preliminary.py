@@ -1,48 +1,16 @@
 """The preliminary stage's rules, each one call into sievedem (a script, not `run:`, because a
 script job starts in a fraction of the time a `run:` job does, and this stage has 168 of them)."""
 
-from sievedem import preliminary
+from sievedem import preliminary, stages
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
 
 def case():  # the hot path: 168 jobs; the other rules import what they need themselves
-    meshes = {name: job.input[name.split(".")[0]] for name in preliminary.MESHES}
-    preliminary.run(
-        dict(job.wildcards),
-        job.params.case,
-        job.input.template,
-        meshes,
-        job.params.case_dir,
-        job.output.summary,
-        job.log[0],
-        job.params.fidelity,
-        job.params.allow_invalid,
-        timeout_s=60 * job.resources.runtime,
+    stage = stages.PRELIMINARY_INSERTION if "insertion" in job.rule else stages.PRELIMINARY
+    stages.job_case(
+        job, stage, preliminary.run, stage=stage, allow_invalid=job.params.allow_invalid
     )
-
-
-def assemble():
-    from sievedem import cube
-
-    ds = preliminary.assemble(
-        job.input.cases,
-        job.input.thesis_passed,
-        job.input.thesis_retained,
-        job.params.preliminary,
-        job.params.preset,
-        job.params.section,
-    )
-    cube.write(ds, job.output[0])
-
-
-def snapshot():
-    from sievedem import cube
-
-    ds = preliminary.snapshot(
-        job.input.dump, job.params.case, job.params.wildcards, job.params.fidelity
-    )
-    cube.write(ds, job.output[0])
 
 
 def tables():
@@ -95,8 +63,8 @@ def snapshot_figure():
 {
     "preliminary_case": case,
     "preliminary_insertion_case": case,
-    "preliminary_cube": assemble,
-    "preliminary_snapshot": snapshot,
+    "preliminary_cube": stages.cube_job(job, preliminary.assemble),
+    "preliminary_snapshot": stages.cube_job(job, preliminary.snapshot),
     "preliminary_tables": tables,
     "preliminary_figures": figures,
     "preliminary_snapshot_figure": snapshot_figure,

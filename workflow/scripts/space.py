@@ -1,47 +1,12 @@
 """The space stage's rules, each one call into sievedem.space or sievedem.space_figures."""
 
-from sievedem import space
+from sievedem import space, stages
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
 
 def case():
-    meshes = {name: job.input[name.split(".")[0]] for name in space.MESHES}
-    meshes.update({path.rsplit("/", 1)[-1]: path for path in job.input.clumps})
-    space.run(
-        dict(job.wildcards),
-        job.params.case,
-        job.input.template,
-        meshes,
-        job.params.case_dir,
-        job.output.case,
-        job.log[0],
-        job.params.fidelity,
-        timeout_s=60 * job.resources.runtime,
-    )
-
-
-def assemble():
-    from sievedem import cube
-
-    ds = space.assemble(
-        job.input.cases,
-        job.input.bounding,
-        job.input.table21,
-        job.params.probability,
-        job.params.preset,
-        job.params.section,
-    )
-    cube.write(ds, job.output[0])
-
-
-def snapshot():
-    from sievedem import cube
-
-    ds = space.snapshot(
-        job.input.impact, job.params.case, job.params.wildcards, job.params.fidelity
-    )
-    cube.write(ds, job.output[0])
+    stages.job_case(job, stages.SPACE, space.run, allow_invalid=job.params.allow_invalid)
 
 
 def table():
@@ -73,8 +38,8 @@ def snapshot_figure():
 
 {
     "space_case": case,
-    "space_cube": assemble,
-    "space_snapshot": snapshot,
+    "space_cube": stages.cube_job(job, space.assemble),
+    "space_snapshot": stages.cube_job(job, space.snapshot),
     "space_table": table,
     "space_figure": figure,
     "space_snapshot_figure": snapshot_figure,

@@ -1,27 +1,13 @@
 """The tube stage's rules, each one call into sievedem.tube, sievedem.calibration or
 sievedem.tube_figures."""
 
-from sievedem import calibration, tube
+from sievedem import calibration, stages, tube
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
 
 def case():
-    names = tube.MESHES
-    meshes = {name: job.input[name.split(".")[0]] for name in names}
-    meshes.update({path.rsplit("/", 1)[-1]: path for path in job.input.clumps})
-    tube.run(
-        dict(job.wildcards),
-        job.params.case,
-        job.input.template,
-        meshes,
-        job.params.case_dir,
-        job.output.case,
-        job.output.flight,
-        job.log[0],
-        job.params.fidelity,
-        timeout_s=60 * job.resources.runtime,
-    )
+    stages.job_case(job, stages.TUBE, tube.run, flight_table=job.output.flight)
 
 
 def experiment(particle_type):
