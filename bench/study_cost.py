@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from sievedem import cost, tube
+from sievedem import cost, thesis
 from sievedem.config import validate_config
 
 REPO = Path(__file__).resolve().parents[1]
@@ -34,7 +34,7 @@ def main() -> None:
     parser.add_argument("--measured", help="a finished run's results/ folder (its fidelity)")
     parser.add_argument("--cores", type=int, default=2)
     args = parser.parse_args()
-    table10 = tube.thesis_parameters(REPO / "resources/thesis/table10_best_parameters.csv")
+    table10 = thesis.table10_parameters(REPO / "resources/thesis/table10_best_parameters.csv")
     if args.fit:
         cases = pd.concat([cost.measured_cases(d, table10) for d in args.fit], ignore_index=True)
         model = cost.fit(cases)

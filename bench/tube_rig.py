@@ -20,7 +20,7 @@ import pandas as pd
 import xarray as xr
 import yaml
 
-from sievedem import plotting, tube, tube_figures
+from sievedem import plotting, thesis, tube, tube_figures
 
 SIEVES = ("square", "rectangular")
 CASE = "results/sims/tube/{}_{}_{}_e{}_mu{}_r0"
@@ -39,15 +39,17 @@ def main() -> None:
     args = parser.parse_args()
     config = yaml.safe_load(Path("config/config.yaml").read_text())
     extra = ["--configfile", args.configfile] if args.configfile else []
-    table10 = tube.thesis_parameters("resources/thesis/table10_best_parameters.csv")
+    table10 = thesis.table10_parameters("resources/thesis/table10_best_parameters.csv")
     folders = [CASE.format(*c) for c in cases(table10)]
     targets = [f"{f}/case.csv" for f in folders]
     subprocess.run(
         [sys.executable, "-m", "snakemake", "-j", args.jobs, *targets, *extra], check=True
     )
     rows = pd.concat([pd.read_csv(t) for t in targets], ignore_index=True)
-    exp = tube.experiment_counts(
-        "resources/thesis/table13_single_drop.csv", "resources/thesis/table14_17_batch_drops.csv"
+    exp = thesis.experiment_counts(
+        "resources/thesis/table13_single_drop.csv",
+        "resources/thesis/table14_17_batch_drops.csv",
+        config["tube"],
     )
     rows["experiment_pct"] = [
         100 * k / n

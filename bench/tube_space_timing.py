@@ -17,7 +17,7 @@ from pathlib import Path
 
 import yaml
 
-from sievedem import calibration, space, tube
+from sievedem import calibration, space, thesis, tube
 
 REPO = Path(__file__).resolve().parents[1]
 GEO = REPO / "results/geometry"
@@ -90,7 +90,7 @@ def main() -> None:
     args = parser.parse_args()
     config = yaml.safe_load((REPO / "config/config.yaml").read_text())
     preset = dict(config["presets"][args.preset], fidelity=args.preset)
-    pairs = tube.thesis_parameters(REPO / "resources/thesis/table10_best_parameters.csv")
+    pairs = thesis.table10_parameters(REPO / "resources/thesis/table10_best_parameters.csv")
     sieves = len(config["tube"]["sieves"])
     axis = calibration.grid_values(
         *config["calibration"]["restitution_range"], preset["calibration_points"]

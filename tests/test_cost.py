@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import cost, tube
+from sievedem import cost, thesis
 
 
 def cases(family, steps, bodies, start_s, step_s, body_step_s, stage="preliminary"):
@@ -60,7 +60,7 @@ def test_the_plan_counts_every_case_of_the_thesis_study(repo):
 
     config = yaml.safe_load((repo / "config/config.yaml").read_text())
     validate_config(config, repo / "workflow/schemas/config.schema.yaml")
-    table10 = tube.thesis_parameters(repo / "resources/thesis/table10_best_parameters.csv")
+    table10 = thesis.table10_parameters(repo / "resources/thesis/table10_best_parameters.csv")
     plan = cost.plan(config, table10)
     jobs = plan.groupby("stage").size()
     assert jobs["preliminary"] == 168 and jobs["drop_test"] == 3 and jobs["space"] == 16

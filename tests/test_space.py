@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import geometry, space
+from sievedem import geometry, liggghts, space
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +84,7 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
         fidelity="smoke",
         allow_invalid=False,
     )
-    return row, params, space.bodies(tmp_path / "case" / space.FINAL)
+    return row, params, liggghts.read_bodies(tmp_path / "case" / space.FINAL)
 
 
 @pytest.mark.liggghts

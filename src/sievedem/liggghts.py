@@ -402,3 +402,18 @@ def _prime_seeds(start: int, count: int) -> tuple[int, ...]:
         if n % 2 and all(n % d for d in range(3, int(n**0.5) + 1, 2)):
             seeds.append(n)
     return tuple(seeds)
+
+
+def read_bodies(path):
+    """Body centres (x, y, z) from a one-frame dump: a clump's spheres (same `mol`) averaged."""
+    table = read_dump(path)
+    key = "mol" if "mol" in table else "id"
+    return table.groupby(key, as_index=False)[["x", "y", "z"]].mean()
+
+
+def read_body_frames(path, columns):
+    """Body tracks from a multi-frame dump: step, body and the mean of `columns` over each
+    body's spheres (a clump's `mol`, a sphere's `id`)."""
+    frames = read_dump_frames(path)
+    frames["body"] = frames["mol"] if "mol" in frames else frames["id"]
+    return frames.groupby(["step", "body"], as_index=False)[list(columns)].mean()

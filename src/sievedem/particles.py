@@ -3,6 +3,8 @@ sphere, iron ore as the 12 multi-sphere clumps in equal numbers (Sections 2.3.1,
 
 from __future__ import annotations
 
+PARTICLE_TYPES = ("yellow_pellet", "white_pellet", "steel_pellet", "iron_ore")  # Section 2.3.1
+
 
 def count(nominal: int, preset: dict, particle_type: str, n_templates: int) -> int:
     """`nominal` particles scaled by the preset; iron ore in equal numbers of every template."""

@@ -14,10 +14,10 @@ import json
 from pathlib import Path
 
 from sievedem import liggghts, particles, stages
+from sievedem.particles import PARTICLE_TYPES
 
 STAGE = stages.SPACE.name
 FINAL, IMPACT = stages.SPACE.outputs
-PARTICLE_TYPES = ("yellow_pellet", "white_pellet", "steel_pellet", "iron_ore")
 
 
 class SpaceCaseError(ValueError):
@@ -109,13 +109,6 @@ def case_params(
     }
 
 
-def bodies(dump):
-    """Body centres (x) from a dump: a clump's spheres averaged."""
-    table = liggghts.read_dump(dump)
-    key = "mol" if "mol" in table else "id"
-    return table.groupby(key, as_index=False)[["x", "y", "z"]].mean()
-
-
 def sort_bodies(final, params: dict) -> dict:
     """The bodies at the end by where they are (Section 3.4.1): through the plate (behind it,
     in the tube: screened), swept along beyond the counting plane (counted), and any other
@@ -135,7 +128,7 @@ def run(*, params: dict, allow_invalid: bool, **case) -> dict:
     count and %."""
 
     def parse(name: str, folder: Path, params: dict, result) -> dict:
-        counts = sort_bodies(bodies(folder / FINAL), params)
+        counts = sort_bodies(liggghts.read_bodies(folder / FINAL), params)
         if counts["stray_count"] and not allow_invalid:
             raise SpaceCaseError(
                 f"case {name}: {counts['stray_count']} of {counts['n_inserted']} bodies neither "
@@ -220,6 +213,7 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
     import xarray as xr
 
     from sievedem import cube, theory
+    from sievedem import thesis as thesis_tables
 
     cases = cube.read_cases(case_csvs)
     sieves = list(section["sieves"])
@@ -247,9 +241,8 @@ def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: di
     theory_pct = np.array(
         [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
     )
-    t21 = pd.read_csv(table21_csv).set_index(["row", "sieve"]).value_pct
-    thesis = np.array([[t21[(pt, s)] for s in sieves] for pt in types])
-    thesis_theory = np.array([t21[("calculated_probability", s)] for s in sieves])
+    thesis = thesis_tables.values_pct(table21_csv, types, sieves)
+    (thesis_theory,) = thesis_tables.values_pct(table21_csv, ["calculated_probability"], sieves)
     ranges = theory.bounding_sphere_ranges(pd.read_csv(bounding_csv)).set_index("sieve")
     range_min = ranges.loc[sieves, "range_min_pct"].to_numpy()
     range_max = ranges.loc[sieves, "range_max_pct"].to_numpy()

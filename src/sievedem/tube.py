@@ -15,6 +15,7 @@ import logging
 from pathlib import Path
 
 from sievedem import liggghts, particles, stages
+from sievedem.particles import PARTICLE_TYPES
 
 STAGE = stages.TUBE.name
 (TRACK,) = stages.TUBE.outputs
@@ -89,14 +90,6 @@ def case_params(
     }
 
 
-def read_track(path):
-    """Body centres over time from the track dump: a table of step, body, x, y, z, vx, vz
-    (a clump's spheres averaged)."""
-    frames = liggghts.read_dump_frames(path)
-    frames["body"] = frames["mol"] if "mol" in frames else frames["id"]
-    return frames.groupby(["step", "body"], as_index=False)[list(TRACKED)].mean()
-
-
 def one_chance(track, pass_x: float, return_x: float) -> tuple[int, int, int]:
     """(bodies, passed, returned) from the tracks: a body passed if it was behind the sieve
     (x > pass_x) before it ever came back (x < return_x, moving back, after being beyond it)."""
@@ -165,7 +158,7 @@ def run(*, params: dict, flight_table, **case) -> dict:
     from sievedem.io import write_table
 
     def parse(name: str, folder: Path, params: dict, result) -> dict:
-        track = read_track(folder / TRACK)
+        track = liggghts.read_body_frames(folder / TRACK, TRACKED)
         bodies, passed, returned = one_chance(track, params["_pass_x_m"], params["_return_x_m"])
         passed_end = passed_at_end(track, params["_pass_x_m"])
         at_end = int(track[track.step == track.step.max()].body.nunique())
@@ -245,39 +238,6 @@ def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
     )
 
 
-def thesis_parameters(table10_csv) -> dict:
-    """Table 10's calibrated (restitution, friction) per particle type, as wildcard strings."""
-    import pandas as pd
-
-    t = pd.read_csv(table10_csv).set_index("particle_type")
-    return {pt: (f"{r.restitution:g}", f"{r.friction:g}") for pt, r in t.iterrows()}
-
-
-PARTICLE_TYPES = ("yellow_pellet", "white_pellet", "steel_pellet", "iron_ore")
-
-
-def experiment_counts(table13_csv, drops_csv) -> dict:
-    """The experiment's (passed, dropped) per (particle_type, sieve, release): Table 13's single
-    drops as its % of 50 (200 for iron ore), Tables 14-17's three batch drops pooled."""
-    import pandas as pd
-
-    single = pd.read_csv(table13_csv).set_index(["particle_type", "sieve"]).passed_pct
-    drops = pd.read_csv(drops_csv).groupby(["particle_type", "sieve"])[["passed", "dropped"]].sum()
-    out = {}
-    for (pt, sieve), pct in single.items():
-        n = 200 if pt == "iron_ore" else 50
-        out[(pt, sieve, "single")] = (round(pct * n / 100), n)
-    for (pt, sieve), row in drops.iterrows():
-        out[(pt, sieve, "batch")] = (int(row.passed), int(row.dropped))
-    return out
-
-
-def experiment_batch_pct(table13_csv, drops_csv, particle_type: str, sieves) -> dict:
-    """The calibration's target: the batch mean efficiency (%) per sieve of one particle type."""
-    counts = experiment_counts(table13_csv, drops_csv)
-    return {s: 100 * k / n for s in sieves for k, n in [counts[(particle_type, s, "batch")]]}
-
-
 FLIGHT_BINS_DEG = [2.5 * i for i in range(37)]  # 0 ... 90 deg
 
 
@@ -285,13 +245,13 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     """`results/cubes/tube.nc`: DEM against experiment and theory, per particle type, sieve,
     release and parameter set. `case_sets` maps a parameter set's name (`thesis`: Table 10,
     `calibrated`) to its case tables, each with its flight.csv beside it; `thesis` maps
-    table13, drops (Tables 14-17) and table18 to CSV paths. The experiment's single-drop counts
-    are Table 13's % of 50 (200 for iron ore)."""
+    table13, drops (Tables 14-17) and table18 to CSV paths."""
     import numpy as np
     import pandas as pd
     import xarray as xr
 
     from sievedem import cube, theory
+    from sievedem import thesis as thesis_tables
 
     def pooled(file):
         return pd.concat(
@@ -336,7 +296,7 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     for (pt, name), rows in flights.groupby(["particle_type", "parameter_set"]):
         counts, _ = np.histogram(rows.flight_angle_deg.clip(0, 90), bins=bins)
         angle_count[PARTICLE_TYPES.index(pt), coords["parameter_set"].index(name)] = counts
-    counts = experiment_counts(thesis["table13"], thesis["drops"])
+    counts = thesis_tables.experiment_counts(thesis["table13"], thesis["drops"], section)
     exp_k, exp_n = (
         np.array(
             [[[counts[(pt, s, r)][i] for r in RELEASES] for s in sieves] for pt in PARTICLE_TYPES]
@@ -354,8 +314,7 @@ def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, sec
     theory_pct = np.array(
         [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
     )
-    t18 = pd.read_csv(thesis["table18"]).set_index(["row", "sieve"]).value_pct
-    thesis_dem = np.array([[t18[(pt, s)] for s in sieves] for pt in PARTICLE_TYPES])
+    thesis_dem = thesis_tables.values_pct(thesis["table18"], PARTICLE_TYPES, sieves)
     pct, dims = "percent", list(coords)
     dem = cube.percent(
         "dem_passed_pct",

@@ -2,12 +2,12 @@
 # cases (some wait on checkpoints: the calibration's rounds and its best pairs).
 import os
 
-from sievedem import calibration, space, tube
+from sievedem import calibration, space, thesis, tube
 from sievedem import stages
 
 TUBE_SIEVES = config["tube"]["sieves"]
 TUBE_CASE_DIR = stages.TUBE.case_dir
-TABLE10 = tube.thesis_parameters(thesis_data("table10_best_parameters"))
+TABLE10 = thesis.table10_parameters(thesis_data("table10_best_parameters"))
 CAL = config["calibration"]
 CAL_AXES = {
     axis: calibration.grid_values(*CAL[f"{axis}_range"], PRESET["calibration_points"])

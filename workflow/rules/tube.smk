@@ -41,7 +41,6 @@ checkpoint calibration_round:
     input:
         plans=lambda wc: calibration_plans(wc.method, wc.particle_type, int(wc.round)),
         cases=lambda wc: calibration_cases(wc.method, wc.particle_type, int(wc.round)),
-        table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
     output:
         os.path.join(CAL_DIR, "round{round}.csv"),
@@ -84,7 +83,6 @@ rule calibration_cube:
         searches=unless_archived([os.path.join(CAL_DIR, "runs.csv").format(
                                       method=m, particle_type=pt)
                                   for m in CAL_METHODS for pt in CAL_TYPES]),
-        table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
     output:
         "results/cubes/calibration.nc",

@@ -38,14 +38,14 @@ def unpack():
 
 
 def study_cost():
-    from sievedem import archive, cost, io, tube
+    from sievedem import archive, cost, io, thesis
 
     if job.input[0].endswith(".tar.gz"):  # from an archive: the cost its own run measured
         archive.extract(job.input[0], "results/tables/study_cost.csv", job.output[0])
         return
     import pandas as pd
 
-    table10 = tube.thesis_parameters(job.input.table10)
+    table10 = thesis.table10_parameters(job.input.table10)
     plan = cost.plan(job.params.config, table10)
     plan["predicted_cpu_s"] = cost.price(plan, pd.read_csv(job.input.model))
     measured = cost.measured_cases("results", table10)

@@ -1,7 +1,7 @@
 """The tube stage's rules, each one call into sievedem.tube, sievedem.calibration or
 sievedem.tube_figures."""
 
-from sievedem import calibration, stages, tube
+from sievedem import calibration, stages, thesis, tube
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -11,9 +11,7 @@ def case():
 
 
 def experiment(particle_type):
-    return tube.experiment_batch_pct(
-        job.input.table13, job.input.drops, particle_type, job.params.sieves
-    )
+    return thesis.experiment_batch_pct(job.input.drops, particle_type, job.params.sieves)
 
 
 def calibration_round():
