@@ -1,5 +1,7 @@
 """The zero-g space case: its timeline, its parameters and tiny real runs."""
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -64,6 +66,8 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
     ):
         geometry.save_stl(mesh, tmp_path / f"{part}.stl", part)
         files[f"{part}.stl"] = tmp_path / f"{part}.stl"
+    planes = tmp_path / "planes.json"
+    planes.write_text(json.dumps(geometry.chamber_planes(geo["zero_g_chamber"])))
     preset = dict(cfg["presets"]["smoke"], fidelity="smoke")
     wc = {
         "particle_type": "steel_pellet",
@@ -83,6 +87,7 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
         log=tmp_path / "log.txt",
         fidelity="smoke",
         allow_invalid=False,
+        planes=planes,
     )
     return row, params, liggghts.read_bodies(tmp_path / "case" / space.FINAL)
 
@@ -102,7 +107,7 @@ def test_a_tiny_space_case_adds_up(cfg, tmp_path, repo, monkeypatch):
 
 
 def test_bodies_are_sorted_by_where_they_end():
-    params = {"_counting_x_m": 0.55, "_floor_z_m": -0.1}
+    params = {"_planes": {"counting_x_m": 0.55, "floor_z_m": -0.1}}
     final = pd.DataFrame(
         {
             "x": [0.30, 0.54, 0.56, 0.60, 0.25],
@@ -124,4 +129,4 @@ def test_a_plate_without_apertures_screens_nothing_and_reaches_the_counting_plan
     row, params, final = run_case(cfg, tmp_path, blank, "blank")
     assert row["screened_count"] == 0 and row["counted"] == row["n_inserted"]
     # the plate swept every body beyond the counting plane (those it struck run ahead of it)
-    assert final.x.min() > params["_counting_x_m"]
+    assert final.x.min() > geometry.chamber_planes(ch)["counting_x_m"]

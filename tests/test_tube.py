@@ -1,5 +1,7 @@
 """The tube case: one chance per particle, judged from body tracks, and a tiny real run."""
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -62,6 +64,8 @@ def setup(repo, tmp_path_factory):
         geometry.save_stl(rig[name], folder / f"{name}.stl", name)
         files[f"{name}.stl"] = folder / f"{name}.stl"
     rig_params = tube.rig_params(geo["tube_rig"])
+    # the judging planes, as the geometry stage writes them beside the rig's meshes
+    (folder / "planes.json").write_text(json.dumps(geometry.tube_rig_planes(geo["tube_rig"])))
 
     def sieve(shape):
         spec = geometry.sieve_spec(geo, "experiment", shape, "flat")
@@ -108,6 +112,7 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
         flight_table=tmp_path / "flight.csv",
         log=tmp_path / "log.txt",
         fidelity="smoke",
+        planes=files["box.stl"].parent / "planes.json",
     )
     n = params["n_particles"]
     assert row["n_released"] == n

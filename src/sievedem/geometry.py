@@ -476,6 +476,22 @@ def deflector_hit_z_mm(rig: dict) -> float:
     return z_low + x_low * math.tan(math.radians(rig["deflector_angle_deg"]))
 
 
+IMPACT_OFFSET_MM = 3.0  # impact points are taken this far in front of the sieve plane
+
+
+def tube_rig_planes(rig: dict) -> dict[str, float]:
+    """The tube rig's judging planes (x, metres): behind `pass_x_m` a body has passed; back in
+    front of `return_x_m` it has had its chance; `impact_x_m` is where its impact point is
+    taken (a 6 mm pellet's centre touches the sieve here; clumps' centres are 2-5 mm from
+    theirs)."""
+    x_sieve = rig["sieve_distance_mm"]
+    return {
+        "pass_x_m": (x_sieve + rig["counting_gap_mm"]) * MM,
+        "return_x_m": (x_sieve - rig["return_gap_mm"]) * MM,
+        "impact_x_m": (x_sieve - IMPACT_OFFSET_MM) * MM,
+    }
+
+
 def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     """Section 2.3.1, Figure 27: box, 45 deg deflector, tube stub, counting plane (metres).
 
@@ -507,10 +523,9 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     tube.update_faces(keep)
     tube.remove_unreferenced_vertices()
     tube.apply_translation([0, 0, (wz + rig["tube_length_mm"] / 2) * MM])
-    x_count = (x_sieve + rig["counting_gap_mm"]) * MM
-    counting = rectangle([x_count, 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
-    x_return = (x_sieve - rig["return_gap_mm"]) * MM
-    returning = rectangle([x_return, 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
+    planes = tube_rig_planes(rig)
+    counting = rectangle([planes["pass_x_m"], 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
+    returning = rectangle([planes["return_x_m"], 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
     fx, fy = (s / 2 * MM for s in rig["release_face_mm"])
     z_release = deflector_hit_z_mm(rig) + rig["release_height_mm"]
     release = rectangle([0, 0, z_release * MM], [fx, 0, 0], [0, fy, 0])
@@ -521,6 +536,16 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
         "counting_plane": counting,
         "return_plane": returning,
         "release_face": release,
+    }
+
+
+def chamber_planes(ch: dict) -> dict[str, float]:
+    """The chamber's judging positions (metres): the counting plane's x (where the sieve plate
+    ends its sweep), the floor's z (below it: the side-entry duct) and the plate's start x."""
+    return {
+        "counting_x_m": ch["counting_plane_mm"] * MM,
+        "floor_z_m": -ch["cross_section_mm"] / 2 * MM,
+        "plate_start_x_m": ch["sieve_start_mm"] * MM,
     }
 
 
@@ -560,8 +585,7 @@ def zero_g_chamber(ch: dict) -> dict[str, trimesh.Trimesh]:
     # LIGGGHTS extrudes an insertion face against the insertion velocity: with the face 1 mm
     # below the duct's mouth, the duct itself is the insertion volume
     face = rectangle([(x_in0 + x_in1) / 2, 0, -h - 0.001], [(x_in1 - x_in0) / 2, 0, 0], [0, h, 0])
-    x_count = ch["counting_plane_mm"] * MM
-    counting = rectangle([x_count, 0, 0], [0, h, 0], [0, 0, h])
+    counting = rectangle([chamber_planes(ch)["counting_x_m"], 0, 0], [0, h, 0], [0, 0, h])
     return {"chamber": walls, "insertion_face": face, "counting_plane": counting}
 
 
@@ -598,10 +622,18 @@ def write_sieve(spec: dict, placement: dict, stl_path, areas_csv, fidelity: str)
     write_table(pd.DataFrame(rows), areas_csv, fidelity)
 
 
-def write_meshes(meshes: dict[str, trimesh.Trimesh], paths: dict[str, str]) -> None:
-    """Save each named mesh to the output of the same name."""
+def write_meshes(
+    meshes: dict[str, trimesh.Trimesh], paths: dict[str, str], planes: dict | None = None
+) -> None:
+    """Save each named mesh to the output of the same name, and the rig's `planes` (the
+    positions its parser judges by) to the `planes` output as JSON."""
+    import json
+
     for name, mesh in meshes.items():
         save_stl(mesh, paths[name], name)
+    if planes is not None:
+        with atomic_path(paths["planes"]) as tmp:
+            tmp.write_text(json.dumps(planes, indent=1, sort_keys=True) + "\n")
 
 
 def open_area_table(area_csvs, thesis: dict) -> pd.DataFrame:

@@ -102,8 +102,6 @@ def case_params(
         "impact_steps": impact - fill,
         "rest_steps": end - impact,
         "thermo_every": max(1, end // 100),
-        "_counting_x_m": chamber["counting_plane_mm"] * 1e-3,
-        "_floor_z_m": -h * 1e-3,
         "_impact_s": impact * dt,
         "_plate_shift_m": (impact - fill) * dt * space["sieve_speed_m_s"],
     }
@@ -113,8 +111,9 @@ def sort_bodies(final, params: dict) -> dict:
     """The bodies at the end by where they are (Section 3.4.1): through the plate (behind it,
     in the tube: screened), swept along beyond the counting plane (counted), and any other
     (still in the duct, or out of the chamber). The plate ends at the counting plane."""
-    beyond = final.x > params["_counting_x_m"]
-    behind = (final.x < params["_counting_x_m"]) & (final.z > params["_floor_z_m"])
+    planes = params["_planes"]  # written by the geometry stage beside the chamber's meshes
+    beyond = final.x > planes["counting_x_m"]
+    behind = (final.x < planes["counting_x_m"]) & (final.z > planes["floor_z_m"])
     return {
         "n_inserted": len(final),
         "counted": int(beyond.sum()),

@@ -5,6 +5,7 @@ LIGGGHTS writes; and the one checked path every case runs through. The rules, th
 
 from __future__ import annotations
 
+import json
 import string
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -120,6 +121,7 @@ def run_case(
     check_bodies: bool = True,
     max_lost: int | None = 0,
     timeout_s: float | None = None,
+    planes: str | Path | None = None,
 ) -> dict:
     """One case of any stage: render the template with `params` (keys starting with `_` are
     the parser's, not the template's), run LIGGGHTS with every check of `liggghts.run_case`,
@@ -128,7 +130,8 @@ def run_case(
 
     With `check_bodies`, the run must have inserted `n_particles` bodies (one when params have
     no count) of `_spheres_per_body` spheres (default 1; None for clumps of mixed sizes), and
-    may lose at most `max_lost` spheres (None: any number)."""
+    may lose at most `max_lost` spheres (None: any number). `planes`: the rig's judging
+    positions (JSON, from the geometry stage), given to the parser as params["_planes"]."""
     import pandas as pd
 
     from sievedem import liggghts
@@ -151,6 +154,8 @@ def run_case(
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,
     )
+    if planes is not None:
+        params = {**params, "_planes": json.loads(Path(planes).read_text())}
     try:
         row = {**wildcards, **parse(case, case_dir, params, result), **result.record()}
     finally:
@@ -188,5 +193,6 @@ def job_case(job, stage: Stage, run: Callable[..., dict], **extra) -> dict:
         log=job.log[0],
         fidelity=job.params.fidelity,
         timeout_s=60 * job.resources.runtime,
+        planes=job.input.get("planes"),
         **extra,
     )

@@ -15,12 +15,12 @@ import logging
 from pathlib import Path
 
 from sievedem import liggghts, particles, stages
+from sievedem.geometry import IMPACT_OFFSET_MM
 from sievedem.particles import PARTICLE_TYPES
 
 STAGE = stages.TUBE.name
 (TRACK,) = stages.TUBE.outputs
 RELEASES = ("single", "batch")
-IMPACT_OFFSET_MM = 3.0  # impact points are taken this far in front of the sieve plane
 TRACKED = ("x", "y", "z", "vx", "vz")  # body-centre columns kept from the track dump
 
 
@@ -52,9 +52,8 @@ def case_params(
 ) -> dict:
     """Template parameters of one tube case (SI).
 
-    `particle`: the particle type's config; `rig`: domain_mm (lo, hi corners), pass_x_mm
-    (behind it a body has passed), return_x_mm (back in front of it a body has had its
-    chance); `clumps`: for iron ore, per multisphere file its name and sphere count.
+    `particle`: the particle type's config; `rig`: domain_mm (lo, hi corners); `clumps`: for
+    iron ore, per multisphere file its name and sphere count.
     """
     iron_ore = particle_type == "iron_ore"
     n_types = len(clumps) if iron_ore else 1
@@ -80,9 +79,6 @@ def case_params(
         "extrude_m": tube["release_extrude_mm"] * 1e-3,
         "dump_columns": f"{templates['_body_columns']} x y z vx vz",
         "track_every": max(1, round(tube["track_interval_s"] / tube["timestep_s"])),
-        "_pass_x_m": rig["pass_x_mm"] * 1e-3,
-        "_impact_x_m": rig["impact_x_mm"] * 1e-3,
-        "_return_x_m": rig["return_x_mm"] * 1e-3,
         "_flight_x_m": tube["flight_plane_mm"] * 1e-3,
         "_counting": tube["counting"],
         "thermo_every": max(1, n_steps // 50),
@@ -159,8 +155,9 @@ def run(*, params: dict, flight_table, **case) -> dict:
 
     def parse(name: str, folder: Path, params: dict, result) -> dict:
         track = liggghts.read_body_frames(folder / TRACK, TRACKED)
-        bodies, passed, returned = one_chance(track, params["_pass_x_m"], params["_return_x_m"])
-        passed_end = passed_at_end(track, params["_pass_x_m"])
+        planes = params["_planes"]  # written by the geometry stage beside the rig's meshes
+        bodies, passed, returned = one_chance(track, planes["pass_x_m"], planes["return_x_m"])
+        passed_end = passed_at_end(track, planes["pass_x_m"])
         at_end = int(track[track.step == track.step.max()].body.nunique())
         lost = result.atoms_lost or bodies - at_end  # clumps: a whole body lost while inserting
         if lost:  # bodies blown out of the closed rig: the integration diverged
@@ -171,7 +168,7 @@ def run(*, params: dict, flight_table, **case) -> dict:
                 lost,
             )
         bodies_table = flight_angles(track, params["_flight_x_m"]).merge(
-            impact_points(track, params["_impact_x_m"]), on="body", how="outer"
+            impact_points(track, planes["impact_x_m"]), on="body", how="outer"
         )
         write_table(bodies_table.assign(**case["wildcards"]), flight_table, case["fidelity"])
         counted = passed_end if params["_counting"] == "end" else passed  # tube.counting
@@ -200,10 +197,6 @@ def rig_params(rig: dict) -> dict:
             [-rig["box_back_mm"] - margin, -wy - margin, -wz - margin],
             [rig["sieve_distance_mm"] + rig["catch_depth_mm"] + margin, wy + margin, wz + margin],
         ],
-        "pass_x_mm": rig["sieve_distance_mm"] + rig["counting_gap_mm"],
-        # a 6 mm pellet's centre touches the sieve here; clumps' centres are 2-5 mm from theirs
-        "impact_x_mm": rig["sieve_distance_mm"] - IMPACT_OFFSET_MM,
-        "return_x_mm": rig["sieve_distance_mm"] - rig["return_gap_mm"],
     }
 
 

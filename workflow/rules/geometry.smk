@@ -86,6 +86,7 @@ rule sieve_box:
 rule tube_rig:
     output:
         **TUBE_RIG,
+        planes=f"{GEO}/experiment/planes.json",
     params:
         rig=slice_of("geometry", "tube_rig"),
     log:
@@ -96,6 +97,7 @@ rule tube_rig:
 rule zero_g_chamber:
     output:
         **CHAMBER,
+        planes=f"{GEO}/space/planes.json",
     params:
         chamber=slice_of("geometry", "zero_g_chamber"),
     log:

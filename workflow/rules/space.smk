@@ -12,6 +12,7 @@ rule space_case:
         chamber=f"{GEO}/space/chamber.stl",
         insertion_face=f"{GEO}/space/insertion_face.stl",
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
+        planes=f"{GEO}/space/planes.json",
         clumps=lambda wc: IRON_ORE if wc.particle_type == "iron_ore" else [],
     output:
         case=os.path.join(SPACE_CASE_DIR, "case.csv"),

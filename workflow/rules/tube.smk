@@ -13,6 +13,7 @@ rule tube_case:
         deflector=f"{GEO}/experiment/deflector.stl",
         release_face=f"{GEO}/experiment/release_face.stl",
         sieve=f"{GEO}/experiment/sieve_{{sieve}}_flat.stl",
+        planes=f"{GEO}/experiment/planes.json",
         clumps=lambda wc: IRON_ORE if wc.particle_type == "iron_ore" else [],
     output:
         case=os.path.join(TUBE_CASE_DIR, "case.csv"),

@@ -28,11 +28,15 @@ def sieve_box():
 
 
 def tube_rig():
-    geometry.write_meshes(geometry.tube_rig(job.params.rig), job.output)
+    rig = job.params.rig
+    geometry.write_meshes(geometry.tube_rig(rig), job.output, geometry.tube_rig_planes(rig))
 
 
 def chamber():
-    geometry.write_meshes(geometry.zero_g_chamber(job.params.chamber), job.output)
+    chamber = job.params.chamber
+    geometry.write_meshes(
+        geometry.zero_g_chamber(chamber), job.output, geometry.chamber_planes(chamber)
+    )
 
 
 def particles():
