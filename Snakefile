@@ -51,51 +51,8 @@ ALL_OUTPUTS = [
 include: "workflow/rules/report.smk"
 
 
-# On a cluster (profiles/slurm) only the LIGGGHTS cases are submitted; the rest is light work.
-localrules:
-    all,
-    archive,
-    bounding_sphere_probabilities_thesis,
-    calibration_best,
-    calibration_cube,
-    calibration_figure,
-    calibration_round,
-    calibration_search,
-    drop_test_cube,
-    drop_test_table,
-    experiment_efficiency,
-    iron_ore_particles,
-    preliminary_cube,
-    preliminary_figures,
-    preliminary_snapshot,
-    preliminary_snapshot_figure,
-    preliminary_insertion_sweep,
-    insertion_sweep,
-    preliminary_tables,
-    rayleigh_timesteps,
-    render_iron_ore,
-    render_sieve,
-    render_sieve_box,
-    render_tube_rig,
-    render_zero_g_chamber,
-    reproduction_summary,
-    sieve,
-    sieve_box,
-    sieve_open_areas,
-    space_cube,
-    space_figure,
-    space_snapshot,
-    space_snapshot_figure,
-    space_table,
-    theory_probabilities,
-    tube_cube,
-    tube_figures,
-    tube_rig,
-    tube_tables,
-    zero_g_chamber,
-
-
 rule all:
+    localrule: True  # light work: never sent to a cluster
     default_target: True
     input:
         ALL_OUTPUTS,

@@ -1,7 +1,7 @@
 # Cluster runs with snakemake-executor-plugin-slurm: `.venv/bin/snakemake --profile profiles/slurm`.
 # Only LIGGGHTS cases go to SLURM, bundled 20 to a SLURM job (one Snakemake group job each: a
 # 1-CPU case of 1-20 s is not worth a job of its own); cubes, tables, figures and geometry run
-# on the submitting node (workflow/rules: localrules). Resources per case from the benchmarks in
+# on the submitting node (`localrule: True` on each such rule). Resources per case from the benchmarks in
 # results/benchmarks/ at thesis fidelity (bench/*.py), with headroom; runtime in minutes.
 executor: slurm
 jobs: 8

@@ -57,3 +57,23 @@ def stage_logger(name: str, log_path: str | Path | None) -> logging.Logger:
         handler.setFormatter(fmt)
         logger.addHandler(handler)
     return logger
+
+
+def run_job(job, actions: dict) -> None:
+    """Run a script job's action (`actions[rule name]`) with its log file saying what it read
+    and wrote, and any warning raised meanwhile. A case rule's log is LIGGGHTS's own output,
+    written by the run itself."""
+    if job.rule.endswith("_case"):
+        actions[job.rule]()
+        return
+    log = stage_logger(job.rule, job.log[0] if job.log else None)
+    logging.captureWarnings(True)
+    warnings_log = logging.getLogger("py.warnings")
+    warnings_log.handlers = log.handlers
+    log.info("read %s", ", ".join(map(str, job.input)) or "nothing")
+    try:
+        actions[job.rule]()
+    except Exception as exc:
+        log.error("failed: %s", exc)
+        raise
+    log.info("wrote %s", ", ".join(map(str, job.output)))

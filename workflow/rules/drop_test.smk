@@ -33,6 +33,7 @@ rule drop_test_case:
 
 
 rule drop_test_cube:
+    localrule: True  # light work: never sent to a cluster
     input:
         unless_archived(
             expand(stages.DROP_TEST.case_file(), particle_type=config["drop_test"]["particle_types"])
@@ -49,6 +50,7 @@ rule drop_test_cube:
 
 
 rule drop_test_table:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/drop_test.nc",
     output:

@@ -42,6 +42,7 @@ wildcard_constraints:
 
 
 rule sieve:
+    localrule: True  # light work: never sent to a cluster
     output:
         stl=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
         areas=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.csv",
@@ -57,6 +58,7 @@ rule sieve:
         "../scripts/geometry.py"
 
 rule sieve_open_areas:
+    localrule: True  # light work: never sent to a cluster
     input:
         areas=[f"{GEO}/{f}/sieve_{s}_{c}.csv" for f, s, c in SIEVES],
         table02=thesis_data("table02_open_areas_top"),
@@ -73,6 +75,7 @@ rule sieve_open_areas:
         "../scripts/geometry.py"
 
 rule sieve_box:
+    localrule: True  # light work: never sent to a cluster
     output:
         **SIEVE_BOX,
     params:
@@ -84,6 +87,7 @@ rule sieve_box:
         "../scripts/geometry.py"
 
 rule tube_rig:
+    localrule: True  # light work: never sent to a cluster
     output:
         **TUBE_RIG,
         planes=f"{GEO}/experiment/planes.json",
@@ -95,6 +99,7 @@ rule tube_rig:
         "../scripts/geometry.py"
 
 rule zero_g_chamber:
+    localrule: True  # light work: never sent to a cluster
     output:
         **CHAMBER,
         planes=f"{GEO}/space/planes.json",
@@ -106,6 +111,7 @@ rule zero_g_chamber:
         "../scripts/geometry.py"
 
 rule iron_ore_particles:
+    localrule: True  # light work: never sent to a cluster
     input:
         table19=thesis_data("table19_bounding_spheres"),
     output:
@@ -128,6 +134,7 @@ rule iron_ore_particles:
         "../scripts/geometry.py"
 
 rule render_sieve:
+    localrule: True  # light work: never sent to a cluster
     input:
         f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
     output:
@@ -138,6 +145,7 @@ rule render_sieve:
         "../scripts/geometry.py"
 
 rule render_sieve_box:
+    localrule: True  # light work: never sent to a cluster
     input:
         box=SIEVE_BOX["box"],
         sieve=f"{GEO}/preliminary/sieve_square_flat.stl",
@@ -153,6 +161,7 @@ rule render_sieve_box:
         "../scripts/geometry.py"
 
 rule render_tube_rig:
+    localrule: True  # light work: never sent to a cluster
     input:
         **TUBE_RIG,
         sieve=f"{GEO}/experiment/sieve_square_flat.stl",
@@ -168,6 +177,7 @@ rule render_tube_rig:
         "../scripts/geometry.py"
 
 rule render_zero_g_chamber:
+    localrule: True  # light work: never sent to a cluster
     input:
         **CHAMBER,
         sieve=f"{GEO}/space/sieve_square_flat.stl",
@@ -183,6 +193,7 @@ rule render_zero_g_chamber:
         "../scripts/geometry.py"
 
 rule render_iron_ore:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/tables/iron_ore_particles.csv",
     output:

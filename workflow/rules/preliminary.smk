@@ -90,6 +90,7 @@ use rule preliminary_case as preliminary_insertion_case with:
 
 
 rule preliminary_insertion_sweep:
+    localrule: True  # light work: never sent to a cluster
     input:
         cases=[
             os.path.join(SWEEP_CASE_DIR, "case.csv").format(**c)
@@ -109,12 +110,14 @@ rule preliminary_insertion_sweep:
 
 
 rule insertion_sweep:
+    localrule: True  # light work: never sent to a cluster
     """The sweep that sets preliminary.insertion_velocity_m_s (not part of `all`)."""
     input:
         SWEEP_OUTPUTS.values(),
 
 
 rule preliminary_cube:
+    localrule: True  # light work: never sent to a cluster
     input:
         case_csvs=unless_archived(
             [PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES]
@@ -134,6 +137,7 @@ rule preliminary_cube:
 
 
 rule preliminary_snapshot:
+    localrule: True  # light work: never sent to a cluster
     input:
         final_dump=unless_archived(PRELIM_CASE_FILE.format(**RENDER_CASE, file="final.dump")),
     output:
@@ -149,6 +153,7 @@ rule preliminary_snapshot:
 
 
 rule preliminary_tables:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/preliminary.nc",
     output:
@@ -168,6 +173,7 @@ rule preliminary_tables:
 
 
 rule preliminary_figures:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/preliminary.nc",
     output:
@@ -185,6 +191,7 @@ rule preliminary_figures:
 
 
 rule preliminary_snapshot_figure:
+    localrule: True  # light work: never sent to a cluster
     input:
         snapshot="results/cubes/preliminary_snapshot.nc",
         sieve=f"{GEO}/preliminary/sieve_{RENDER_CASE['shape']}_{RENDER_CASE['sieve_config']}.stl",

@@ -51,6 +51,7 @@ if FROM_ARCHIVE:
 
 
 rule reproduction_summary:
+    localrule: True  # light work: never sent to a cluster
     input:
         **{name: f"results/tables/{name}.csv" for name in SUMMARY_TABLES},
         probabilities="results/tables/theory_probabilities.csv",
@@ -117,6 +118,7 @@ if not FROM_ARCHIVE:
     # An archive holds simulated cubes, not those of another archive (whose file may well be
     # this rule's output, results/archive/<the same name>: a cycle).
     rule archive:
+        localrule: True
         input:
             ARCHIVED_CUBES,
             ALL_OUTPUTS,

@@ -38,6 +38,7 @@ rule space_case:
 
 
 rule space_cube:
+    localrule: True  # light work: never sent to a cluster
     input:
         case_csvs=unless_archived(lambda wc: space_cases()),
         bounding_csv="results/tables/bounding_sphere_probabilities.csv",
@@ -55,6 +56,7 @@ rule space_cube:
 
 
 rule space_snapshot:
+    localrule: True  # light work: never sent to a cluster
     input:
         impact_dump=unless_archived(
             lambda wc: os.path.join(SPACE_CASE_DIR, "impact.dump").format(
@@ -76,6 +78,7 @@ rule space_snapshot:
 
 
 rule space_table:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/space.nc",
     output:
@@ -87,6 +90,7 @@ rule space_table:
 
 
 rule space_figure:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/space.nc",
     output:
@@ -100,6 +104,7 @@ rule space_figure:
 
 
 rule space_snapshot_figure:
+    localrule: True  # light work: never sent to a cluster
     input:
         snapshot="results/cubes/space_snapshot_{sieve}.nc",
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",

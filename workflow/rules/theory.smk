@@ -17,6 +17,7 @@ THEORY_TABLES = [
 
 
 rule theory_probabilities:
+    localrule: True  # light work: never sent to a cluster
     output:
         reported("results/tables/theory_probabilities.csv", "theory_probabilities", "1 Theory and the experiment"),
     params:
@@ -29,6 +30,7 @@ rule theory_probabilities:
 
 
 rule rayleigh_timesteps:
+    localrule: True  # light work: never sent to a cluster
     output:
         reported("results/tables/rayleigh_timesteps.csv", "rayleigh_timesteps", "1 Theory and the experiment"),
     params:
@@ -42,6 +44,7 @@ rule rayleigh_timesteps:
 
 
 rule bounding_sphere_probabilities_thesis:
+    localrule: True  # light work: never sent to a cluster
     input:
         table19=thesis_data("table19_bounding_spheres"),
     output:
@@ -64,6 +67,7 @@ rule bounding_sphere_probabilities_thesis:
 
 
 rule experiment_efficiency:
+    localrule: True  # light work: never sent to a cluster
     input:
         single=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),

@@ -39,6 +39,7 @@ rule tube_case:
 
 
 checkpoint calibration_round:
+    localrule: True  # light work: never sent to a cluster
     input:
         plans=lambda wc: calibration_plans(wc.method, wc.particle_type, int(wc.round)),
         cases=lambda wc: calibration_cases(wc.method, wc.particle_type, int(wc.round)),
@@ -63,6 +64,7 @@ checkpoint calibration_round:
 
 
 rule calibration_search:
+    localrule: True  # light work: never sent to a cluster
     input:
         plans=lambda wc: calibration_plans(wc.method, wc.particle_type, CAL_ROUNDS[wc.method]),
         cases=lambda wc: calibration_cases(wc.method, wc.particle_type, CAL_ROUNDS[wc.method]),
@@ -80,6 +82,7 @@ rule calibration_search:
 
 
 rule calibration_cube:
+    localrule: True  # light work: never sent to a cluster
     input:
         searches=unless_archived([os.path.join(CAL_DIR, "runs.csv").format(
                                       method=m, particle_type=pt)
@@ -98,6 +101,7 @@ rule calibration_cube:
 
 
 checkpoint calibration_best:
+    localrule: True  # light work: never sent to a cluster
     input:
         cube="results/cubes/calibration.nc",
         table10=thesis_data("table10_best_parameters"),
@@ -110,6 +114,7 @@ checkpoint calibration_best:
 
 
 rule calibration_figure:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/calibration.nc",
     output:
@@ -125,6 +130,7 @@ rule calibration_figure:
 
 
 rule tube_cube:
+    localrule: True  # light work: never sent to a cluster
     input:
         thesis_cases=unless_archived(tube_cases(TABLE10, tube.RELEASES)),
         thesis_flights=unless_archived(tube_cases(TABLE10, tube.RELEASES, "flight.csv")),
@@ -146,6 +152,7 @@ rule tube_cube:
 
 
 rule tube_tables:
+    localrule: True  # light work: never sent to a cluster
     input:
         cube="results/cubes/tube.nc",
         table22=thesis_data("table22_tube_comparison"),
@@ -161,6 +168,7 @@ rule tube_tables:
 
 
 rule tube_figures:
+    localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/tube.nc",
     output:

@@ -1,6 +1,6 @@
 """The drop-test rules, each one call into sievedem.drop_test."""
 
-from sievedem import drop_test, stages
+from sievedem import drop_test, io, stages
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -21,10 +21,11 @@ def assemble():
 def table():
     import xarray as xr
 
-    from sievedem import io
-
     with xr.open_dataset(job.input[0]) as ds:
         io.write_table(drop_test.table(ds), job.output[0], ds.attrs["fidelity"], job.log[0])
 
 
-{"drop_test_case": case, "drop_test_cube": assemble, "drop_test_table": table}[job.rule]()
+io.run_job(
+    job,
+    {"drop_test_case": case, "drop_test_cube": assemble, "drop_test_table": table},
+)

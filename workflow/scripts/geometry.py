@@ -1,6 +1,6 @@
 """The geometry stage's rules, each one call into sievedem (see workflow/rules/geometry.smk)."""
 
-from sievedem import geometry
+from sievedem import geometry, io
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -13,8 +13,6 @@ def sieve():
 
 def open_areas():
     import pandas as pd
-
-    from sievedem import io
 
     thesis = {k: pd.read_csv(v) for k, v in job.input.items() if k.startswith("table")}
     table = geometry.open_area_table(job.input.areas, thesis)
@@ -73,16 +71,19 @@ def render_iron_ore():
     geometry_render.particles(job.params.iron_ore, job.output[0], "iron-ore clumps (mm)")
 
 
-{
-    "sieve": sieve,
-    "sieve_open_areas": open_areas,
-    "sieve_box": sieve_box,
-    "tube_rig": tube_rig,
-    "zero_g_chamber": chamber,
-    "iron_ore_particles": particles,
-    "render_sieve": render_sieve,
-    "render_sieve_box": render_assembly,
-    "render_tube_rig": render_assembly,
-    "render_zero_g_chamber": render_assembly,
-    "render_iron_ore": render_iron_ore,
-}[job.rule]()
+io.run_job(
+    job,
+    {
+        "sieve": sieve,
+        "sieve_open_areas": open_areas,
+        "sieve_box": sieve_box,
+        "tube_rig": tube_rig,
+        "zero_g_chamber": chamber,
+        "iron_ore_particles": particles,
+        "render_sieve": render_sieve,
+        "render_sieve_box": render_assembly,
+        "render_tube_rig": render_assembly,
+        "render_zero_g_chamber": render_assembly,
+        "render_iron_ore": render_iron_ore,
+    },
+)

@@ -1,7 +1,7 @@
 """The preliminary stage's rules, each one call into sievedem (a script, not `run:`, because a
 script job starts in a fraction of the time a `run:` job does, and this stage has 168 of them)."""
 
-from sievedem import preliminary, stages
+from sievedem import io, preliminary, stages
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -16,7 +16,7 @@ def case():  # the hot path: 168 jobs; the other rules import what they need the
 def tables():
     import xarray as xr
 
-    from sievedem import io, preliminary_figures
+    from sievedem import preliminary_figures
 
     with xr.open_dataset(job.input[0]) as ds:
         fidelity = ds.attrs["fidelity"]
@@ -40,7 +40,7 @@ def figures():
 
 
 def insertion_sweep():
-    from sievedem import io, plotting, preliminary_figures
+    from sievedem import plotting, preliminary_figures
 
     speeds, cases = preliminary.insertion_sweep_tables(
         job.input.cases, job.params.target, job.params.chosen_speed
@@ -60,13 +60,16 @@ def snapshot_figure():
     )
 
 
-{
-    "preliminary_case": case,
-    "preliminary_insertion_case": case,
-    "preliminary_cube": stages.cube_job(job, preliminary.assemble),
-    "preliminary_snapshot": stages.cube_job(job, preliminary.snapshot),
-    "preliminary_tables": tables,
-    "preliminary_figures": figures,
-    "preliminary_snapshot_figure": snapshot_figure,
-    "preliminary_insertion_sweep": insertion_sweep,
-}[job.rule]()
+io.run_job(
+    job,
+    {
+        "preliminary_case": case,
+        "preliminary_insertion_case": case,
+        "preliminary_cube": stages.cube_job(job, preliminary.assemble),
+        "preliminary_snapshot": stages.cube_job(job, preliminary.snapshot),
+        "preliminary_tables": tables,
+        "preliminary_figures": figures,
+        "preliminary_snapshot_figure": snapshot_figure,
+        "preliminary_insertion_sweep": insertion_sweep,
+    },
+)

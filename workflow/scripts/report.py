@@ -1,5 +1,7 @@
 """The report stage's rules, each one call into sievedem.summary or sievedem.archive."""
 
+from sievedem import io
+
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
 
@@ -8,7 +10,6 @@ def summary():
 
     import pandas as pd
 
-    from sievedem import io
     from sievedem import summary as s
 
     tables = {name: pd.read_csv(path) for name, path in job.input.items()}
@@ -21,7 +22,7 @@ def summary():
 
 
 def make_archive():
-    from sievedem import archive, io
+    from sievedem import archive
 
     files = [f for f in job.input if f.startswith("results/") and not f.endswith(".stl")]
     config = {k: v for k, v in job.config.items() if k != "from_archive"}
@@ -38,7 +39,7 @@ def unpack():
 
 
 def study_cost():
-    from sievedem import archive, cost, io, thesis
+    from sievedem import archive, cost, thesis
 
     if job.input[0].endswith(".tar.gz"):  # from an archive: the cost its own run measured
         archive.extract(job.input[0], "results/tables/study_cost.csv", job.output[0])
@@ -56,17 +57,18 @@ def study_cost():
 def docs():
     import shutil
 
-    from sievedem import io
-
     for source, dest in zip(job.input, job.output, strict=True):
         with io.atomic_path(dest) as tmp:
             shutil.copyfile(source, tmp)
 
 
-{
-    "docs": docs,
-    "reproduction_summary": summary,
-    "archive": make_archive,
-    "unpack_cube": unpack,
-    "study_cost": study_cost,
-}[job.rule]()
+io.run_job(
+    job,
+    {
+        "docs": docs,
+        "reproduction_summary": summary,
+        "archive": make_archive,
+        "unpack_cube": unpack,
+        "study_cost": study_cost,
+    },
+)

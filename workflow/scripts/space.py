@@ -1,6 +1,6 @@
 """The space stage's rules, each one call into sievedem.space or sievedem.space_figures."""
 
-from sievedem import space, stages
+from sievedem import io, space, stages
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -11,8 +11,6 @@ def case():
 
 def table():
     import xarray as xr
-
-    from sievedem import io
 
     with xr.open_dataset(job.input[0]) as ds:
         io.write_table(space.table21(ds), job.output[0], ds.attrs["fidelity"], job.log[0])
@@ -36,11 +34,14 @@ def snapshot_figure():
     )
 
 
-{
-    "space_case": case,
-    "space_cube": stages.cube_job(job, space.assemble),
-    "space_snapshot": stages.cube_job(job, space.snapshot),
-    "space_table": table,
-    "space_figure": figure,
-    "space_snapshot_figure": snapshot_figure,
-}[job.rule]()
+io.run_job(
+    job,
+    {
+        "space_case": case,
+        "space_cube": stages.cube_job(job, space.assemble),
+        "space_snapshot": stages.cube_job(job, space.snapshot),
+        "space_table": table,
+        "space_figure": figure,
+        "space_snapshot_figure": snapshot_figure,
+    },
+)

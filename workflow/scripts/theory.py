@@ -27,9 +27,12 @@ def experiment():
     io.write_table(theory.experiment_efficiency_table(**tables, p=p), job.output[0], fidelity, log)
 
 
-{
-    "theory_probabilities": probabilities,
-    "rayleigh_timesteps": rayleigh,
-    "bounding_sphere_probabilities_thesis": bounding_spheres,
-    "experiment_efficiency": experiment,
-}[job.rule]()
+io.run_job(
+    job,
+    {
+        "theory_probabilities": probabilities,
+        "rayleigh_timesteps": rayleigh,
+        "bounding_sphere_probabilities_thesis": bounding_spheres,
+        "experiment_efficiency": experiment,
+    },
+)

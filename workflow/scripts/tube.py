@@ -1,7 +1,7 @@
 """The tube stage's rules, each one call into sievedem.tube, sievedem.calibration or
 sievedem.tube_figures."""
 
-from sievedem import calibration, stages, thesis, tube
+from sievedem import calibration, io, stages, thesis, tube
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -15,8 +15,6 @@ def experiment(particle_type):
 
 
 def calibration_round():
-    from sievedem import io
-
     wc = job.wildcards
     evaluated = None
     if job.input.cases:
@@ -38,8 +36,6 @@ def calibration_round():
 
 
 def calibration_search():
-    from sievedem import io
-
     wc = job.wildcards
     runs = calibration.search_runs(wc.method, wc.particle_type, job.input.plans, job.input.cases)
     io.write_table(runs, job.output[0], job.params.fidelity, job.log[0])
@@ -61,8 +57,6 @@ def calibration_cube():
 def calibration_best():
     import pandas as pd
     import xarray as xr
-
-    from sievedem import io
 
     with xr.open_dataset(job.input.cube) as ds:
         table = calibration.best_table(ds, pd.read_csv(job.input.table10))
@@ -99,8 +93,6 @@ def assemble():
 def tables():
     import xarray as xr
 
-    from sievedem import io
-
     with xr.open_dataset(job.input.cube) as ds:
         t18, t22 = tube.comparison_tables(ds, job.input.table22)
         io.write_tables(
@@ -120,14 +112,17 @@ def figures():
         tube_figures.impact_figure(ds, job.params.field_mm, job.params.plate_mm, job.output.impacts)
 
 
-{
-    "tube_case": case,
-    "calibration_round": calibration_round,
-    "calibration_search": calibration_search,
-    "calibration_cube": calibration_cube,
-    "calibration_best": calibration_best,
-    "calibration_figure": calibration_figure,
-    "tube_cube": assemble,
-    "tube_tables": tables,
-    "tube_figures": figures,
-}[job.rule]()
+io.run_job(
+    job,
+    {
+        "tube_case": case,
+        "calibration_round": calibration_round,
+        "calibration_search": calibration_search,
+        "calibration_cube": calibration_cube,
+        "calibration_best": calibration_best,
+        "calibration_figure": calibration_figure,
+        "tube_cube": assemble,
+        "tube_tables": tables,
+        "tube_figures": figures,
+    },
+)

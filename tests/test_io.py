@@ -1,0 +1,41 @@
+"""Script jobs' logs and atomic outputs (sievedem.io)."""
+
+import warnings
+from types import SimpleNamespace
+
+import pytest
+
+from sievedem import io
+
+
+def job(tmp_path, rule="some_cube"):
+    return SimpleNamespace(
+        rule=rule,
+        input=["results/a.csv", "results/b.csv"],
+        output=[str(tmp_path / "out.nc")],
+        log=[str(tmp_path / "rule.log")],
+    )
+
+
+def test_a_job_log_says_what_it_read_wrote_and_warned(tmp_path):
+    j = job(tmp_path)
+    io.run_job(j, {"some_cube": lambda: warnings.warn("all-NaN slice", RuntimeWarning)})
+    text = (tmp_path / "rule.log").read_text()
+    assert "read results/a.csv, results/b.csv" in text
+    assert "all-NaN slice" in text
+    assert f"wrote {tmp_path / 'out.nc'}" in text
+
+
+def test_a_failing_job_logs_why_and_still_fails(tmp_path):
+    def broken():
+        raise ValueError("case x: no thermo rows")
+
+    with pytest.raises(ValueError):
+        io.run_job(job(tmp_path), {"some_cube": broken})
+    text = (tmp_path / "rule.log").read_text()
+    assert "failed: case x: no thermo rows" in text and "wrote" not in text
+
+
+def test_a_case_job_leaves_its_log_to_liggghts(tmp_path):
+    io.run_job(job(tmp_path, "tube_case"), {"tube_case": lambda: None})
+    assert not (tmp_path / "rule.log").exists()
