@@ -17,14 +17,14 @@ from pathlib import Path
 
 import yaml
 
-from sievedem import calibration, space, thesis, tube
+from sievedem import calibration, iron_ore, space, thesis, tube
 
 REPO = Path(__file__).resolve().parents[1]
 GEO = REPO / "results/geometry"
 
 
 def clumps(config) -> dict:
-    return {c["file"]: GEO / "iron_ore" / c["file"] for c in tube.clump_files(config)}
+    return {c["file"]: GEO / "iron_ore" / c["file"] for c in iron_ore.clump_files(config)}
 
 
 def time_tube(config, preset, particle_type, pairs, tmp) -> float:

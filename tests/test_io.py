@@ -19,7 +19,9 @@ def job(tmp_path, rule="some_cube"):
 
 def test_a_job_log_says_what_it_read_wrote_and_warned(tmp_path):
     j = job(tmp_path)
-    io.run_job(j, {"some_cube": lambda: warnings.warn("all-NaN slice", RuntimeWarning)})
+    io.run_job(
+        j, {"some_cube": lambda: warnings.warn("all-NaN slice", RuntimeWarning, stacklevel=1)}
+    )
     text = (tmp_path / "rule.log").read_text()
     assert "read results/a.csv, results/b.csv" in text
     assert "all-NaN slice" in text

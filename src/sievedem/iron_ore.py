@@ -18,6 +18,19 @@ import pandas as pd
 from sievedem.io import atomic_path
 
 
+def clump_files(iron_ore_config: dict) -> list[dict]:
+    """The 12 multisphere files (name, sphere count) in template x scale order, as the tube and
+    space stages load them."""
+    out = []
+    for number, template in enumerate(iron_ore_config["templates"], start=1):
+        n = len(template_spheres(template, iron_ore_config["edge_sphere_mm"]))
+        out += [
+            {"file": multisphere_name(number, scale), "n_spheres": n}
+            for scale in iron_ore_config["scales"]
+        ]
+    return out
+
+
 def template_spheres(template: dict, edge_sphere_mm: float) -> np.ndarray:
     """Sphere centres and radii (n x 4: x, y, z, r in mm) of one slab-like clump.
 

@@ -156,7 +156,7 @@ def largest_body_mm(config: dict) -> dict[str, float]:
 
 def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
     """`case_params` with the chamber and the clumps taken from the geometry config."""
-    from sievedem.tube import clump_files
+    from sievedem.iron_ore import clump_files
 
     pt = wildcards["particle_type"]
     geo = config["geometry"]

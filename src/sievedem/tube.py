@@ -200,25 +200,13 @@ def rig_params(rig: dict) -> dict:
     }
 
 
-def clump_files(iron_ore_config: dict) -> list[dict]:
-    """The 12 multisphere files (name, sphere count) in template x scale order."""
-    from sievedem import iron_ore
-
-    out = []
-    for number, template in enumerate(iron_ore_config["templates"], start=1):
-        n = len(iron_ore.template_spheres(template, iron_ore_config["edge_sphere_mm"]))
-        out += [
-            {"file": iron_ore.multisphere_name(number, scale), "n_spheres": n}
-            for scale in iron_ore_config["scales"]
-        ]
-    return out
-
-
 def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
     """`case_params` with the rig and the clumps taken from the geometry config."""
+    from sievedem import iron_ore
+
     pt = wildcards["particle_type"]
     geo = config["geometry"]
-    clumps = clump_files(geo["iron_ore"]) if pt == "iron_ore" else []
+    clumps = iron_ore.clump_files(geo["iron_ore"]) if pt == "iron_ore" else []
     return case_params(
         config["particle_types"][pt],
         pt,
