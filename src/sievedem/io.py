@@ -43,13 +43,13 @@ def write_tables(tables, paths, fidelity: str, log: str | Path | None = None) ->
         write_table(table, path, fidelity, log)
 
 
-def stage_logger(name: str, log_path: str | Path | None) -> logging.Logger:
-    """A logger that writes to the rule's log file and to stderr."""
+def stage_logger(name: str, log_path: str | Path | None, echo: bool = True) -> logging.Logger:
+    """A logger that writes to the rule's log file and (`echo`) to stderr."""
     logger = logging.getLogger(f"sievedem.{name}")
     logger.setLevel(logging.INFO)
     logger.handlers.clear()
     fmt = logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s")
-    handlers: list[logging.Handler] = [logging.StreamHandler(sys.stderr)]
+    handlers: list[logging.Handler] = [logging.StreamHandler(sys.stderr)] if echo else []
     if log_path is not None:
         Path(log_path).parent.mkdir(parents=True, exist_ok=True)
         handlers.append(logging.FileHandler(log_path, mode="a"))
@@ -66,14 +66,14 @@ def run_job(job, actions: dict) -> None:
     if job.rule.endswith("_case"):
         actions[job.rule]()
         return
-    log = stage_logger(job.rule, job.log[0] if job.log else None)
-    logging.captureWarnings(True)
+    log = stage_logger(job.rule, job.log[0] if job.log else None, echo=False)
+    logging.captureWarnings(True)  # warnings go to the log file, and still to stderr
     warnings_log = logging.getLogger("py.warnings")
-    warnings_log.handlers = log.handlers
+    warnings_log.handlers = [*log.handlers, logging.StreamHandler(sys.stderr)]
     log.info("read %s", ", ".join(map(str, job.input)) or "nothing")
     try:
         actions[job.rule]()
-    except Exception as exc:
+    except Exception as exc:  # Snakemake prints the error itself; the log keeps it too
         log.error("failed: %s", exc)
         raise
     log.info("wrote %s", ", ".join(map(str, job.output)))
