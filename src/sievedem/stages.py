@@ -177,11 +177,11 @@ def cube_job(job, build: Callable[..., object]) -> Callable[[], None]:
     return write
 
 
-def job_case(job, stage: Stage, run: Callable[..., dict], **extra) -> dict:
+def job_case(job, declared: Stage, run: Callable[..., dict], **extra) -> dict:
     """A case rule's script job: its inputs (the template, each mesh by its stem, the clump
     files), params (`case`, `case_dir`, `fidelity`), first output, log and runtime, passed to
     the stage's `run`."""
-    files = {name: job.input[name.split(".")[0]] for name in stage.meshes}
+    files = {name: job.input[name.split(".")[0]] for name in declared.meshes}
     files |= {Path(path).name: path for path in job.input.get("clumps", [])}
     return run(
         wildcards=dict(job.wildcards),
