@@ -393,9 +393,10 @@ properties:
     additionalProperties: false
     required: [particle_count, insertion_speed_m_s, sieve_speed_m_s, parameters, sieves,
                timestep_s, insertion_window_s, fill_time_s,
-               neighbor_skin_mm, allow_invalid_cases]
+               neighbor_skin_mm]
     properties:
-      allow_invalid_cases: {type: boolean}
+      # optional, so that archives made before it was added still remake (from_archive)
+      allow_invalid_cases: {type: boolean, default: false}
       particle_count: {$ref: "#/definitions/particle_count"}
       insertion_speed_m_s: {$ref: "#/definitions/positive"}
       sieve_speed_m_s: {$ref: "#/definitions/positive"}
