@@ -4,3 +4,4 @@ presets:
     replicates: 3
 preliminary:
   particle_counts: [200]
+  render_case: {shape: square, sieve_config: flat, n_particles: 200, stroke_angle_deg: 45}
