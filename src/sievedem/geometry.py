@@ -657,17 +657,5 @@ def open_area_table(area_csvs, thesis: dict) -> pd.DataFrame:
         validate="one_to_one",
     )
     table["diff_pp"] = table.open_area_pct - table.thesis_open_area_pct
-    columns = [
-        "family",
-        "shape",
-        "config",
-        "n_apertures",
-        "n_triangles",
-        "plate_area_m2",
-        "open_area_m2",
-        "open_area_pct",
-        "thesis_open_area_pct",
-        "diff_pp",
-        "outlet_inradius_mm",
-    ]
-    return table[columns]
+    ours_first = [c for c in ours.columns if c not in ("outlet_inradius_mm", "fidelity")]
+    return table[[*ours_first, "thesis_open_area_pct", "diff_pp", "outlet_inradius_mm"]]
