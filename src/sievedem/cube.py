@@ -24,10 +24,10 @@ def variable(data, dims, units: str, long_name: str, **attrs) -> xr.Variable:
     return xr.Variable(dims, np.asarray(data), {"units": units, "long_name": long_name, **attrs})
 
 
-def scripts_sha256(rows) -> str:
+def scripts_sha256(hashes) -> str:
     """The SHA-256s of the rendered input scripts behind one cell of a cube (comma-separated
     when replicates were pooled)."""
-    return ",".join(sorted(str(h) for h in rows.input_sha256))
+    return ",".join(sorted(str(h) for h in hashes))
 
 
 def read_cases(case_csvs, **columns) -> pd.DataFrame:
@@ -42,7 +42,7 @@ def grid(table: pd.DataFrame, coords: Mapping[str, list], column: str, pool: str
     dims = list(coords)
     keyed = table.groupby(dims, sort=False)[column]
     if pool == "sha256":
-        cells = keyed.agg(lambda v: ",".join(sorted(str(h) for h in v)))
+        cells = keyed.agg(scripts_sha256)
     else:
         cells = getattr(keyed, pool)()
     index = pd.MultiIndex.from_product([coords[d] for d in dims], names=dims)
