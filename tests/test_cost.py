@@ -55,6 +55,25 @@ def test_the_stage_table_measures_wall_from_first_start_to_last_end():
     assert table.loc["space", "predicted_wall_min"] == pytest.approx(0.5)  # its longest job
 
 
+def test_measured_cpu_is_the_case_tables_not_the_benchmarks_sample(tmp_path):
+    """Snakemake's `cpu_time` sampled a 40 s case at 11 s; the case's own OS count is used,
+    and a run from before that column falls back to the benchmark's wall time."""
+    results = tmp_path / "results"
+    for name, job_cpu in (("new", 39.5), ("old", None)):
+        case = results / "sims/preliminary" / name
+        case.mkdir(parents=True)
+        row = {"sieve_config": "flat", "n_inserted": 200, "steps": 100000, "wall_time_s": 38.0}
+        if job_cpu is not None:
+            row["job_cpu_time_s"] = job_cpu
+        pd.DataFrame([row]).to_csv(case / "case.csv", index=False)
+        bench = results / "benchmarks/preliminary" / f"{name}.tsv"
+        bench.parent.mkdir(parents=True, exist_ok=True)
+        pd.DataFrame([{"s": 40.0, "cpu_time": 11.0}]).to_csv(bench, sep="\t", index=False)
+    measured = cost.measured_cases(results, {}).set_index("case")
+    assert measured.loc["new", "cpu_s"] == 39.5
+    assert measured.loc["old", "cpu_s"] == 40.0
+
+
 def test_the_plan_counts_every_case_of_the_thesis_study(repo):
     from sievedem.config import validate_config
 

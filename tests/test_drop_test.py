@@ -66,5 +66,7 @@ def test_measured_restitution_matches_the_set_value(repo, config, tmp_path, part
     assert row["drop_height_mm"] == pytest.approx(20.0)
     assert row["restitution_measured"] == pytest.approx(row["restitution_set"], rel=0.03)
     assert 0 < row["rebound_height_mm"] < row["drop_height_mm"]
+    # the job's whole CPU (Python and LIGGGHTS) is at least LIGGGHTS's own
+    assert row["job_cpu_time_s"] >= row["cpu_time_s"] > 0
     written = pd.read_csv(tmp_path / "rebound.csv")
     assert written.fidelity.item() == "smoke"

@@ -77,6 +77,8 @@ def test_a_good_run_moves_its_outputs_into_place(tmp_path):
     assert result.steps == 500 and result.atoms_final == 2
     assert result.liggghts_version.startswith("LIGGGHTS-PUBLIC 3.8")
     assert result.steps_per_s > 0
+    # LIGGGHTS's own CPU, from the OS: some, and no more than its wall time (one serial process)
+    assert 0 < result.cpu_time_s <= result.wall_time_s + 0.05
     assert "Loop time" in (tmp_path / "run.log").read_text()
 
 

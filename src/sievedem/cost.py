@@ -4,7 +4,10 @@ study_cost.csv).
 
 The model, per case family (stage, particle kind, release, sieve configuration, frame):
 cpu_s = start_s + steps * (step_s + body_step_s * bodies), fitted by least squares to the
-Snakemake benchmarks of a run (`cpu_time`: the job's Python and LIGGGHTS together).
+measured cases of a run: each case table's `job_cpu_time_s` (the job's Python and LIGGGHTS
+together, counted by the OS). Runs older than that column give the benchmark's wall time `s`
+instead: Snakemake's own `cpu_time` samples the process tree (every 0.5 s, then every 30 s)
+and misses a job's last seconds, so it reads about half of a 20-45 s case.
 """
 
 from __future__ import annotations
@@ -42,8 +45,9 @@ def family(stage: str, case: dict) -> str:
 
 
 def measured_cases(results: str | Path, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
-    """Every LIGGGHTS case of a finished run: stage, family, steps, bodies, CPU and wall time
-    (Snakemake's benchmark) and when it started and ended (the benchmark's mtime is its end).
+    """Every LIGGGHTS case of a finished run: stage, family, steps, bodies, CPU time (the
+    case's `job_cpu_time_s`, see the module's note), wall time (Snakemake's benchmark) and when
+    it started and ended (the benchmark's mtime is its end).
     Tube batch cases away from Table 10's pairs (`table10`) are the calibration's."""
     results = Path(results)
     tables = {
@@ -72,7 +76,7 @@ def measured_cases(results: str | Path, table10: dict[str, tuple[str, str]]) -> 
                     "case": bench.stem,
                     "steps": int(case["steps"]),
                     "bodies": int(case[bodies_column]) if bodies_column else 1,
-                    "cpu_s": float(timing["cpu_time"]),
+                    "cpu_s": float(case.get("job_cpu_time_s", timing["s"])),
                     "wall_s": float(timing["s"]),
                     "liggghts_s": float(case.get("wall_time_s", math.nan)),
                     "start": end - float(timing["s"]),

@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import resource
 import re
 import shutil
 import subprocess
@@ -57,6 +58,7 @@ def render(template: str, params: Mapping[str, object], case: str = "?") -> str:
 class RunResult:
     case: str
     wall_time_s: float
+    cpu_time_s: float  # LIGGGHTS's own user + system CPU, from the OS (not sampled)
     steps: int
     atoms_final: int | None
     bodies_inserted: int
@@ -72,6 +74,7 @@ class RunResult:
         """The run's cost and provenance, as every stage's per-case table carries them."""
         return {
             "wall_time_s": self.wall_time_s,
+            "cpu_time_s": self.cpu_time_s,
             "steps_per_s": self.steps_per_s,
             "steps": self.steps,
             "input_sha256": self.input_sha256,
@@ -161,7 +164,7 @@ def run_case(
     cmd = [executable, "-in", INPUT_NAME, "-log", LOG_NAME]
     if shutil.which("stdbuf"):  # line-buffer: some fatal errors reach stdout only
         cmd = ["stdbuf", "-oL", "-eL", *cmd]
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), children_cpu_s()
     try:
         # errors="replace": this build prints stray non-UTF-8 bytes after some errors
         proc = subprocess.run(
@@ -182,7 +185,7 @@ def run_case(
             "expected runtime with headroom: case_runtime_min in the config, or the profile's "
             "resources)"
         ) from exc
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, children_cpu_s() - cpu_start
     stdout = _write_log(stdout_log, proc.stdout, proc.stderr)
 
     if proc.returncode < 0:
@@ -228,6 +231,7 @@ def run_case(
     return RunResult(
         case=case,
         wall_time_s=wall,
+        cpu_time_s=cpu,
         steps=_steps(rows),
         atoms_final=atoms[-1] if atoms else None,
         bodies_inserted=inserted,
@@ -329,6 +333,21 @@ def check_mesh(case: str, name: str, path: str | Path) -> None:
             else "its checksum differs from what the geometry stage wrote"
         )
         raise LiggghtsError(f"case {case}: mesh {name} ({path}) is damaged or edited: {why}")
+
+
+def children_cpu_s() -> float:
+    """User + system CPU seconds of this process's finished (waited-for) children."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def job_cpu_s() -> float:
+    """User + system CPU seconds of this process and its finished children so far: a case
+    job's whole cost (Python's start, rendering, LIGGGHTS, parsing), counted by the OS.
+    Snakemake's benchmark `cpu_time` samples the process tree at 0.5 s, then 30 s intervals and
+    so misses a job's last seconds (a 40 s case reads about 11 s)."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime + children_cpu_s()
 
 
 def _serial_env() -> dict:

@@ -22,7 +22,7 @@ from sievedem.stages import STAGES
 REPO = Path(__file__).resolve().parents[2]
 WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "resources", "profiles")
 # what may differ between two runs of the same input: timing and the machine
-VOLATILE = {"wall_time_s", "steps_per_s", "fidelity"}
+VOLATILE = {"wall_time_s", "cpu_time_s", "job_cpu_time_s", "steps_per_s", "fidelity"}
 
 
 def copy_workflow(dest: Path, repo: Path = REPO) -> Path:

@@ -161,6 +161,7 @@ def run_case(
     finally:
         for name in set(stage.outputs) - set(stage.kept):
             (case_dir / name).unlink(missing_ok=True)
+    row["job_cpu_time_s"] = liggghts.job_cpu_s()
     write_table(pd.DataFrame([row]), table, fidelity)
     return row
 
