@@ -20,6 +20,7 @@ presets:
     calibration_points: 5
     calibration_particle_types: [yellow_pellet]
     calibration_compare_methods: true
+    stroke_angles_deg: [0, 45, 90] # 3 of the 7 angles: both ends and Figure 22's 45 deg
   smoke:
     particle_count_scale: 0.05
     simulated_time_scale: 0.02

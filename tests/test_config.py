@@ -164,6 +164,10 @@ BAD_CONFIGS = [
         ],
     ),
     ({"space": {"fill_time_s": 0.5}}, ["space.fill_time_s = 0.5", "raise space.fill_time_s"]),
+    (
+        {"fidelity": "demo", "presets": {"demo": {"stroke_angles_deg": [0, 40]}}},
+        ["presets.demo.stroke_angles_deg = [0, 40]", "[40] not in preliminary.stroke_angles_deg"],
+    ),
 ]
 
 
@@ -212,6 +216,17 @@ def test_the_demo_fidelity_plans(workdir):
     proc = snakemake(workdir, "-n", "--config", "fidelity=demo")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "drop_test_case" in proc.stdout
+
+
+def test_a_preset_narrows_the_preliminary_grid_to_its_stroke_angles(repo):
+    demo = merged(repo, {"fidelity": "demo"})
+    validate_config(demo, repo / SCHEMA)
+    angles = demo["presets"]["demo"]["stroke_angles_deg"]
+    assert demo["preliminary"]["stroke_angles_deg"] == angles
+    assert len(angles) < 7 and 45 in angles  # fewer cases, Figure 22's among them
+    thesis = merged(repo, {})
+    validate_config(thesis, repo / SCHEMA)
+    assert thesis["preliminary"]["stroke_angles_deg"] == [0, 15, 30, 45, 60, 75, 90]
 
 
 def test_the_shipped_config_is_valid_and_thesis_by_default(repo):

@@ -100,6 +100,24 @@ def _whole_number_floats(config: dict, validator) -> None:
             holder[last] = int(v)
 
 
+def _preset_grid(config: dict) -> list[str]:
+    """Narrow the preliminary grid, in place, to the preset's `stroke_angles_deg` (cost only:
+    fewer cases, each one the thesis's); a problem if any is not in the grid."""
+    angles = preset(config).get("stroke_angles_deg")
+    if angles is None:
+        return []
+    grid = config["preliminary"]["stroke_angles_deg"]
+    outside = [a for a in angles if a not in grid]
+    if outside:
+        key = f"presets.{config['fidelity']}.stroke_angles_deg"
+        return [
+            f"config error: {key} = {json.dumps(angles)} is not allowed: "
+            f"{json.dumps(outside)} not in preliminary.stroke_angles_deg {json.dumps(grid)}"
+        ]
+    config["preliminary"]["stroke_angles_deg"] = [a for a in grid if a in angles]
+    return []
+
+
 def _range_checks(config: dict) -> list[str]:
     """Checks a JSON schema cannot express (sievedem.config_checks); one line each."""
     from sievedem import config_checks
@@ -114,7 +132,7 @@ def validate_config(config: dict, schema_path: str | Path) -> dict:
     validator = jsonschema.validators.validator_for(schema)(schema)
     _whole_number_floats(config, validator)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
-    problems = [format_error(e) for e in errors] or _range_checks(config)
+    problems = [format_error(e) for e in errors] or _preset_grid(config) or _range_checks(config)
     if problems:
         raise ConfigError("\n".join(problems))
     from snakemake.utils import validate  # the workflow's own validator fills defaults

@@ -81,6 +81,12 @@ definitions:
       calibration_compare_methods:
         description: also run the method calibration.method does not name, and compare
         type: boolean
+      stroke_angles_deg:
+        description: the preliminary grid's stroke angles this preset runs (default all)
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/definitions/stroke_angle_deg"}
   unit_interval:
     description: a calibration bound, 0 < value <= 1
     type: number
