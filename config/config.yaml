@@ -128,8 +128,8 @@ tube:
   simulated_time_s: 0.39                                 # Section 2.4.3
   drop_height_m: 2.2                                     # Section 2.3.1
   impact_speed_m_s: 6.26                                 # Section 3.3.2
-  min_simulated_time_s: 0.2                              # release window + 0.1 s (first contacts: 0.08 s)
-  release_window_s: 0.1                                  # our choice: a poured batch arrives over 0.1 s
+  min_simulated_time_s: 0.39                             # release window + 0.1 s (first contacts: 0.08 s)
+  release_window_s: 0.29                                 # Section 2.4.3: the 0.39 s run less the last one's 0.1 s
   release_extrude_mm: 30.0                               # insertion volume above the release face
   neighbor_skin_mm: 2.0                                  # as the preliminary grid
   track_interval_s: 0.001                                # body positions every 1 ms (one chance)
@@ -237,7 +237,6 @@ geometry:
     deflector_angle_deg: 45.0      # Section 2.3.1
     counting_gap_mm: 10.0          # counting plane this far behind the sieve
     return_gap_mm: 12.0            # our choice: a particle back through this plane had its chance
-    release_face_mm: [20.0, 20.0]  # our choice: release jitter over the deflector (liggghts-facts)
     release_height_mm: 70.0        # our choice: release this far above where the tube axis meets the deflector
     catch_depth_mm: 100.0          # closed catch box behind the sieve (no particle leaves)
   zero_g_chamber:                  # Section 2.5.2, Figure 45

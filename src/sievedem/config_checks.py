@@ -229,13 +229,15 @@ def tube_rig_problems(config: dict) -> list[str]:
         ]
     z_hit = deflector_hit_z_mm(rig)
     z_release = z_hit + rig["release_height_mm"]
-    if not z_hit < z_release < wz:
+    # the release face is the tube's section: the deflector is highest under its far rim
+    z_under = z_hit + rig["tube_diameter_mm"] / 2 * math.tan(angle)
+    if not z_under < z_release < wz:
         return [
             _error(
                 f"{key}.release_height_mm",
                 rig["release_height_mm"],
-                f"the release face (z {z_release:g} mm) must lie between the deflector at the "
-                f"tube axis (z {z_hit:g}) and the lid (z {wz:g})",
+                f"the release face (z {z_release:g} mm) must lie between the deflector under "
+                f"the tube (up to z {z_under:g}) and the lid (z {wz:g})",
             )
         ]
     return []

@@ -304,6 +304,17 @@ def rectangle(centre, u, v) -> trimesh.Trimesh:
     return quad(np.array([c - u - v, c + u - v, c + u + v, c - u + v]))
 
 
+def disc(centre, radius: float, sections: int) -> trimesh.Trimesh:
+    """A horizontal disc (a regular polygon, fanned from its centre) at `centre` (metres)."""
+    import trimesh
+
+    angles = np.linspace(0, 2 * math.pi, sections, endpoint=False)
+    rim = np.column_stack([radius * np.cos(angles), radius * np.sin(angles), np.zeros(sections)])
+    vertices = np.vstack([[0, 0, 0], rim]) + np.asarray(centre, float)
+    faces = [[0, 1 + i, 1 + (i + 1) % sections] for i in range(sections)]
+    return trimesh.Trimesh(vertices, faces, process=False)
+
+
 def box_walls(lo, hi, skip: tuple[str, ...] = ()) -> trimesh.Trimesh:
     """The six inner faces of an axis-aligned box (metres), minus those named in `skip`."""
     import trimesh
@@ -526,9 +537,9 @@ def tube_rig(rig: dict) -> dict[str, trimesh.Trimesh]:
     planes = tube_rig_planes(rig)
     counting = rectangle([planes["pass_x_m"], 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
     returning = rectangle([planes["return_x_m"], 0, 0], [0, wy * MM, 0], [0, 0, wz * MM])
-    fx, fy = (s / 2 * MM for s in rig["release_face_mm"])
+    # the particles "were inserted into the vertical tube" (Section 4.6): through its section
     z_release = deflector_hit_z_mm(rig) + rig["release_height_mm"]
-    release = rectangle([0, 0, z_release * MM], [fx, 0, 0], [0, fy, 0])
+    release = disc([0, 0, z_release * MM], rig["tube_diameter_mm"] / 2 * MM, sections=32)
     return {
         "box": walls,
         "deflector": deflector,

@@ -529,7 +529,7 @@ properties:
         additionalProperties: false
         required: [box_inner_mm, box_back_mm, sieve_distance_mm, tube_diameter_mm,
                    tube_length_mm, deflector_mm, deflector_lower_edge_mm, deflector_angle_deg, counting_gap_mm,
-                   catch_depth_mm, return_gap_mm, release_face_mm, release_height_mm]
+                   catch_depth_mm, return_gap_mm, release_height_mm]
         properties:
           box_inner_mm: {$ref: "#/definitions/size2_mm"}
           box_back_mm: {$ref: "#/definitions/length_mm"}
@@ -549,7 +549,6 @@ properties:
           counting_gap_mm: {$ref: "#/definitions/length_mm"}
           catch_depth_mm: {$ref: "#/definitions/length_mm"}
           return_gap_mm: {$ref: "#/definitions/length_mm"}
-          release_face_mm: {$ref: "#/definitions/size2_mm"}
           release_height_mm: {$ref: "#/definitions/length_mm"}
       zero_g_chamber:
         type: object
