@@ -96,7 +96,7 @@ def test_the_confirmation_round_reruns_the_best_pairs_with_more_seeds(tmp_path):
     assert best.replicates == 3 and best["round"] < rounds - 1  # first run in the search
 
 
-def test_cube_and_best_table_report_both_methods_beside_table10():
+def test_cube_and_best_table_report_both_methods_beside_table10(tmp_path):
     """A synthetic grid and adaptive search through `plan`, the cube and the best table."""
     preset = {"calibration_points": 9, "fidelity": "test"}
     section = {"restitution_range": [0.1, 0.9], "friction_range": [0.1, 0.9]}
@@ -118,6 +118,9 @@ def test_cube_and_best_table_report_both_methods_beside_table10():
                 liggghts_version="LIGGGHTS-PUBLIC 3.8.0",
             )
         )
+    adaptive = searches[calibration.METHODS.index("adaptive")]
+    at_optimum = (adaptive.restitution == 0.7) & (adaptive.friction == 0.1)
+    adaptive.loc[at_optimum, "n_cases"] = 3  # as the confirmation round pools three seeds
     ds = calibration.assemble(searches, {"yellow_pellet": EXPERIMENT}, preset, section)
     assert int(ds.evaluated.sel(search_method="grid").sum()) == 81
     assert int(ds.evaluated.sel(search_method="adaptive").sum()) <= 27
@@ -128,6 +131,11 @@ def test_cube_and_best_table_report_both_methods_beside_table10():
     assert best.loc["grid", "n_runs"] == 81 * 4
     assert best.loc["adaptive", "n_runs"] <= 27 * 4
     assert best.finds_grid_optimum.all()
+    assert best.replicates.to_dict() == {"grid": 1, "adaptive": 3}  # the seeds pooled there
+    best.reset_index().to_csv(tmp_path / "best.csv", index=False)
+    assert calibration.calibrated_replicates(tmp_path / "best.csv", "adaptive") == {
+        "yellow_pellet": 3
+    }
     assert (best.restitution == best.thesis_restitution).all()
     assert (best.friction == 0.1).all()
 

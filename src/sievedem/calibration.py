@@ -211,8 +211,8 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
     sieves = list(next(iter(experiment.values())))
     objective = np.full((2, len(types), len(axis_e), len(axis_mu)), np.nan)
     ran = np.zeros((len(methods), len(types), len(axis_e), len(axis_mu)), dtype=np.int8)
-    best_e, best_mu, best_dev, best_diff, n_runs = (
-        np.full((len(methods), len(types)), np.nan) for _ in range(5)
+    best_e, best_mu, best_dev, best_diff, n_runs, best_seeds = (
+        np.full((len(methods), len(types)), np.nan) for _ in range(6)
     )
     unique = runs.drop_duplicates(["particle_type", "restitution", "friction", "sieve"])
     cells = {"particle_type": types, "sieve": sieves, "restitution": axis_e, "friction": axis_mu}
@@ -234,6 +234,8 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
             best_e[m, a], best_mu[m, a] = top.restitution, top.friction
             best_dev[m, a], best_diff[m, a] = top.max_deviation_pct, top.mean_abs_diff_pp
             n_runs[m, a] = int(search.n_cases.sum())
+            at_best = (search.restitution == top.restitution) & (search.friction == top.friction)
+            best_seeds[m, a] = int(search[at_best].n_cases.min())
     exp = np.array([[experiment[pt][s] for s in sieves] for pt in types])
     grid_dims = ["particle_type", "restitution", "friction"]
     data = {
@@ -270,6 +272,12 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
         ),
         "best_mean_abs_diff_pp": cube.variable(
             best_diff, ["search_method", "particle_type"], "percentage points", "at the best pair"
+        ),
+        "best_replicates": cube.variable(
+            best_seeds,
+            ["search_method", "particle_type"],
+            "1",
+            "seeds pooled at the best pair (per sieve)",
         ),
         "n_runs": cube.variable(
             n_runs,
@@ -319,6 +327,7 @@ def best_table(ds, table10: pd.DataFrame) -> pd.DataFrame:
                 "max_deviation_pct": float(sel.best_max_deviation_pct),
                 "mean_abs_diff_pp": float(sel.best_mean_abs_diff_pp),
                 "n_runs": int(sel.n_runs),
+                "replicates": int(sel.best_replicates),
                 "method": str(method),
                 "thesis_restitution": float(thesis.restitution),
                 "thesis_friction": float(thesis.friction),
@@ -340,3 +349,10 @@ def calibrated_pairs(best_csv, method: str) -> dict:
     return {
         r.particle_type: (wildcard(r.restitution), wildcard(r.friction)) for r in table.itertuples()
     }
+
+
+def calibrated_replicates(best_csv, method: str) -> dict[str, int]:
+    """{particle_type: seeds} the objective pooled at `method`'s best pair: the calibrated
+    batch is reported on the same seeds (no case runs twice)."""
+    table = pd.read_csv(best_csv)
+    return {r.particle_type: int(r.replicates) for r in table[table.method == method].itertuples()}

@@ -71,9 +71,16 @@ def calibration_cases(method, particle_type, rounds):
 
 
 def calibrated_cases(file="case.csv"):
-    """Both releases at each calibrated pair (calibration.method's, from calibration_best)."""
+    """Both releases at each calibrated pair (calibration.method's, from calibration_best):
+    the batch on the seeds the objective pooled there, single drops on the preset's."""
     best = checkpoints.calibration_best.get().output[0]
-    return tube_cases(calibration.calibrated_pairs(best, CAL["method"]), tube.RELEASES, file)
+    pairs = calibration.calibrated_pairs(best, CAL["method"])
+    seeds = calibration.calibrated_replicates(best, CAL["method"])
+    return tube_cases(pairs, ["single"], file) + [
+        path
+        for pt, pair in pairs.items()
+        for path in tube_cases({pt: pair}, ["batch"], file, replicates=seeds[pt])
+    ]
 
 
 SPACE = config["space"]
