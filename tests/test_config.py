@@ -229,6 +229,13 @@ def test_a_preset_narrows_the_preliminary_grid_to_its_stroke_angles(repo):
     assert thesis["preliminary"]["stroke_angles_deg"] == [0, 15, 30, 45, 60, 75, 90]
 
 
+def test_a_key_left_out_takes_its_schema_default(repo):
+    config = merged(repo, {})
+    del config["space"]["allow_invalid_cases"]
+    validate_config(config, repo / SCHEMA)
+    assert config["space"]["allow_invalid_cases"] is False
+
+
 def test_the_shipped_config_is_valid_and_thesis_by_default(repo):
     config = yaml.safe_load((repo / "config/config.yaml").read_text())
     validate_config(config, repo / SCHEMA)

@@ -129,16 +129,28 @@ def _range_checks(config: dict) -> list[str]:
 def validate_config(config: dict, schema_path: str | Path) -> dict:
     """Validate `config` in place (defaults filled) or raise ConfigError, one line per problem."""
     schema = yaml.load(Path(schema_path).read_text(), Loader=_YAML_LOADER)
-    validator = jsonschema.validators.validator_for(schema)(schema)
+    validator = _filling_defaults(jsonschema.validators.validator_for(schema))(schema)
     _whole_number_floats(config, validator)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
     problems = [format_error(e) for e in errors] or _preset_grid(config) or _range_checks(config)
     if problems:
         raise ConfigError("\n".join(problems))
-    from snakemake.utils import validate  # the workflow's own validator fills defaults
-
-    validate(config, str(schema_path))
     return config
+
+
+def _filling_defaults(validator_class):
+    """`validator_class` that also sets each missing property that has a schema `default`, as
+    snakemake.utils.validate(set_default=True) does (one pass; the schema read once)."""
+    check_properties = validator_class.VALIDATORS["properties"]
+
+    def properties(validator, props, instance, schema):
+        if isinstance(instance, dict):
+            for name, sub in props.items():
+                if isinstance(sub, dict) and "default" in sub:
+                    instance.setdefault(name, sub["default"])
+        yield from check_properties(validator, props, instance, schema)
+
+    return jsonschema.validators.extend(validator_class, {"properties": properties})
 
 
 def wildcard(value) -> str:
