@@ -155,7 +155,7 @@ space:
   sieves: [square, rectangular, circular, oval]          # Section 2.5.3, Table 12
   timestep_s: 1.95e-5                                    # Table 11 (as the tube case)
   insertion_window_s: 1.0                                # our choice: the stream enters over 1 s
-  fill_time_s: 1.2                                       # our choice: sieve waits until all are in
+  fill_time_s: 1.5                                       # our choice: sieve waits until all are in (config/README)
   neighbor_skin_mm: 2.0                                  # as the tube case
   allow_invalid_cases: false                             # keep a case with bodies neither through nor swept
 
