@@ -1,5 +1,4 @@
 # Helpers shared by every stage: the fidelity preset and the thesis's reference data.
-import subprocess
 
 import pandas as pd
 
@@ -37,9 +36,9 @@ def slice_of(*keys):
 
 
 def short_commit():
-    """The checkout's short commit, for the archive's name (`nogit` outside a checkout)."""
-    try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "nogit"
+    """The short commit of the code that made the cubes, for the archive's name (`nogit`
+    outside a checkout): the package's checkout, as the cubes' history records it."""
+    from sievedem.cube import git_state
+
+    state = git_state()
+    return "nogit" if state == "unknown" else state[:7]
