@@ -10,8 +10,8 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
-import resource
 import re
+import resource
 import shutil
 import subprocess
 import time
