@@ -153,6 +153,12 @@ def test_iron_ore_drops_use_every_clump_in_equal_numbers(setup):
         wc,
     )
     assert p["n_particles"] == 204  # 200 cannot split 12 ways: 17 of each type
+    assert p["particle_rate"] == pytest.approx(204 / cfg["tube"]["release_window_s"])
+    smoke = dict(cfg["presets"]["smoke"], fidelity="smoke")
+    args = (cfg["particle_types"]["iron_ore"], "iron_ore", cfg["tube"], cfg["materials"])
+    few = tube.case_params(*args, rig_params, clumps, smoke, wc)
+    # fewer clumps, the same stream: they arrive as densely as the thesis's 204
+    assert few["n_particles"] < 204 and few["particle_rate"] == p["particle_rate"]
     assert p["n_particle_types"] == 12 and p["wall_type"] == 13
     assert p["distribution"].startswith("12 pts1 ")
     assert len(p["restitution"].split()) == 13 * 13

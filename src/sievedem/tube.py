@@ -74,7 +74,13 @@ def case_params(
         "gravity_m_s2": float(materials["gravity_m_s2"]),
         "seed_insertion": seeds[-1],
         "n_particles": n_particles,
-        "particle_rate": n_particles / tube["release_window_s"],
+        # the thesis-fidelity stream's rate at every preset: fewer particles arrive as densely
+        # (a preset changes cost, not the stream), and LIGGGHTS's random rounding of a
+        # fraction per insertion still completes a drop of two or three
+        "particle_rate": particle_count(
+            particle_type, tube, {"particle_count_scale": 1.0}, len(clumps)
+        )
+        / tube["release_window_s"],
         "impact_speed_m_s": float(tube["impact_speed_m_s"]),
         "extrude_m": tube["release_extrude_mm"] * 1e-3,
         "dump_columns": f"{templates['_body_columns']} x y z vx vz",
