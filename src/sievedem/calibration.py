@@ -327,10 +327,10 @@ def best_table(ds, table10: pd.DataFrame) -> pd.DataFrame:
                 "max_deviation_pct": float(sel.best_max_deviation_pct),
                 "mean_abs_diff_pp": float(sel.best_mean_abs_diff_pp),
                 "n_runs": int(sel.n_runs),
-                "replicates": int(sel.best_replicates),
                 "method": str(method),
                 "thesis_restitution": float(thesis.restitution),
                 "thesis_friction": float(thesis.friction),
+                "replicates": int(sel.best_replicates),
             }
             if "grid" in ds.search_method.values:
                 grid = ds.sel(search_method="grid", particle_type=pt)
