@@ -342,17 +342,21 @@ def best_table(ds, table10: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _best_rows(best_csv, method: str) -> pd.DataFrame:
+    """`calibration_best.csv`'s rows for `method`."""
+    table = pd.read_csv(best_csv)
+    return table[table.method == method]
+
+
 def calibrated_pairs(best_csv, method: str) -> dict:
     """{particle_type: (restitution, friction)} as case-name strings, for `method`."""
-    table = pd.read_csv(best_csv)
-    table = table[table.method == method]
     return {
-        r.particle_type: (wildcard(r.restitution), wildcard(r.friction)) for r in table.itertuples()
+        r.particle_type: (wildcard(r.restitution), wildcard(r.friction))
+        for r in _best_rows(best_csv, method).itertuples()
     }
 
 
 def calibrated_replicates(best_csv, method: str) -> dict[str, int]:
     """{particle_type: seeds} the objective pooled at `method`'s best pair: the calibrated
     batch is reported on the same seeds (no case runs twice)."""
-    table = pd.read_csv(best_csv)
-    return {r.particle_type: int(r.replicates) for r in table[table.method == method].itertuples()}
+    return {r.particle_type: int(r.replicates) for r in _best_rows(best_csv, method).itertuples()}
