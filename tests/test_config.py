@@ -1,9 +1,12 @@
 """A bad config stops `snakemake -n` before any job, with one line naming key, value and rule."""
 
+import subprocess
+import sys
+
 import pytest
 import yaml
 
-from conftest import snakemake
+from conftest import SNAKEMAKE, snakemake
 from sievedem.config import ConfigError, preset, validate_config
 
 SCHEMA = "workflow/schemas/config.schema.yaml"
@@ -216,6 +219,28 @@ def test_the_demo_fidelity_plans(workdir):
     proc = snakemake(workdir, "-n", "--config", "fidelity=demo")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "drop_test_case" in proc.stdout
+
+
+# imported where they are used, never by parsing the Snakefile (`snakemake -n` stays fast)
+HEAVY_MODULES = {"trimesh", "pyvista", "matplotlib", "scipy", "xarray", "netCDF4"}
+
+
+@pytest.mark.workflow
+def test_the_dry_run_imports_no_heavy_module(workdir):
+    proc = subprocess.run(
+        [sys.executable, "-X", "importtime", SNAKEMAKE, "-n", "-q"],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    imported = {
+        line.rsplit("|", 1)[1].strip().split(".")[0]
+        for line in proc.stderr.splitlines()
+        if line.startswith("import time:")
+    }
+    assert "sievedem" in imported and "pandas" in imported  # the log was read
+    assert not imported & HEAVY_MODULES
 
 
 def test_a_preset_narrows_the_preliminary_grid_to_its_stroke_angles(repo):

@@ -2,14 +2,8 @@
 
 from __future__ import annotations
 
-import datetime as dt
 import json
-import os
-import re
-import subprocess
-import sys
 from collections.abc import Mapping
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -18,6 +12,7 @@ import xarray as xr
 import sievedem
 from sievedem.config import section_sha256
 from sievedem.io import atomic_path
+from sievedem.provenance import history
 
 
 def variable(data, dims, units: str, long_name: str, **attrs) -> xr.Variable:
@@ -72,41 +67,6 @@ def percent(name: str, k, n, dims, long_name: str) -> dict[str, xr.Variable]:
         f"{name}_ci_low": variable(low, dims, "percent", f"{name}, 95% Wilson low"),
         f"{name}_ci_high": variable(high, dims, "percent", f"{name}, 95% Wilson high"),
     }
-
-
-def git_state() -> str:
-    """`<commit> (clean|dirty)` of the checkout this package's code comes from (not the working
-    directory, which may be a copy of the workflow), or `unknown` outside a git checkout."""
-    here = Path(sievedem.__file__).resolve().parent
-    try:
-        commit = subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return f"{commit} ({'dirty' if dirty else 'clean'})"
-
-
-def history_commit(history: str) -> str | None:
-    """The git commit a cube's `history` attribute names, or None."""
-    m = re.search(r"git ([0-9a-f]{40})", history)
-    return m.group(1) if m else None
-
-
-def history() -> str:
-    """When, by which command and from which commit a cube was made."""
-    now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
-    # the Snakefile exports its command line; a script job's own argv is a temporary file
-    return f"{now}: {os.environ.get('SIEVEDEM_COMMAND', ' '.join(sys.argv))}; git {git_state()}"
 
 
 def dataset(

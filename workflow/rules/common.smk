@@ -38,7 +38,7 @@ def slice_of(*keys):
 def short_commit():
     """The short commit of the code that made the cubes, for the archive's name (`nogit`
     outside a checkout): the package's checkout, as the cubes' history records it."""
-    from sievedem.cube import git_state
+    from sievedem.provenance import git_state
 
     state = git_state()
     return "nogit" if state == "unknown" else state[:7]
