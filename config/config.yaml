@@ -131,7 +131,7 @@ tube:
   min_simulated_time_s: 0.39                             # release window + 0.1 s (first contacts: 0.08 s)
   release_window_s: 0.29                                 # Section 2.4.3: the 0.39 s run less the last one's 0.1 s
   release_extrude_mm: 30.0                               # insertion volume above the release face
-  neighbor_skin_mm: 2.0                                  # as the preliminary grid
+  neighbor_skin_mm: 6.0                                  # measured: 4x less CPU than 2 mm for pellets (config/README)
   track_interval_s: 0.001                                # body positions every 1 ms (one chance)
   sieves: [square, rectangular, circular, oval]          # Section 2.3.1, Table 12
   flight_plane_mm: 70.0                                  # our choice: flight angle taken here (x)
@@ -156,7 +156,7 @@ space:
   timestep_s: 1.95e-5                                    # Table 11 (as the tube case)
   insertion_window_s: 1.0                                # our choice: the stream enters over 1 s
   fill_time_s: 1.5                                       # our choice: sieve waits until all are in (config/README)
-  neighbor_skin_mm: 2.0                                  # as the tube case
+  neighbor_skin_mm: 6.0                                  # as the tube case (measured: 1.8x less CPU than 2 mm)
   allow_invalid_cases: false                             # keep a case with bodies neither through nor swept
 
 # The longest one LIGGGHTS case may run, in minutes, before it is killed and fails (its rule's

@@ -92,14 +92,17 @@ def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, 
     template = (repo / "workflow/templates/preliminary.liggghts").read_text()
     p = params(config, angle="45", frame="box")
     script = liggghts.render(template, stages.template_params(p))
-    assert (
-        "move/mesh" not in script
-        and "fix inertia all addforce v_inertia_x 0.0 v_inertia_z" in script
-    )
+    assert "move/mesh" not in script and "addforce" not in script
     w = 2 * math.pi * 16
-    amp = re.search(r"variable inertia_z atom mass\*(\S+)\*sin\((\S+)\*time\)", script)
-    assert float(amp.group(1)) == pytest.approx(0.0283 / math.sqrt(2) * w**2, rel=1e-3)
+    amp = re.search(r"variable inertia_m_s2 equal (\S+)\*sin\((\S+)\*time\)", script)
+    assert float(amp.group(1)) == pytest.approx(0.0283 * w**2, rel=1e-3)  # A w^2
     assert float(amp.group(2)) == pytest.approx(w)
+    # a uniform acceleration along the stroke (45 deg), beside the real gravity
+    direction = re.search(
+        r"fix inertia all gravity v_inertia_m_s2 vector (\S+) (\S+) (\S+)", script
+    )
+    assert [float(v) for v in direction.groups()] == pytest.approx([0.5**0.5, 0.0, 0.5**0.5])
+    assert "fix gravity all gravity" in script
     # the box starts at full speed A w: in its frame the particles start with minus that
     lab = params(config, angle="45", frame="lab")["insertion_velocity_m_s"]
     speed = 0.0283 / math.sqrt(2) * w

@@ -156,15 +156,17 @@ def stroke_motion(frame: str, amplitude_m: np.ndarray, period_s: float) -> str:
             f"period {period_s!r}"
             for mesh in ("box", "sieve", "cplane")
         )
+    # the inertial acceleration is uniform, as gravity is: a second `fix gravity` evaluates its
+    # equal-style magnitude once a step, where an atom-style `fix addforce` did for every particle
     omega = 2 * math.pi / period_s
-    lines, forces = [], []
-    for axis, amp in zip("xyz", amplitude_m, strict=True):
-        if amp == 0.0:
-            forces.append("0.0")
-            continue
-        lines.append(f"variable inertia_{axis} atom mass*{amp * omega**2!r}*sin({omega!r}*time)")
-        forces.append(f"v_inertia_{axis}")
-    return "\n".join([*lines, f"fix inertia all addforce {' '.join(forces)}"])
+    stroke_m = math.hypot(*amplitude_m)
+    direction = " ".join(repr(v / stroke_m) for v in amplitude_m)
+    return "\n".join(
+        [
+            f"variable inertia_m_s2 equal {stroke_m * omega**2!r}*sin({omega!r}*time)",
+            f"fix inertia all gravity v_inertia_m_s2 vector {direction}",
+        ]
+    )
 
 
 def with_insertion_speed(prelim: dict, speed_m_s: float) -> dict:

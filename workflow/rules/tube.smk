@@ -28,6 +28,9 @@ rule tube_case:
         stages.TUBE.benchmark
     resources:
         runtime=config["case_runtime_min"]["tube"],
+    # the calibration's rounds wait on each other: their cases first, and the independent
+    # preliminary cases fill the cores (the greedy scheduler then prefers the largest inputs)
+    priority: 1
     wildcard_constraints:
         particle_type="|".join(tube.PARTICLE_TYPES),
         release="|".join(tube.RELEASES),
