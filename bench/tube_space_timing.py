@@ -1,12 +1,14 @@
 """Benchmark: thesis-fidelity tube and space cases, and the CPU-hours they project.
 
 Runs one batch tube case (square sieve, Table 10 parameters) and one space case (rectangular
-sieve) for a pellet type and for iron ore, prints each one's LIGGGHTS wall time, and projects
+sieve) for a pellet type and for iron ore, prints each one's LIGGGHTS CPU time, and projects
 the CPU-hours of the calibration (grid: every pair of the grid on every sieve, adaptive: at most
-the pattern search's pairs) and of the 16 space cases. Run after the geometry exists
+the pattern search's pairs) and of the 16 space cases. `--skins-mm` repeats the four cases at
+each neighbour skin (tube and space alike; the config's own skin when not given): the skin is
+numerical only, so it is chosen where these cases cost least. Run after the geometry exists
 (`snakemake -j2 results/tables/iron_ore_particles.csv results/geometry/space/chamber.stl`):
 
-    .venv/bin/python bench/tube_space_timing.py [--preset thesis]
+    .venv/bin/python bench/tube_space_timing.py [--preset thesis] [--skins-mm 2 6 10]
 """
 
 from __future__ import annotations
@@ -56,7 +58,7 @@ def time_tube(config, preset, particle_type, pairs, tmp) -> float:
         log=d / "log.txt",
         fidelity=preset["fidelity"],
     )
-    return row["wall_time_s"]
+    return row["cpu_time_s"]
 
 
 def time_space(config, preset, particle_type, pairs, tmp) -> float:
@@ -81,12 +83,13 @@ def time_space(config, preset, particle_type, pairs, tmp) -> float:
         fidelity=preset["fidelity"],
         allow_invalid=True,
     )
-    return row["wall_time_s"]
+    return row["cpu_time_s"]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--preset", default="thesis")
+    parser.add_argument("--skins-mm", type=float, nargs="+", help="neighbour skins to compare")
     args = parser.parse_args()
     config = yaml.safe_load((REPO / "config/config.yaml").read_text())
     preset = dict(config["presets"][args.preset], fidelity=args.preset)
@@ -97,24 +100,29 @@ def main() -> None:
     )
     adaptive_pairs = 9 + 8 * (calibration.adaptive_rounds(axis, axis) - 1)  # at most
     print(f"preset {args.preset}")
-    print(f"{'case':<28} {'LIGGGHTS s':>11}")
-    with tempfile.TemporaryDirectory() as tmp:
-        t = {
-            (stage, kind): f(config, preset, pt, pairs, tmp)
-            for stage, f in (("tube", time_tube), ("space", time_space))
-            for kind, pt in (("pellet", "yellow_pellet"), ("iron_ore", "iron_ore"))
-        }
-    for (stage, kind), s in t.items():
-        print(f"{stage + ' ' + kind:<28} {s:>11.1f}")
-    per_type = {"pellet": 3, "iron_ore": 1}  # three pellet types, one iron ore
-    for method, n_pairs in (("grid", len(axis) ** 2), ("adaptive", adaptive_pairs)):
-        cpu_s = sum(per_type[k] * n_pairs * sieves * t[("tube", k)] for k in per_type)
-        print(
-            f"calibration {method:<9} {n_pairs} pairs x {sieves} sieves x 4 types: "
-            f"{cpu_s / 3600:.2f} CPU-h"
+    print(f"{'case':<28} {'skin mm':>8} {'LIGGGHTS CPU s':>11}")
+    for skin in args.skins_mm or [config["tube"]["neighbor_skin_mm"]]:
+        for section in ("tube", "space"):
+            config[section]["neighbor_skin_mm"] = skin
+        with tempfile.TemporaryDirectory() as tmp:
+            t = {
+                (stage, kind): f(config, preset, pt, pairs, tmp)
+                for stage, f in (("tube", time_tube), ("space", time_space))
+                for kind, pt in (("pellet", "yellow_pellet"), ("iron_ore", "iron_ore"))
+            }
+        for (stage, kind), s in t.items():
+            print(f"{stage + ' ' + kind:<28} {skin:>8g} {s:>11.1f}")
+        per_type = {"pellet": 3, "iron_ore": 1}  # three pellet types, one iron ore
+        for method, n_pairs in (("grid", len(axis) ** 2), ("adaptive", adaptive_pairs)):
+            cpu_s = sum(per_type[k] * n_pairs * sieves * t[("tube", k)] for k in per_type)
+            print(
+                f"calibration {method:<9} {n_pairs} pairs x {sieves} sieves x 4 types: "
+                f"{cpu_s / 3600:.2f} CPU-h"
+            )
+        space_s = sum(
+            per_type[k] * len(config["space"]["sieves"]) * t[("space", k)] for k in per_type
         )
-    space_s = sum(per_type[k] * len(config["space"]["sieves"]) * t[("space", k)] for k in per_type)
-    print(f"space stage (16 cases): {space_s / 3600:.3f} CPU-h")
+        print(f"space stage (16 cases): {space_s / 3600:.3f} CPU-h")
 
 
 if __name__ == "__main__":
