@@ -100,7 +100,7 @@ def main() -> None:
     )
     adaptive_pairs = 9 + 8 * (calibration.adaptive_rounds(axis, axis) - 1)  # at most
     print(f"preset {args.preset}")
-    print(f"{'case':<28} {'skin mm':>8} {'LIGGGHTS CPU s':>11}")
+    print(f"{'case':<28} {'skin mm':>8} {'LIGGGHTS CPU s':>15}")
     for skin in args.skins_mm or [config["tube"]["neighbor_skin_mm"]]:
         for section in ("tube", "space"):
             config[section]["neighbor_skin_mm"] = skin
@@ -111,7 +111,7 @@ def main() -> None:
                 for kind, pt in (("pellet", "yellow_pellet"), ("iron_ore", "iron_ore"))
             }
         for (stage, kind), s in t.items():
-            print(f"{stage + ' ' + kind:<28} {skin:>8g} {s:>11.1f}")
+            print(f"{stage + ' ' + kind:<28} {skin:>8g} {s:>15.1f}")
         per_type = {"pellet": 3, "iron_ore": 1}  # three pellet types, one iron ore
         for method, n_pairs in (("grid", len(axis) ** 2), ("adaptive", adaptive_pairs)):
             cpu_s = sum(per_type[k] * n_pairs * sieves * t[("tube", k)] for k in per_type)
