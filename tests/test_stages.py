@@ -1,7 +1,10 @@
 """Each stage's case declared once (sievedem.stages)."""
 
+import subprocess
+import sys
 from types import SimpleNamespace
 
+import pytest
 from snakemake.iocontainers import Namedlist
 
 from sievedem import stages
@@ -43,3 +46,24 @@ def test_a_case_job_hands_its_rule_to_the_stage_run():
     }
     assert seen["stage"] is stages.PRELIMINARY_INSERTION and seen["timeout_s"] == 120
     assert seen["table"] == "results/sims/x/case.csv" and seen["planes"] is None
+
+
+@pytest.mark.parametrize("script", ["drop_test", "preliminary", "space", "tube"])
+def test_a_case_job_starts_without_heavy_imports(repo, script):
+    """A case script's own imports: 600+ jobs of a study each pay them (xarray, matplotlib,
+    trimesh and the schema validator are imported where cubes, figures and config are made)."""
+    source = (repo / "workflow/scripts" / f"{script}.py").read_text()
+    imports = "\n".join(
+        line for line in source.splitlines() if line.startswith(("import ", "from "))
+    )
+    proc = subprocess.run(
+        [sys.executable, "-X", "importtime", "-c", imports], capture_output=True, text=True
+    )
+    assert proc.returncode == 0, proc.stderr
+    imported = {
+        line.rsplit("|", 1)[1].strip().split(".")[0]
+        for line in proc.stderr.splitlines()
+        if line.startswith("import time:")
+    }
+    assert "sievedem" in imported
+    assert not imported & {"xarray", "matplotlib", "trimesh", "pyvista", "scipy", "jsonschema"}

@@ -6,10 +6,12 @@ import hashlib
 import json
 import re
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import jsonschema
 import yaml
+
+if TYPE_CHECKING:  # imported where it validates: a case job reads config helpers only
+    import jsonschema
 
 _YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml: 10x faster
 
@@ -85,7 +87,9 @@ def _whole_number_floats(config: dict, validator) -> None:
     strict = validator.TYPE_CHECKER.redefine(
         "integer", lambda _checker, v: isinstance(v, int) and not isinstance(v, bool)
     )
-    cls = jsonschema.validators.extend(type(validator), type_checker=strict)
+    from jsonschema.validators import extend
+
+    cls = extend(type(validator), type_checker=strict)
     for error in cls(validator.schema).iter_errors(config):
         v = error.instance
         if (
@@ -128,8 +132,10 @@ def _range_checks(config: dict) -> list[str]:
 
 def validate_config(config: dict, schema_path: str | Path) -> dict:
     """Validate `config` in place (defaults filled) or raise ConfigError, one line per problem."""
+    from jsonschema.validators import validator_for
+
     schema = yaml.load(Path(schema_path).read_text(), Loader=_YAML_LOADER)
-    validator = _filling_defaults(jsonschema.validators.validator_for(schema))(schema)
+    validator = _filling_defaults(validator_for(schema))(schema)
     _whole_number_floats(config, validator)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
     problems = [format_error(e) for e in errors] or _preset_grid(config) or _range_checks(config)
@@ -150,7 +156,9 @@ def _filling_defaults(validator_class):
                     instance.setdefault(name, sub["default"])
         yield from check_properties(validator, props, instance, schema)
 
-    return jsonschema.validators.extend(validator_class, {"properties": properties})
+    from jsonschema.validators import extend
+
+    return extend(validator_class, {"properties": properties})
 
 
 def wildcard(value) -> str:
