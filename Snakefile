@@ -4,10 +4,11 @@ import sys
 
 from snakemake.utils import min_version
 
-from sievedem import archive
+from sievedem import archive, scheduler
 from sievedem.config import ConfigError, validate_config
 
 min_version("9.0")
+scheduler.coalesce_wakeups()  # one timed wake-up at a time (sievedem/scheduler.py)
 
 
 configfile: "config/config.yaml"
