@@ -43,6 +43,7 @@ wildcard_constraints:
 
 rule sieve:
     localrule: True  # light work: never sent to a cluster
+    priority: 2  # before the cases that wait on it (Snakemake does not pass priorities up)
     output:
         stl=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
         areas=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.csv",
@@ -76,6 +77,7 @@ rule sieve_open_areas:
 
 rule sieve_box:
     localrule: True  # light work: never sent to a cluster
+    priority: 2
     output:
         **SIEVE_BOX,
     params:
@@ -88,6 +90,7 @@ rule sieve_box:
 
 rule tube_rig:
     localrule: True  # light work: never sent to a cluster
+    priority: 2
     output:
         **TUBE_RIG,
         planes=f"{GEO}/experiment/planes.json",
@@ -100,6 +103,7 @@ rule tube_rig:
 
 rule zero_g_chamber:
     localrule: True  # light work: never sent to a cluster
+    priority: 2
     output:
         **CHAMBER,
         planes=f"{GEO}/space/planes.json",
@@ -112,6 +116,7 @@ rule zero_g_chamber:
 
 rule iron_ore_particles:
     localrule: True  # light work: never sent to a cluster
+    priority: 2
     input:
         table19=thesis_data("table19_bounding_spheres"),
     output:

@@ -43,6 +43,7 @@ rule tube_case:
 
 checkpoint calibration_round:
     localrule: True  # light work: never sent to a cluster
+    priority: 2  # the calibration's critical path: each round waits on this
     input:
         plans=lambda wc: calibration_plans(wc.method, wc.particle_type, int(wc.round)),
         cases=lambda wc: calibration_cases(wc.method, wc.particle_type, int(wc.round)),
@@ -68,6 +69,7 @@ checkpoint calibration_round:
 
 rule calibration_search:
     localrule: True  # light work: never sent to a cluster
+    priority: 2
     input:
         plans=lambda wc: calibration_plans(wc.method, wc.particle_type, CAL_ROUNDS[wc.method]),
         cases=lambda wc: calibration_cases(wc.method, wc.particle_type, CAL_ROUNDS[wc.method]),
@@ -86,6 +88,7 @@ rule calibration_search:
 
 rule calibration_cube:
     localrule: True  # light work: never sent to a cluster
+    priority: 2
     input:
         searches=unless_archived([os.path.join(CAL_DIR, "runs.csv").format(
                                       method=m, particle_type=pt)
@@ -105,6 +108,7 @@ rule calibration_cube:
 
 checkpoint calibration_best:
     localrule: True  # light work: never sent to a cluster
+    priority: 2
     input:
         cube="results/cubes/calibration.nc",
         table10=thesis_data("table10_best_parameters"),
