@@ -114,6 +114,52 @@ def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, 
     assert preliminary.box_offset(lab_params, 1 / 64)[2] == pytest.approx(0.0283)  # a quarter
 
 
+@pytest.mark.liggghts
+def test_in_the_box_frame_a_free_sphere_moves_as_seen_from_the_stroking_box(tmp_path):
+    """Real LIGGGHTS, no contact: the box strokes X(t) = A sin(w t) along 45 deg, so a sphere
+    moving freely at v in the lab is, seen from the box, at r0 + v t - A sin(w t). In the box's
+    frame (the rendered stroke lines, the box's start speed A w taken off) it must be there."""
+    from conftest import liggghts_preamble
+    from sievedem import liggghts
+
+    amplitude = np.array([1.0, 0.0, 1.0]) * 0.0283 / math.sqrt(2)
+    period, dt, steps = 1 / 16, 5e-6, 5000  # 0.025 s: 0.4 strokes
+    w = 2 * math.pi / period
+    v_lab = np.array([0.3, 0.0, -0.5])
+    v0 = v_lab - amplitude * w
+    script = "\n".join(
+        [
+            *liggghts_preamble("-0.5 0.5 -0.5 0.5 -0.5 0.5", 1),
+            "neighbor 0.002 bin",
+            "fix m1 all property/global youngsModulus peratomtype 5e6",
+            "fix m2 all property/global poissonsRatio peratomtype 0.3",
+            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
+            "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
+            "pair_style gran model hertz tangential history",
+            "pair_coeff * *",
+            f"timestep {dt}",
+            "fix gravity all gravity 0.0 vector 0.0 0.0 -1.0",
+            "create_atoms 1 single 0.0 0.0 0.0 units box",
+            "set atom 1 diameter 0.002 density 2500",
+            f"velocity all set {v0[0]} {v0[1]} {v0[2]} units box",
+            "fix integrate all nve/sphere",
+            preliminary.stroke_motion("box", amplitude, period),
+            "variable x equal x[1]",
+            "variable z equal z[1]",
+            "thermo_style custom step atoms v_x v_z",
+            "thermo 1000",
+            f"run {steps}",
+        ]
+    )
+    log = tmp_path / "liggghts.log"
+    liggghts.run_case("free-sphere", tmp_path / "run", script, stdout_log=log, expected_bodies=1)
+    last = liggghts.parse_thermo(log.read_text())[-1]
+    t = steps * dt
+    expected = v_lab * t - amplitude * math.sin(w * t)
+    assert [last["x"], last["z"]] == pytest.approx([expected[0], expected[2]], abs=2e-6)
+    assert abs(expected[0] - v_lab[0] * t) > 0.01  # the stroke's part is what is checked
+
+
 def test_the_insertion_sweep_pools_the_first_stroke_share_and_marks_the_choice(config, tmp_path):
     sweep = config["preliminary_insertion_sweep"]
     grid = preliminary.insertion_sweep_grid(sweep, 1)
