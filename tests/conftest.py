@@ -84,3 +84,15 @@ def liggghts_preamble(domain: str, n_types: int) -> list[str]:
         f"region domain block {domain} units box",
         f"create_box {n_types} domain",
     ]
+
+
+# one particle type of soft spheres (E 5 MPa) and the granular pair style, for checks that need
+# a material but test something else
+ONE_MATERIAL = [
+    "fix m1 all property/global youngsModulus peratomtype 5e6",
+    "fix m2 all property/global poissonsRatio peratomtype 0.3",
+    "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
+    "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
+    "pair_style gran model hertz tangential history",
+    "pair_coeff * *",
+]

@@ -6,7 +6,7 @@ import pytest
 import trimesh
 import yaml
 
-from conftest import liggghts_preamble
+from conftest import ONE_MATERIAL, liggghts_preamble
 from sievedem import geometry, iron_ore
 from sievedem.geometry import GeometryError
 
@@ -263,12 +263,7 @@ def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
     script = "\n".join(
         [
             *liggghts_preamble(f"{lo[0]} {hi[0]} {lo[1]} {hi[1]} {lo[2]} {hi[2]}", 1),
-            "fix m1 all property/global youngsModulus peratomtype 5e6",
-            "fix m2 all property/global poissonsRatio peratomtype 0.3",
-            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
-            "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
-            "pair_style gran model hertz tangential history",
-            "pair_coeff * *",
+            *ONE_MATERIAL,
             "timestep 1e-5",
             *lines,
             "thermo_style custom step atoms",

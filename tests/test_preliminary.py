@@ -119,7 +119,7 @@ def test_in_the_box_frame_a_free_sphere_moves_as_seen_from_the_stroking_box(tmp_
     """Real LIGGGHTS, no contact: the box strokes X(t) = A sin(w t) along 45 deg, so a sphere
     moving freely at v in the lab is, seen from the box, at r0 + v t - A sin(w t). In the box's
     frame (the rendered stroke lines, the box's start speed A w taken off) it must be there."""
-    from conftest import liggghts_preamble
+    from conftest import ONE_MATERIAL, liggghts_preamble
     from sievedem import liggghts
 
     amplitude = np.array([1.0, 0.0, 1.0]) * 0.0283 / math.sqrt(2)
@@ -131,12 +131,7 @@ def test_in_the_box_frame_a_free_sphere_moves_as_seen_from_the_stroking_box(tmp_
         [
             *liggghts_preamble("-0.5 0.5 -0.5 0.5 -0.5 0.5", 1),
             "neighbor 0.002 bin",
-            "fix m1 all property/global youngsModulus peratomtype 5e6",
-            "fix m2 all property/global poissonsRatio peratomtype 0.3",
-            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
-            "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
-            "pair_style gran model hertz tangential history",
-            "pair_coeff * *",
+            *ONE_MATERIAL,
             f"timestep {dt}",
             "fix gravity all gravity 0.0 vector 0.0 0.0 -1.0",
             "create_atoms 1 single 0.0 0.0 0.0 units box",
