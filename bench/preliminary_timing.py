@@ -1,11 +1,14 @@
 """Benchmark: thesis-fidelity preliminary cases (flat square sieve, 45 deg) at N = 200, 600, 1800.
 
-Prints each case's LIGGGHTS wall time, steps per second and the overhead outside LIGGGHTS
-(rendering, parsing, bookkeeping), then projects the CPU-hours of the whole 168-case grid from
-the cost per triangle-step measured here and each sieve's triangle count. Run after the
-geometry exists (`snakemake -j2 results/tables/sieve_open_areas.csv`):
+Prints each case's LIGGGHTS wall and CPU time, steps per second and the overhead outside
+LIGGGHTS (rendering, parsing, bookkeeping), then projects the CPU-hours of the whole 168-case
+grid from the cost per triangle-step measured here and each sieve's triangle count.
+`--sieve` picks another sieve (e.g. circular_extruded); `--skins-mm` repeats every case at each
+neighbour skin (the config's own when not given; numerical only, so it is chosen where the
+cases cost least). Run after the geometry exists
+(`snakemake -j2 results/tables/sieve_open_areas.csv`):
 
-    .venv/bin/python bench/preliminary_timing.py [--preset thesis] [--angle 45]
+    .venv/bin/python bench/preliminary_timing.py [--preset thesis] [--angle 45] [--skins-mm 1 2]
 """
 
 from __future__ import annotations
@@ -28,7 +31,10 @@ def main() -> None:
     parser.add_argument("--preset", default="thesis")
     parser.add_argument("--angle", default="45")
     parser.add_argument("--counts", default="200,600,1800")
+    parser.add_argument("--sieve", default="square_flat", help="<shape>_<flat|extruded>")
+    parser.add_argument("--skins-mm", type=float, nargs="+")
     args = parser.parse_args()
+    shape, sieve_config = args.sieve.split("_")
     config = yaml.safe_load((REPO / "config/config.yaml").read_text())
     preset = dict(config["presets"][args.preset], fidelity=args.preset)
     geo = REPO / "results/geometry/preliminary"
@@ -41,48 +47,52 @@ def main() -> None:
     }
     meshes = {
         "box.stl": geo / "box.stl",
-        "sieve.stl": geo / "sieve_square_flat.stl",
-        "counting_plane.stl": geo / "counting_plane_flat.stl",
+        "sieve.stl": geo / f"sieve_{args.sieve}.stl",
+        "counting_plane.stl": geo / f"counting_plane_{sieve_config}.stl",
     }
-    square = int(triangles.query("shape == 'square' and config == 'flat'").n_triangles.item())
-    print(f"preset {args.preset}, flat square sieve ({square} triangles), {args.angle} deg")
-    print(f"{'N':>6} {'LIGGGHTS s':>11} {'steps/s':>9} {'overhead s':>11}")
+    own = triangles.query("shape == @shape and config.str.startswith(@sieve_config)")
+    n_triangles = int(own.n_triangles.iloc[0])
+    print(f"preset {args.preset}, {args.sieve} sieve ({n_triangles} triangles), {args.angle} deg")
+    print(
+        f"{'skin mm':>7} {'N':>6} {'LIGGGHTS s':>11} {'CPU s':>7} {'steps/s':>9} {'overhead s':>11}"
+    )
     per_count = {}
+    skins = args.skins_mm or [config["preliminary"]["neighbor_skin_mm"]]
     with tempfile.TemporaryDirectory() as tmp:
-        for n in args.counts.split(","):
+        for skin, n in ((skin, n) for skin in skins for n in args.counts.split(",")):
             wc = {
-                "shape": "square",
-                "sieve_config": "flat",
+                "shape": shape,
+                "sieve_config": sieve_config,
                 "n_particles": n,
                 "stroke_angle_deg": args.angle,
                 "replicate": "0",
             }
-            params = preliminary.case_params(
-                config["preliminary"], config["materials"], box, preset, wc
-            )
+            prelim = dict(config["preliminary"], neighbor_skin_mm=skin)
+            params = preliminary.case_params(prelim, config["materials"], box, preset, wc)
             start = time.perf_counter()
             row = preliminary.run(
                 wildcards=wc,
                 params=params,
                 template=REPO / "workflow/templates/preliminary.liggghts",
                 files=meshes,
-                case_dir=Path(tmp) / n,
-                table=Path(tmp) / f"{n}.csv",
-                log=Path(tmp) / f"{n}.log",
+                case_dir=Path(tmp) / f"{skin}_{n}",
+                table=Path(tmp) / f"{skin}_{n}.csv",
+                log=Path(tmp) / f"{skin}_{n}.log",
                 fidelity=args.preset,
                 allow_invalid=True,
             )
             total = time.perf_counter() - start
             per_count[int(n)] = row["wall_time_s"]
             print(
-                f"{n:>6} {row['wall_time_s']:>11.1f} {row['steps_per_s']:>9.0f} "
-                f"{total - row['wall_time_s']:>11.2f}"
+                f"{skin:>7} {n:>6} {row['wall_time_s']:>11.1f} {row['cpu_time_s']:>7.1f} "
+                f"{row['steps_per_s']:>9.0f} {total - row['wall_time_s']:>11.2f}",
+                flush=True,
             )
     # cost scales with triangles (the moving mesh dominates): project every sieve's 21 cases
     angles = len(config["preliminary"]["stroke_angles_deg"])
     hours = (
         sum(
-            per_count[int(n)] * tri / square * angles
+            per_count[int(n)] * tri / n_triangles * angles
             for tri in triangles.groupby(["shape", "config"]).n_triangles.first()
             for n in args.counts.split(",")
         )

@@ -265,3 +265,49 @@ def test_the_input_checksum_covers_every_file_the_script_reads(tmp_path):
     geometry.save_stl(trimesh.creation.box((0.02, 0.01, 0.001)), path, "plate")
     second = liggghts.run_case("sha", tmp_path / "b", script, extra_files={"sieve.stl": path})
     assert second.input_sha256 != first.input_sha256
+
+
+def test_a_case_runs_as_an_isolated_mpi_singleton(tmp_path, monkeypatch):
+    """OpenMPI's default singleton start spawns an `orted` daemon beside every case (0.3 s of
+    its start); the runner's environment starts none, and a user's own OMPI_MCA_* still win."""
+    import threading
+    import time
+
+    import psutil
+
+    monkeypatch.setenv("OMPI_MCA_mtl", "^ofi")
+    assert liggghts._serial_env()["OMPI_MCA_mtl"] == "^ofi"
+    seen = set()
+    script = liggghts.render(BOX, params(extra="shell sleep 1"), "isolated")
+    run = threading.Thread(
+        target=liggghts.run_case,
+        args=("isolated", tmp_path / "case", script),
+        kwargs=dict(outputs=["final.dump"], stdout_log=tmp_path / "run.log", expected_bodies=2),
+    )
+    run.start()
+    while run.is_alive():
+        seen |= {p.name() for p in psutil.Process().children(recursive=True) if p.is_running()}
+        time.sleep(0.05)
+    assert "liggghts" in seen and "orted" not in seen
+
+
+def dump_frame(step, rows):
+    head = (
+        f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(rows)}\nITEM: BOX BOUNDS ff ff ff\n"
+    )
+    return head + "0 1\n0 1\n0 1\nITEM: ATOMS id x vz \n" + "".join(r + " \n" for r in rows)
+
+
+def test_dump_frames_read_every_frame_and_refuse_a_broken_row(tmp_path):
+    path = tmp_path / "track.dump"
+    path.write_text(dump_frame(0, []) + dump_frame(50, ["1 0.5 -6.26", "2 -1e-3 0"]))
+    frames = liggghts.read_dump_frames(path)
+    assert frames.to_dict("list") == {
+        "id": [1.0, 2.0],
+        "x": [0.5, -0.001],
+        "vz": [-6.26, 0.0],
+        "step": [50, 50],
+    }
+    path.write_text(dump_frame(50, ["1 0.5 -6.26", "2 -1e-3"]))
+    with pytest.raises(ValueError, match="not 3 numbers"):
+        liggghts.read_dump_frames(path)

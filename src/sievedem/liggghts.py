@@ -350,11 +350,21 @@ def job_cpu_s() -> float:
     return usage.ru_utime + usage.ru_stime + children_cpu_s()
 
 
+# OpenMPI settings for the serial singleton every case is (a user's own OMPI_MCA_* win): by
+# default its MPI_Init starts an `orted` daemon and opens the PSM transport, whose library
+# calibrates its clock by sleeping 0.2 s; 0.34 s of every start, 0.04 s without (measured)
+SINGLETON_MPI_ENV = {
+    "OMPI_MCA_ess_singleton_isolated": "1",
+    "OMPI_MCA_mtl": "^psm,psm2,ofi",
+}
+
+
 def _serial_env() -> dict:
     """The environment without SLURM's and PMI's variables: Debian's LIGGGHTS is linked with
     OpenMPI, which inside a SLURM job step tries to join it and fails ("OPAL ERROR:
     Unreachable"); without them it runs as the serial singleton every case is."""
-    return {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
+    return {**SINGLETON_MPI_ENV, **env}
 
 
 def read_massflow(path):
@@ -404,7 +414,12 @@ def read_dump_frames(path):
         i += 9 + n
     if not rows:
         return pd.DataFrame(columns=[*columns, "step"])
-    data = np.array(" ".join(rows).split(), dtype=float).reshape(len(rows), len(columns))
+    # numpy's C text parser: half the time of float() on every word (an iron-ore track, 28 MB:
+    # 0.4 s, was 0.8)
+    values = np.fromstring(" ".join(rows), sep=" ")
+    if values.size != len(rows) * len(columns):
+        raise ValueError(f"{path}: a row of the dump is not {len(columns)} numbers")
+    data = values.reshape(len(rows), len(columns))
     return pd.DataFrame(data, columns=columns).assign(step=np.array(steps))
 
 
