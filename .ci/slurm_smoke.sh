@@ -3,11 +3,9 @@
 # localhost. Installs Debian's slurm-wlm and munge if missing, starts munged, slurmctld and
 # slurmd (no systemd here), runs `snakemake --profile profiles/slurm` on a copy of the workflow
 # in DIR (default: a new temporary folder) and stops the daemons by their PIDs, whatever happens.
-# By default it runs the drop test and the space case (19 LIGGGHTS jobs, ~2 min here); the
-# tests then finish the study locally in DIR and check it. Every job starts its own Snakemake
-# inside its SLURM step (~3-4 s each), so more costs CI dearly: the drop test, tube, calibration
-# and space together (~110 jobs) took 11 min here; `SLURM_SMOKE_TARGETS=all` runs the whole
-# smoke study (~330 jobs, more than 20 min on 2 cores).
+# By default it runs the whole smoke study there (LIGGGHTS cases as SLURM jobs, 20 to a
+# job; light rules on this node); the tests then check that folder and must find nothing left
+# to run. SLURM_SMOKE_TARGETS="<files>" runs only those targets (the tests finish the rest).
 # Usage: .ci/slurm_smoke.sh [DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -78,8 +76,7 @@ mkdir -p "$work"
 for part in Snakefile workflow config resources profiles; do cp -r "$REPO/$part" "$work/"; done
 cd "$work"
 start=$(date +%s)
-targets=${SLURM_SMOKE_TARGETS:-results/cubes/drop_test.nc results/cubes/space.nc}
-[ "$targets" = all ] && targets=""
+targets=${SLURM_SMOKE_TARGETS:-}
 # shellcheck disable=SC2086  (the targets are words)
 "$REPO/.venv/bin/snakemake" --profile profiles/slurm $targets --config fidelity=smoke
 say "smoke stages through SLURM done in $(( $(date +%s) - start )) s in $work"

@@ -76,6 +76,7 @@ def run_one(job: tuple) -> dict:
         "cpu_s": cpu,
         "wall_time_s": row["wall_time_s"],
         "lost_count": row["lost_count"],
+        "oversize_below_count": row["oversize_below_count"],
     }
 
 
@@ -114,6 +115,7 @@ def main() -> None:
         retained_sd=("retained_pct", "std"),
         cpu_s=("cpu_s", "sum"),
         lost=("lost_count", "sum"),
+        oversize_below=("oversize_below_count", "sum"),
     )
     print(
         f"{args.shape} sieve, preset {args.preset}, {args.seeds} seeds per frame: "
@@ -122,7 +124,7 @@ def main() -> None:
     header = (
         f"{'config':9} {'N':>5} {'angle':>5} | {'passed lab':>12} {'passed box':>12} "
         f"{'diff':>5} | {'retained lab':>12} {'retained box':>12} {'diff':>5} | "
-        f"{'CPU lab/box':>11} {'lost':>4}"
+        f"{'CPU lab/box':>11} {'lost lab/box':>12} {'oversize below lab/box':>22}"
     )
     print(header)
     print("-" * len(header))
@@ -133,7 +135,8 @@ def main() -> None:
             f"{box.passed:6.1f} ({box.passed_sd:4.1f}) {box.passed - lab.passed:5.1f} | "
             f"{lab.retained:6.1f} ({lab.retained_sd:4.1f}) {box.retained:6.1f} "
             f"({box.retained_sd:4.1f}) {box.retained - lab.retained:5.1f} | "
-            f"{lab.cpu_s / box.cpu_s:11.2f} {int(lab.lost + box.lost):>4}"
+            f"{lab.cpu_s / box.cpu_s:11.2f} {f'{lab.lost:.0f} / {box.lost:.0f}':>12} "
+            f"{f'{lab.oversize_below:.0f} / {box.oversize_below:.0f}':>22}"
         )
 
 

@@ -34,17 +34,19 @@ def workdir(tmp_path) -> Path:
 def smoke_run(tmp_path_factory) -> Path:
     """One real `snakemake -j2 --config fidelity=smoke` of the whole DAG, shared by tests.
 
-    CI first runs the drop test and the space stage through SLURM (.ci/slurm_smoke.sh) and
-    names its folder in SIEVEDEM_SMOKE_RUN: the local run here then finishes the rest of the
-    study there and must accept every case SLURM ran (none of them is run again).
+    CI first runs the smoke study through SLURM (.ci/slurm_smoke.sh) and names its folder in
+    SIEVEDEM_SMOKE_RUN: the local run here then finishes whatever is left there and must accept
+    every case SLURM ran (none of them is run again).
     """
     done = os.environ.get("SIEVEDEM_SMOKE_RUN")
     wf = Path(done) if done else copy_workflow(tmp_path_factory.mktemp("smoke") / "wf")
+    ran = {path: path.stat().st_mtime_ns for path in wf.glob("results/sims/*/*/*.csv")}
+    assert ran or not done, f"SIEVEDEM_SMOKE_RUN={done} holds no case"
     proc = snakemake(wf, "-j2", "--config", "fidelity=smoke")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     if done:
-        for rule in ("drop_test_case", "space_case"):
-            assert f"rule {rule}:" not in proc.stdout, f"{rule} ran again after SLURM"
+        again = [str(path) for path, mtime in ran.items() if path.stat().st_mtime_ns != mtime]
+        assert not again, f"cases run again after SLURM: {again[:5]}"
         stale = stale_cubes(wf)
         assert not stale, f"SIEVEDEM_SMOKE_RUN={done} holds cubes of other code: {stale}"
     return wf
