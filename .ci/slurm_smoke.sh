@@ -3,9 +3,12 @@
 # localhost. Installs Debian's slurm-wlm and munge if missing, starts munged, slurmctld and
 # slurmd (no systemd here), runs `snakemake --profile profiles/slurm` on a copy of the workflow
 # in DIR (default: a new temporary folder) and stops the daemons by their PIDs, whatever happens.
-# By default it runs the whole smoke study there (LIGGGHTS cases as SLURM jobs, 20 to a
-# job; light rules on this node); the tests then check that folder and must find nothing left
-# to run. SLURM_SMOKE_TARGETS="<files>" runs only those targets (the tests finish the rest).
+# By default it runs the drop test and the space case (19 LIGGGHTS jobs, ~2 min here); the
+# tests then finish the study locally in DIR and must run none of those cases again.
+# SLURM_SMOKE_TARGETS=all runs the whole smoke study there, but slowly: inside a group job each
+# case is its own `srun` step starting its own Snakemake (~3 s for a 1 s case), so after 11 min
+# it had written about 150 of its cases' tables where the local smoke study takes 5.2 min in all
+# (measured 2026-12-15).
 # Usage: .ci/slurm_smoke.sh [DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -76,7 +79,8 @@ mkdir -p "$work"
 for part in Snakefile workflow config resources profiles; do cp -r "$REPO/$part" "$work/"; done
 cd "$work"
 start=$(date +%s)
-targets=${SLURM_SMOKE_TARGETS:-}
+targets=${SLURM_SMOKE_TARGETS:-results/cubes/drop_test.nc results/cubes/space.nc}
+[ "$targets" = all ] && targets=""
 # shellcheck disable=SC2086  (the targets are words)
 "$REPO/.venv/bin/snakemake" --profile profiles/slurm $targets --config fidelity=smoke
 say "smoke stages through SLURM done in $(( $(date +%s) - start )) s in $work"
