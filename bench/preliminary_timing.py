@@ -14,6 +14,7 @@ cases cost least). Run after the geometry exists
 from __future__ import annotations
 
 import argparse
+import itertools
 import tempfile
 import time
 from pathlib import Path
@@ -59,7 +60,7 @@ def main() -> None:
     per_count = {}
     skins = args.skins_mm or [config["preliminary"]["neighbor_skin_mm"]]
     with tempfile.TemporaryDirectory() as tmp:
-        for skin, n in ((skin, n) for skin in skins for n in args.counts.split(",")):
+        for skin, n in itertools.product(skins, args.counts.split(",")):
             wc = {
                 "shape": shape,
                 "sieve_config": sieve_config,
@@ -82,7 +83,7 @@ def main() -> None:
                 allow_invalid=True,
             )
             total = time.perf_counter() - start
-            per_count[int(n)] = row["wall_time_s"]
+            per_count[skin, int(n)] = row["wall_time_s"]
             print(
                 f"{skin:>7} {n:>6} {row['wall_time_s']:>11.1f} {row['cpu_time_s']:>7.1f} "
                 f"{row['steps_per_s']:>9.0f} {total - row['wall_time_s']:>11.2f}",
@@ -90,18 +91,20 @@ def main() -> None:
             )
     # cost scales with triangles (the moving mesh dominates): project every sieve's 21 cases
     angles = len(config["preliminary"]["stroke_angles_deg"])
-    hours = (
-        sum(
-            per_count[int(n)] * tri / n_triangles * angles
-            for tri in triangles.groupby(["shape", "config"]).n_triangles.first()
-            for n in args.counts.split(",")
+    counts = [int(n) for n in args.counts.split(",")]
+    for skin in skins:
+        hours = (
+            sum(
+                per_count[skin, n] * tri / n_triangles * angles
+                for tri in triangles.groupby(["shape", "config"]).n_triangles.first()
+                for n in counts
+            )
+            / 3600
         )
-        / 3600
-    )
-    print(
-        f"projected CPU-hours of the grid (8 sieves x {len(per_count)} counts x {angles} angles,"
-        f" cost ~ triangles): {hours:.2f}"
-    )
+        print(
+            f"skin {skin} mm: projected CPU-hours of the grid (8 sieves x {len(counts)} counts x "
+            f"{angles} angles, cost ~ triangles): {hours:.2f}"
+        )
 
 
 if __name__ == "__main__":

@@ -2,13 +2,15 @@
 
 import pytest
 
+from conftest import ONE_MATERIAL
 from sievedem import liggghts
 from sievedem.liggghts import LiggghtsError
 
 pytestmark = pytest.mark.liggghts
 
 # A tiny real case: spheres in a closed box, gravity off; `{{speed}}` sets how they move.
-BOX = """
+BOX = (
+    """
 atom_style sphere
 atom_modify map array
 boundary f f f
@@ -19,12 +21,9 @@ region domain block 0 0.02 0 0.02 0 0.02 units box
 create_box 1 domain
 neighbor 0.001 bin
 neigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype 5e6
-fix m2 all property/global poissonsRatio peratomtype 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
+"""
+    + "\n".join(ONE_MATERIAL)
+    + """
 timestep 1e-5
 create_atoms 1 single 0.005 0.01 0.01 units box
 create_atoms 1 single 0.015 0.01 0.01 units box
@@ -38,6 +37,7 @@ thermo_modify lost ignore norm no
 run {{steps}}
 write_dump all custom final.dump id x y z
 """
+)
 
 
 def params(**kw):
@@ -270,6 +270,7 @@ def test_the_input_checksum_covers_every_file_the_script_reads(tmp_path):
 def test_a_case_runs_as_an_isolated_mpi_singleton(tmp_path, monkeypatch):
     """OpenMPI's default singleton start spawns an `orted` daemon beside every case (0.3 s of
     its start); the runner's environment starts none, and a user's own OMPI_MCA_* still win."""
+    import contextlib
     import threading
     import time
 
@@ -286,7 +287,9 @@ def test_a_case_runs_as_an_isolated_mpi_singleton(tmp_path, monkeypatch):
     )
     run.start()
     while run.is_alive():
-        seen |= {p.name() for p in psutil.Process().children(recursive=True) if p.is_running()}
+        for child in psutil.Process().children(recursive=True):
+            with contextlib.suppress(psutil.NoSuchProcess):  # it may end while we look
+                seen.add(child.name())
         time.sleep(0.05)
     assert "liggghts" in seen and "orted" not in seen
 
