@@ -4,7 +4,8 @@
 #     `chromium` (to look at the HTML report headless), unless already there;
 #  2. a virtual environment (.venv, or $SIEVEDEM_VENV), created once and then reused;
 #  3. the sievedem package with its test tools, installed into it (editable), at the versions
-#     pinned in constraints.txt (those of the published run; `pip freeze` in its archive).
+#     pinned in constraints.txt (those of the published run; `pip freeze` in its archive);
+#  4. the SLURM executor plugins, into $VENV/slurm-plugins (for tools/snakemake-slurm).
 set -euo pipefail
 cd "$(dirname "$0")"
 VENV=${SIEVEDEM_VENV:-.venv}
@@ -50,4 +51,17 @@ fi
 say "installing sievedem and its dependencies into $VENV"
 "$VENV/bin/python" -m pip install -q --disable-pip-version-check -c constraints.txt -e '.[test]' \
   || fail "pip could not install sievedem (see the messages above)"
+# The SLURM executor plugins go to a folder of their own, on the path only of cluster runs
+# (tools/snakemake-slurm): Snakemake imports every installed executor plugin at each start, and
+# this one imports pandas, 0.4 s of every `snakemake` call. Their other dependencies come with
+# Snakemake.
+if "$VENV/bin/python" -m pip show -q snakemake-executor-plugin-slurm 2>/dev/null; then
+  say "moving the SLURM executor plugins out of $VENV's site-packages (an older set-up had them there)"
+  "$VENV/bin/python" -m pip uninstall -q -y snakemake-executor-plugin-slurm \
+    snakemake-executor-plugin-slurm-jobstep
+fi
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check -c constraints.txt --no-deps \
+  --upgrade --target "$VENV/slurm-plugins" snakemake-executor-plugin-slurm \
+  snakemake-executor-plugin-slurm-jobstep \
+  || fail "pip could not install the SLURM executor plugins into $VENV/slurm-plugins"
 say "done: snakemake $("$VENV/bin/snakemake" --version), sievedem $("$VENV/bin/python" -c 'import sievedem; print(sievedem.__version__)')"

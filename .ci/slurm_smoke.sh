@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CI: smoke-study stages through `--executor slurm` on a real one-node SLURM cluster on
 # localhost. Installs Debian's slurm-wlm and munge if missing, starts munged, slurmctld and
-# slurmd (no systemd here), runs `snakemake --profile profiles/slurm` on a copy of the workflow
+# slurmd (no systemd here), runs `tools/snakemake-slurm` (Snakemake with the cluster profile) on a copy of the workflow
 # in DIR (default: a new temporary folder) and stops the daemons by their PIDs, whatever happens.
 # By default it runs the drop test and the space case (19 LIGGGHTS jobs, ~2 min here); the
 # tests then finish the study locally in DIR and must run none of those cases again.
@@ -82,6 +82,6 @@ start=$(date +%s)
 targets=${SLURM_SMOKE_TARGETS:-results/cubes/drop_test.nc results/cubes/space.nc}
 [ "$targets" = all ] && targets=""
 # shellcheck disable=SC2086  (the targets are words)
-"$REPO/.venv/bin/snakemake" --profile profiles/slurm $targets --config fidelity=smoke
+"$REPO/tools/snakemake-slurm" $targets --config fidelity=smoke
 say "smoke stages through SLURM done in $(( $(date +%s) - start )) s in $work"
 test -s results/cubes/space.nc && test -s results/cubes/drop_test.nc

@@ -5,7 +5,7 @@ import sys
 from types import SimpleNamespace
 
 import pytest
-from snakemake.iocontainers import Namedlist
+from snakemake.io import Namedlist
 
 from sievedem import stages
 

@@ -8,11 +8,15 @@ sub-grid first, then the neighbours of the best pairs at half the spacing, round
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 
 from sievedem.config import wildcard
 from sievedem.theory import deviation_pct
+
+if TYPE_CHECKING:  # the Snakefile plans cases with this module: pandas is imported where used
+    import pandas as pd
 
 
 def grid_values(low: float, high: float, points: int) -> list[float]:
@@ -27,6 +31,8 @@ def objectives(runs: pd.DataFrame, experiment: dict) -> pd.DataFrame:
     experiment's batch efficiency (%). Pairs not run on every sieve are left out; a pair with a
     diverged case (dem_passed_pct NaN) has NaN objectives and is never the best.
     """
+    import pandas as pd
+
     sieves = set(experiment)
     rows = []
     for (e, mu), group in runs.groupby(["restitution", "friction"]):
@@ -145,6 +151,8 @@ def plan(
     with `confirm["replicates"]` seeds in all: 50 pellets give about +-7 pp alone, so the choice
     among close rivals is made on pooled counts.
     """
+    import pandas as pd
+
     if round_number == search_rounds(method, axis_e, axis_mu):
         ranked = evaluated.dropna(subset=["max_deviation_pct"])
         leaders = ranked.sort_values(["max_deviation_pct", "mean_abs_diff_pp"])
@@ -161,6 +169,8 @@ def plan(
 def read_plans(paths) -> pd.DataFrame:
     """The pairs of a search's rounds so far: restitution, friction, the round a pair was first
     run in and the most replicates any round asked for it."""
+    import pandas as pd
+
     columns = ["restitution", "friction", "round", "replicates"]
     plans = pd.concat([pd.read_csv(p)[columns] for p in paths], ignore_index=True)
     return plans.groupby(["restitution", "friction"], as_index=False, sort=False).agg(
@@ -171,6 +181,8 @@ def read_plans(paths) -> pd.DataFrame:
 def read_runs(case_csvs) -> pd.DataFrame:
     """Tube case tables pooled over replicates: restitution, friction, sieve, passed_count,
     n_released, n_cases, dem_passed_pct, liggghts_version."""
+    import pandas as pd
+
     cases = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
     if "lost_spheres" not in cases:
         cases["lost_spheres"] = 0
@@ -199,6 +211,7 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
     the simulated efficiency and the objective over the grid (NaN where no method ran a pair),
     which pairs each method ran, and each method's best pair. `experiment` maps particle type to
     {sieve: batch %}."""
+    import pandas as pd
     import xarray as xr
 
     from sievedem import cube
@@ -313,6 +326,8 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
 def best_table(ds, table10: pd.DataFrame) -> pd.DataFrame:
     """`calibration_best.csv`: each method's best pair per particle type beside Table 10, and
     whether it is the grid's optimum where both methods ran."""
+    import pandas as pd
+
     rows = []
     for method in ds.search_method.values:
         for pt in ds.particle_type.values:
@@ -344,6 +359,8 @@ def best_table(ds, table10: pd.DataFrame) -> pd.DataFrame:
 
 def _best_rows(best_csv, method: str) -> pd.DataFrame:
     """`calibration_best.csv`'s rows for `method`."""
+    import pandas as pd
+
     table = pd.read_csv(best_csv)
     return table[table.method == method]
 

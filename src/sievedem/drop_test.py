@@ -7,11 +7,14 @@ the pellets: it checks the contact model and the runner with the real simulator.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from sievedem import stages, theory
+
+if TYPE_CHECKING:  # the Snakefile imports this module: pandas is imported where used
+    import pandas as pd
 
 (TRACE,) = stages.DROP_TEST.outputs
 
@@ -57,6 +60,7 @@ def rebound_height(trace: pd.DataFrame, radius_m: float) -> float:
 
 def run(*, params: dict, **case) -> dict:
     """Run one drop in LIGGGHTS (`stages.run_case`'s arguments) and write its one-row result."""
+    import pandas as pd
 
     def parse(name: str, folder: Path, params: dict, result) -> dict:
         trace = pd.read_csv(folder / TRACE, sep=r"\s+")
@@ -84,6 +88,7 @@ COLUMNS = [
 
 def assemble(case_csvs: list[str], fidelity: str, section: dict):
     """`results/cubes/drop_test.nc`: restitution set and measured per particle type."""
+    import pandas as pd
     import xarray as xr
 
     from sievedem import cube

@@ -12,16 +12,16 @@ an aperture exactly when the sieve's cut size says it should.
 
 from __future__ import annotations
 
-# trimesh, shapely and triangle are imported where they are used: the Snakefile imports this
-# module for the sieve specs and layout checks, and should not pay for the meshing libraries
+# trimesh, shapely, triangle and pandas are imported where they are used: the Snakefile
+# imports this module for the sieve specs and layout checks, and should not pay for them
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 if TYPE_CHECKING:
+    import pandas as pd
     import trimesh
 
 from sievedem.io import atomic_path, write_table
@@ -627,6 +627,8 @@ def half_cylinder_end(x_end: float, h: float, segments: int) -> trimesh.Trimesh:
 
 def write_sieve(spec: dict, placement: dict, stl_path, areas_csv, fidelity: str) -> None:
     """One sieve: its STL in its rig's frame and its open-area row(s)."""
+    import pandas as pd
+
     mesh, rows = build_sieve(spec)
     mesh = placed(mesh, np.asarray(placement["rotation"]), placement["offset_mm"])
     save_stl(mesh, stl_path, spec["name"])
@@ -652,6 +654,8 @@ def open_area_table(area_csvs, thesis: dict) -> pd.DataFrame:
 
     `thesis` maps table name (table02 ... table12) to its DataFrame.
     """
+    import pandas as pd
+
     ours = pd.concat([pd.read_csv(p) for p in area_csvs], ignore_index=True)
     reference = pd.concat(
         [

@@ -8,8 +8,10 @@ import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import pandas as pd
+if TYPE_CHECKING:  # a type only: importing pandas costs every Snakemake start 0.2 s
+    import pandas as pd
 
 
 @contextmanager

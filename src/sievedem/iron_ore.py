@@ -11,9 +11,12 @@ Bounding spheres, as this pipeline defines them (Table 19's words, made exact):
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # the Snakefile imports this module for its file names; pandas is imported
+    import pandas as pd  # where a table is built
 
 from sievedem.io import atomic_path
 
@@ -145,6 +148,8 @@ def write_multisphere(spheres_mm: np.ndarray, scale: float, path) -> None:
 
 def particle_table(iron_ore: dict, table19: pd.DataFrame) -> pd.DataFrame:
     """One row per template and scale: spheres, bounding spheres (ours and Table 19's), volume."""
+    import pandas as pd
+
     printed = table19.set_index(["particle", "scale"])
     rows = []
     for number, template in enumerate(iron_ore["templates"], start=1):
@@ -180,6 +185,8 @@ def write_templates(iron_ore: dict, table19_csv, probability: dict, outputs, fid
     `outputs` (the rule's named outputs): multisphere (files named by `multisphere_name`),
     particles, probabilities, ranges.
     """
+    import pandas as pd
+
     from sievedem import theory
     from sievedem.io import write_table
 

@@ -9,12 +9,15 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from sievedem import liggghts, stages
 from sievedem.config import wildcard
+
+if TYPE_CHECKING:  # the Snakefile imports this module: pandas is imported where used
+    import pandas as pd
 
 STAGE = stages.PRELIMINARY.name
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26
@@ -189,6 +192,8 @@ def insertion_sweep_tables(case_csvs, target_pct, chosen_speed_m_s):
     of the cases' shares would weigh noise); `first_stroke_share_case_mean_pct` is that mean,
     for comparison. `in_target` says whether the pooled share lies in `target_pct`.
     """
+    import pandas as pd
+
     cases = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
     first = cases.passed_count_by_stroke.map(lambda v: json.loads(v)[0])
     cases["first_stroke_count"] = first
@@ -362,6 +367,7 @@ def _lists(table: pd.DataFrame, coords: dict, column: str) -> np.ndarray:
 
 def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: dict, section: dict):
     """`results/cubes/preliminary.nc` (an xarray Dataset) from the case tables and Appendix E."""
+    import pandas as pd
     import xarray as xr
 
     from sievedem import cube

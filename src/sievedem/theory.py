@@ -6,10 +6,12 @@ Lengths may be in any one unit (the equations are ratios); angles are in degrees
 from __future__ import annotations
 
 import math
-
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from sievedem.stats import wilson_interval
+
+if TYPE_CHECKING:  # pandas is imported where a table is built: config checks need only the
+    import pandas as pd  # equations, and pandas costs every Snakemake start 0.2 s
 
 SHAPES = ("square", "rectangular", "circular", "oval")
 
@@ -119,6 +121,8 @@ def probability_pct(shape: str, particle_mm: float, p: dict) -> float:
 
 def probability_table(p: dict) -> pd.DataFrame:
     """Section 2.3.5: the probability of a d_p sphere through each aperture shape (Eq. 2-5)."""
+    import pandas as pd
+
     return pd.DataFrame(
         {
             "shape": shape,
@@ -142,6 +146,8 @@ def rayleigh_inputs(particle_types: dict) -> dict:
 
 def rayleigh_table(rayleigh: dict, particle_types: dict) -> pd.DataFrame:
     """Eq. 10 for the preliminary sphere (Section 2.2.4) and each particle type (Table 9)."""
+    import pandas as pd
+
     cases = {"preliminary_sphere": rayleigh["preliminary_sphere"], **particle_types}
     g = rayleigh["shear_modulus_pa"]
     return pd.DataFrame(
@@ -164,6 +170,8 @@ def bounding_sphere_probabilities(spheres: pd.DataFrame, p: dict) -> pd.DataFram
 
     `spheres` has columns particle, scale, min_sphere_mm, max_sphere_mm.
     """
+    import pandas as pd
+
     rows = [
         {
             "particle": int(r.particle),
@@ -191,6 +199,8 @@ def thesis_bounding_spheres(table19: pd.DataFrame) -> pd.DataFrame:
 
 def table20_from_table19(table19_csv, p: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The thesis's Table 20 (withheld in our copy) and its ranges, from its Table 19."""
+    import pandas as pd
+
     spheres = thesis_bounding_spheres(pd.read_csv(table19_csv))
     probabilities = bounding_sphere_probabilities(spheres, p)
     return probabilities, bounding_sphere_ranges(probabilities)
@@ -198,6 +208,8 @@ def table20_from_table19(table19_csv, p: dict) -> tuple[pd.DataFrame, pd.DataFra
 
 def bounding_sphere_ranges(probabilities: pd.DataFrame) -> pd.DataFrame:
     """Per sieve, the probability range over every particle, scale and orientation."""
+    import pandas as pd
+
     grouped = probabilities.groupby("sieve", sort=False)
     return pd.DataFrame(
         {
@@ -214,6 +226,8 @@ def experiment_efficiency_table(
 
     The batch mean and its 95% Wilson interval come from the raw counts of the three drops.
     """
+    import pandas as pd
+
     rows = []
     for (particle_type, sieve), runs in drops.groupby(["particle_type", "sieve"], sort=False):
         runs = runs.sort_values("run")

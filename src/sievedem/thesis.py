@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+import csv
+
+from sievedem.config import wildcard
+
 
 def table10_parameters(table10_csv) -> dict:
-    """Table 10's calibrated (restitution, friction) per particle type, as wildcard strings."""
-    import pandas as pd
+    """Table 10's calibrated (restitution, friction) per particle type, as wildcard strings.
 
-    t = pd.read_csv(table10_csv).set_index("particle_type")
-    return {pt: (f"{r.restitution:g}", f"{r.friction:g}") for pt, r in t.iterrows()}
+    Read with `csv`, not pandas: the Snakefile needs it to plan, and pandas would cost every
+    Snakemake start 0.2 s."""
+    with open(table10_csv, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {
+        r["particle_type"]: (wildcard(float(r["restitution"])), wildcard(float(r["friction"])))
+        for r in rows
+    }
 
 
 def experiment_counts(table13_csv, drops_csv, tube: dict) -> dict:

@@ -1,7 +1,5 @@
 # Helpers shared by every stage: the fidelity preset and the thesis's reference data.
 
-import pandas as pd
-
 from sievedem import io
 from sievedem.config import canonical, preset
 
