@@ -1,4 +1,4 @@
-# Cluster runs with snakemake-executor-plugin-slurm: `.venv/bin/snakemake --profile profiles/slurm`.
+# Cluster runs with snakemake-executor-plugin-slurm: `tools/snakemake-slurm` (this profile).
 # Only LIGGGHTS cases go to SLURM, bundled 20 to a SLURM job (one Snakemake group job each: a
 # 1-CPU case of 1-20 s is not worth a job of its own); cubes, tables, figures and geometry run
 # on the submitting node (`localrule: True` on each such rule). Resources per case from the benchmarks in
