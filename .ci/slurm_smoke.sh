@@ -1,14 +1,12 @@
 #!/usr/bin/env bash
-# CI: smoke-study stages through `--executor slurm` on a real one-node SLURM cluster on
+# CI: the whole smoke study through `--executor slurm` on a real one-node SLURM cluster on
 # localhost. Installs Debian's slurm-wlm and munge if missing, starts munged, slurmctld and
-# slurmd (no systemd here), runs `tools/snakemake-slurm` (Snakemake with the cluster profile) on a copy of the workflow
-# in DIR (default: a new temporary folder) and stops the daemons by their PIDs, whatever happens.
-# By default it runs the drop test and the space case (19 LIGGGHTS jobs, ~2 min here); the
-# tests then finish the study locally in DIR and must run none of those cases again.
-# SLURM_SMOKE_TARGETS=all runs the whole smoke study there, but slowly: inside a group job each
-# case is its own `srun` step starting its own Snakemake (~3 s for a 1 s case), so after 11 min
-# it had written about 150 of its cases' tables where the local smoke study takes 5.2 min in all
-# (measured 2026-12-15).
+# slurmd (no systemd here), runs `tools/snakemake-slurm` (Snakemake with the cluster profile) on
+# a copy of the workflow in DIR (default: a new temporary folder) and stops the daemons by their
+# PIDs, whatever happens. The tests then run the smoke study again locally in DIR and must find
+# every case done (none is run again). SLURM_SMOKE_TARGETS="FILE ..." sends only those targets.
+# Cost: 656 s here where the local smoke study takes 257 s (measured 2026-12-15): each case
+# starts its own Snakemake inside its group job (the job-step plugin's design, see README).
 # Usage: .ci/slurm_smoke.sh [DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -52,6 +50,8 @@ CONF
 chown -R munge:munge /etc/munge /run/munge /var/lib/munge /var/log/munge 2>/dev/null || true
 chmod 0400 /etc/munge/munge.key
 
+# this script owns the one-node cluster: no job of an earlier, interrupted run is recovered
+rm -rf /var/spool/slurmctld/* /var/spool/slurmd/*
 pids=()
 stop() {
   for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
@@ -79,9 +79,8 @@ mkdir -p "$work"
 for part in Snakefile workflow config resources profiles; do cp -r "$REPO/$part" "$work/"; done
 cd "$work"
 start=$(date +%s)
-targets=${SLURM_SMOKE_TARGETS:-results/cubes/drop_test.nc results/cubes/space.nc}
-[ "$targets" = all ] && targets=""
+targets=${SLURM_SMOKE_TARGETS:-}
 # shellcheck disable=SC2086  (the targets are words)
 "$REPO/tools/snakemake-slurm" $targets --config fidelity=smoke
-say "smoke stages through SLURM done in $(( $(date +%s) - start )) s in $work"
+say "smoke study through SLURM done in $(( $(date +%s) - start )) s in $work"
 test -s results/cubes/space.nc && test -s results/cubes/drop_test.nc
