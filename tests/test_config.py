@@ -222,7 +222,10 @@ def test_the_demo_fidelity_plans(workdir):
 
 
 # imported where they are used, never by parsing the Snakefile (`snakemake -n` stays fast)
-HEAVY_MODULES = {"trimesh", "pyvista", "matplotlib", "scipy", "xarray", "netCDF4"}
+# every `snakemake` start pays for what the Snakefile and Snakemake import: pandas (0.2-0.3 s),
+# SQLModel/SQLAlchemy (Snakemake 9.17+, 0.4 s) and the SLURM plugin (pandas) stay out
+HEAVY_MODULES = {"trimesh", "pyvista", "matplotlib", "scipy", "xarray", "netCDF4", "pandas"}
+HEAVY_MODULES |= {"sqlmodel", "sqlalchemy", "snakemake_executor_plugin_slurm"}
 
 
 @pytest.mark.workflow
@@ -239,8 +242,8 @@ def test_the_dry_run_imports_no_heavy_module(workdir):
         for line in proc.stderr.splitlines()
         if line.startswith("import time:")
     }
-    assert "sievedem" in imported and "pandas" in imported  # the log was read
-    assert not imported & HEAVY_MODULES
+    assert {"sievedem", "snakemake", "numpy"} <= imported  # the log was read
+    assert not imported & HEAVY_MODULES, sorted(imported & HEAVY_MODULES)
 
 
 def test_a_preset_narrows_the_preliminary_grid_to_its_stroke_angles(repo):
