@@ -5,8 +5,8 @@
 # a copy of the workflow in DIR (default: a new temporary folder) and stops the daemons by their
 # PIDs, whatever happens. The tests then run the smoke study again locally in DIR and must find
 # every case done (none is run again). SLURM_SMOKE_TARGETS="FILE ..." sends only those targets.
-# Cost: 656 s here where the local smoke study takes 257 s (measured 2026-12-15): each case
-# starts its own Snakemake inside its group job (the job-step plugin's design, see README).
+# Cost: 497-656 s here where the local smoke study takes 257 s (measured 2026-12-15): each
+# case starts its own Snakemake inside its group job (the job-step plugin's design, see README).
 # Usage: .ci/slurm_smoke.sh [DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
