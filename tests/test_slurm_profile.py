@@ -10,8 +10,8 @@ from sievedem import stages
 def test_the_slurm_groups_bundle_each_stage_by_its_own_wildcards(repo):
     # a group name with a wildcard its rule lacks would fail only on the cluster
     profile = yaml.safe_load((repo / "profiles/slurm/config.yaml").read_text())
-    by_rule = {f"{s.name}_case": s for s in (stages.DROP_TEST, stages.PRELIMINARY, stages.TUBE)}
-    by_rule["space_case"] = stages.SPACE
+    declared = (stages.DROP_TEST, stages.PRELIMINARY, stages.TUBE, stages.SPACE)
+    by_rule = {f"{s.name}_case": s for s in declared}
     assert set(profile["groups"]) == set(by_rule)
     for rule, group in profile["groups"].items():
         names = {f for _, f, _, _ in string.Formatter().parse(group) if f}

@@ -15,8 +15,8 @@ import numpy as np
 from sievedem.config import wildcard
 from sievedem.theory import deviation_pct
 
-if TYPE_CHECKING:  # the Snakefile plans cases with this module: pandas is imported where used
-    import pandas as pd
+if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
+    import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
 
 def grid_values(low: float, high: float, points: int) -> list[float]:

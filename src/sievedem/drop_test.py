@@ -13,8 +13,8 @@ import numpy as np
 
 from sievedem import stages, theory
 
-if TYPE_CHECKING:  # the Snakefile imports this module: pandas is imported where used
-    import pandas as pd
+if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
+    import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
 (TRACE,) = stages.DROP_TEST.outputs
 

@@ -10,8 +10,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:  # a type only: importing pandas costs every Snakemake start 0.2 s
-    import pandas as pd
+if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
+    import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
 
 @contextmanager

@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-if TYPE_CHECKING:  # the Snakefile imports this module for its file names; pandas is imported
-    import pandas as pd  # where a table is built
+if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
+    import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
 from sievedem.io import atomic_path
 

@@ -16,8 +16,8 @@ import numpy as np
 from sievedem import liggghts, stages
 from sievedem.config import wildcard
 
-if TYPE_CHECKING:  # the Snakefile imports this module: pandas is imported where used
-    import pandas as pd
+if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
+    import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
 STAGE = stages.PRELIMINARY.name
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26

@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING
 
 from sievedem.stats import wilson_interval
 
-if TYPE_CHECKING:  # pandas is imported where a table is built: config checks need only the
-    import pandas as pd  # equations, and pandas costs every Snakemake start 0.2 s
+if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
+    import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
 SHAPES = ("square", "rectangular", "circular", "oval")
 
