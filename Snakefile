@@ -31,7 +31,6 @@ except ConfigError as error:
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/cases.smk"
 include: "workflow/rules/theory.smk"
 include: "workflow/rules/geometry.smk"
 include: "workflow/rules/preliminary.smk"

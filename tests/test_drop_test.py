@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import drop_test
+from sievedem import drop_test, stages
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +53,8 @@ def test_measured_restitution_matches_the_set_value(repo, config, tmp_path, part
     params = drop_test.case_params(
         config["particle_types"][particle_type], config["drop_test"], config["materials"]
     )
-    row = drop_test.run(
+    row = stages.run_case(
+        drop_test.STAGE,
         wildcards={"particle_type": particle_type},
         params=params,
         template=repo / "workflow/templates/drop_test.liggghts",

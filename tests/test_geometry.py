@@ -9,6 +9,7 @@ import yaml
 from conftest import ONE_MATERIAL, liggghts_preamble
 from sievedem import geometry, iron_ore
 from sievedem.geometry import GeometryError
+from sievedem.seeds import SIEVE_BOX_SEED_BASE, prime_seeds
 
 THESIS = "resources/thesis"
 
@@ -85,7 +86,7 @@ def test_meshes_are_clean(sieves, geo):
     for build in (
         geometry.tube_rig(geo["tube_rig"]),
         geometry.zero_g_chamber(geo["zero_g_chamber"]),
-        geometry.sieve_box(geo["sieve_box"], 4.0),
+        geometry.sieve_box(geo),
     ):
         meshes.update(build)
     for name, mesh in meshes.items():
@@ -161,14 +162,14 @@ def test_placement_puts_the_experiment_sieve_upright_at_130_mm(sieves, geo):
 
 
 def test_stl_is_in_metres(tmp_path, geo):
-    walls = geometry.sieve_box(geo["sieve_box"], 4.0)["box"]
+    walls = geometry.sieve_box(geo)["box"]
     geometry.save_stl(walls, tmp_path / "box.stl", "box")
     loaded = trimesh.load_mesh(tmp_path / "box.stl")
     assert loaded.extents == pytest.approx([0.2, 0.1, 0.2])
 
 
 def test_counting_planes_sit_below_each_sieve(geo, sieves):
-    box = geometry.sieve_box(geo["sieve_box"], geo["preliminary_sieves"]["taper"]["height_mm"])
+    box = geometry.sieve_box(geo)
     for config in ("flat", "extruded"):
         sieve_bottom = sieves["preliminary", "square", config][0].bounds[0, 2]
         plane_z = box[f"counting_plane_{config}"].vertices[:, 2]
@@ -249,7 +250,7 @@ def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
     for name, build in (
         ("rig", geometry.tube_rig(geo["tube_rig"])),
         ("chamber", geometry.zero_g_chamber(geo["zero_g_chamber"])),
-        ("box", geometry.sieve_box(geo["sieve_box"], 4.0)),
+        ("box", geometry.sieve_box(geo)),
     ):
         meshes.update({f"{name}_{k}": m for k, m in build.items()})
     lines = []
@@ -284,7 +285,7 @@ def test_liggghts_reads_the_clumps_with_our_bounding_spheres(geo, particles, tmp
 
     ore = geo["iron_ore"]
     files, lines = {}, []
-    seeds = liggghts.prime_seeds(15485863, 13)
+    seeds = prime_seeds(SIEVE_BOX_SEED_BASE, 13)
     names = [(n, s) for n in range(1, len(ore["templates"]) + 1) for s in ore["scales"]]
     for i, (number, scale) in enumerate(names, start=1):
         spheres = iron_ore.template_spheres(ore["templates"][number - 1], ore["edge_sphere_mm"])

@@ -19,9 +19,7 @@ def job(tmp_path, rule="some_cube"):
 
 def test_a_job_log_says_what_it_read_wrote_and_warned(tmp_path):
     j = job(tmp_path)
-    io.run_job(
-        j, {"some_cube": lambda: warnings.warn("all-NaN slice", RuntimeWarning, stacklevel=1)}
-    )
+    io.run_job(j, lambda: warnings.warn("all-NaN slice", RuntimeWarning, stacklevel=1))
     text = (tmp_path / "rule.log").read_text()
     assert "read results/a.csv, results/b.csv" in text
     assert "all-NaN slice" in text
@@ -33,11 +31,22 @@ def test_a_failing_job_logs_why_and_still_fails(tmp_path):
         raise ValueError("case x: no thermo rows")
 
     with pytest.raises(ValueError):
-        io.run_job(job(tmp_path), {"some_cube": broken})
+        io.run_job(job(tmp_path), broken)
     text = (tmp_path / "rule.log").read_text()
     assert "failed: case x: no thermo rows" in text and "wrote" not in text
 
 
-def test_a_case_job_leaves_its_log_to_liggghts(tmp_path):
-    io.run_job(job(tmp_path, "tube_case"), {"tube_case": lambda: None})
-    assert not (tmp_path / "rule.log").exists()
+def test_a_script_job_runs_the_action_its_rule_names(tmp_path):
+    """The function is chosen by the rule's `action` param, never by the rule's name."""
+    ran = []
+    j = job(tmp_path, "renamed_rule")
+    j.params = SimpleNamespace(action="second")
+
+    def first():
+        ran.append("first")
+
+    def second():
+        ran.append("second")
+
+    io.script_action(j, [first, second])
+    assert ran == ["second"]

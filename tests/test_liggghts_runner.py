@@ -3,7 +3,7 @@
 import pytest
 
 from conftest import ONE_MATERIAL
-from sievedem import liggghts
+from sievedem import dumps, liggghts
 from sievedem.liggghts import LiggghtsError
 
 pytestmark = pytest.mark.liggghts
@@ -304,7 +304,7 @@ def dump_frame(step, rows):
 def test_dump_frames_read_every_frame_and_refuse_a_broken_row(tmp_path):
     path = tmp_path / "track.dump"
     path.write_text(dump_frame(0, []) + dump_frame(50, ["1 0.5 -6.26", "2 -1e-3 0"]))
-    frames = liggghts.read_dump_frames(path)
+    frames = dumps.read_dump_frames(path)
     assert frames.to_dict("list") == {
         "id": [1.0, 2.0],
         "x": [0.5, -0.001],
@@ -313,4 +313,4 @@ def test_dump_frames_read_every_frame_and_refuse_a_broken_row(tmp_path):
     }
     path.write_text(dump_frame(50, ["1 0.5 -6.26", "2 -1e-3"]))
     with pytest.raises(ValueError, match="not 3 numbers"):
-        liggghts.read_dump_frames(path)
+        dumps.read_dump_frames(path)

@@ -229,17 +229,23 @@ def real_case(repo, config, tmp_path, geometry_files, preset="smoke", **kw):
     wc = wildcards(**kw)
     p = params(config, preset, **{k: v for k, v in kw.items()})
     meshes = geometry_files(wc["shape"], wc["sieve_config"])
-    out = tmp_path / f"{preliminary.case_name(**wc)}.csv"
-    row = preliminary.run(
+    name = preliminary.STAGE.case_name(**wc)
+    out = tmp_path / f"{name}.csv"
+    p = p | {"_allow_invalid": False, "_sieve_config": wc["sieve_config"]}
+    planes = tmp_path / "planes.json"
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    planes.write_text(json.dumps({"counting_z_m": {wc["sieve_config"]: p["_counting_z_m"]}}))
+    row = stages.run_case(
+        preliminary.STAGE,
         wildcards=wc,
         params=p,
+        planes=planes,
         template=repo / "workflow/templates/preliminary.liggghts",
         files=meshes,
-        case_dir=tmp_path / preliminary.case_name(**wc),
+        case_dir=tmp_path / name,
         table=out,
         log=tmp_path / "log.txt",
         fidelity=preset,
-        allow_invalid=False,
     )
     return row, p
 
@@ -255,9 +261,7 @@ def geometry_files(config, tmp_path_factory):
         spec = geometry.sieve_spec(geo, "preliminary", shape, sieve_config)
         mesh, _ = geometry.build_sieve(spec)
         geometry.save_stl(mesh, folder / f"{shape}_{sieve_config}.stl", "sieve")
-        meshes = geometry.sieve_box(
-            geo["sieve_box"], geo["preliminary_sieves"]["taper"]["height_mm"]
-        )
+        meshes = geometry.sieve_box(geo)
         geometry.save_stl(meshes["box"], folder / "box.stl", "box")
         plane = meshes[f"counting_plane_{sieve_config}"]
         geometry.save_stl(plane, folder / f"plane_{sieve_config}.stl", "plane")
@@ -353,15 +357,19 @@ def test_cube_dims_units_and_provenance(repo, config, tmp_path):
     for i, row in enumerate(rows):
         paths.append(tmp_path / f"{i}.csv")
         pd.DataFrame([row]).to_csv(paths[-1], index=False)
-    ds = preliminary.assemble(
-        paths,
-        repo / "resources/thesis/appendix_e_passed.csv",
-        repo / "resources/thesis/appendix_e_retained.csv",
-        prelim,
-        preset,
-        prelim,
-    )
     from sievedem import cube
+
+    inputs = {
+        "cases": paths,
+        "thesis_passed": repo / "resources/thesis/appendix_e_passed.csv",
+        "thesis_retained": repo / "resources/thesis/appendix_e_retained.csv",
+    }
+    params = {
+        "coords": preliminary.cube_coords(prelim, preset),
+        "section": prelim,
+        "fidelity": preset["fidelity"],
+    }
+    ds = cube.stage_cube(preliminary.STAGE, inputs, params)
 
     cube.write(ds, tmp_path / "preliminary.nc")
     with xr.open_dataset(tmp_path / "preliminary.nc") as back:

@@ -4,13 +4,13 @@ import string
 
 import yaml
 
-from sievedem import stages
+from sievedem import registry
 
 
 def test_the_slurm_groups_bundle_each_stage_by_its_own_wildcards(repo):
     # a group name with a wildcard its rule lacks would fail only on the cluster
     profile = yaml.safe_load((repo / "profiles/slurm/config.yaml").read_text())
-    declared = (stages.DROP_TEST, stages.PRELIMINARY, stages.TUBE, stages.SPACE)
+    declared = [registry.stage(name) for name in ("drop_test", "preliminary", "tube", "space")]
     by_rule = {f"{s.name}_case": s for s in declared}
     assert set(profile["groups"]) == set(by_rule)
     for rule, group in profile["groups"].items():

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import geometry, liggghts, space
+from sievedem import dumps, geometry, space, stages
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +77,8 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
         "replicate": "0",
     }
     params = space.rule_params(cfg, preset, wc)
-    row = space.run(
+    row = stages.run_case(
+        space.STAGE,
         wildcards=wc,
         params=params,
         template="workflow/templates/space.liggghts",
@@ -86,10 +87,9 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
         table=tmp_path / "case.csv",
         log=tmp_path / "log.txt",
         fidelity="smoke",
-        allow_invalid=False,
         planes=planes,
     )
-    return row, params, liggghts.read_bodies(tmp_path / "case" / space.FINAL)
+    return row, params, dumps.read_bodies(tmp_path / "case" / space.FINAL)
 
 
 @pytest.mark.liggghts

@@ -7,11 +7,11 @@ from types import SimpleNamespace
 import pytest
 from snakemake.io import Namedlist
 
-from sievedem import stages
+from sievedem import preliminary, registry, stages, tube
 
 
 def test_every_case_path_comes_from_the_declaration():
-    s = stages.TUBE
+    s = tube.STAGE
     wc = dict(
         particle_type="iron_ore", sieve="oval", release="batch", restitution="0.2",
         friction="0.7", replicate="1",
@@ -23,7 +23,8 @@ def test_every_case_path_comes_from_the_declaration():
     assert set(s.kept) <= set(s.outputs) and s.template_path == "workflow/templates/tube.liggghts"
 
 
-def test_a_case_job_hands_its_rule_to_the_stage_run():
+def test_a_case_job_hands_its_rule_to_the_stage_run(monkeypatch):
+    monkeypatch.setattr(stages, "run_case", lambda stage, **kw: {**kw, "stage": stage})
     inputs = Namedlist(fromdict={"template": "t.liggghts", "box": "b.stl", "sieve": "s.stl",
                                  "counting_plane": "c.stl"})  # fmt: skip
     job = SimpleNamespace(
@@ -36,26 +37,26 @@ def test_a_case_job_hands_its_rule_to_the_stage_run():
         log=["results/logs/x.log"],
         resources=SimpleNamespace(runtime=2),
     )
-    seen = stages.job_case(
-        job, stages.PRELIMINARY_INSERTION, lambda **kw: kw, stage=stages.PRELIMINARY_INSERTION
-    )
+    seen = stages.job_case(job, preliminary.INSERTION_STAGE)
     assert seen["files"] == {
         "box.stl": "b.stl",
         "sieve.stl": "s.stl",
         "counting_plane.stl": "c.stl",
     }
-    assert seen["stage"] is stages.PRELIMINARY_INSERTION and seen["timeout_s"] == 120
+    assert seen["stage"] is preliminary.INSERTION_STAGE and seen["timeout_s"] == 120
     assert seen["table"] == "results/sims/x/case.csv" and seen["planes"] is None
 
 
-@pytest.mark.parametrize("script", ["drop_test", "preliminary", "space", "tube"])
-def test_a_case_job_starts_without_heavy_imports(repo, script):
-    """A case script's own imports: 600+ jobs of a study each pay them (xarray, matplotlib,
-    trimesh and the schema validator are imported where cubes, figures and config are made)."""
-    source = (repo / "workflow/scripts" / f"{script}.py").read_text()
+@pytest.mark.parametrize("stage", list(registry.DECLARED))
+def test_a_case_job_starts_without_heavy_imports(repo, stage):
+    """What a case job imports (its script's imports and its stage's declaration): 600+ jobs of a
+    study each pay them (xarray, matplotlib, trimesh and the schema validator are imported where
+    cubes, figures and config are made)."""
+    source = (repo / "workflow/scripts/case.py").read_text()
     imports = "\n".join(
         line for line in source.splitlines() if line.startswith(("import ", "from "))
     )
+    imports += f"\nregistry.stage({stage!r})"
     proc = subprocess.run(
         [sys.executable, "-X", "importtime", "-c", imports], capture_output=True, text=True
     )

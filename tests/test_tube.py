@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from conftest import liggghts_preamble
-from sievedem import geometry, iron_ore, tube
+from sievedem import geometry, iron_ore, stages, tube
 
 
 def track(*paths):
@@ -102,14 +102,14 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
         wc,
     )
     meshes = {**files, "sieve.stl": sieve("rectangular")}
-    row = tube.run(
+    row = stages.run_case(
+        tube.STAGE,
         wildcards=wc,
-        params=params,
+        params=params | {"_max_lost": None},
         template=repo / "workflow/templates/tube.liggghts",
         files=meshes,
         case_dir=tmp_path / "case",
         table=tmp_path / "case.csv",
-        flight_table=tmp_path / "flight.csv",
         log=tmp_path / "log.txt",
         fidelity="smoke",
         planes=files["box.stl"].parent / "planes.json",
@@ -118,7 +118,7 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
     assert row["n_released"] == n
     assert row["passed_first_count"] + row["returned_count"] == n  # each had its one chance
     assert row["passed_first_count"] <= row["passed_count"] == row["passed_end_count"] <= n
-    bodies = pd.read_csv(tmp_path / "flight.csv")
+    bodies = pd.read_csv(tmp_path / "case" / tube.FLIGHT)
     half_plate = cfg["geometry"]["experiment_sieves"]["plate_mm"][0] / 2e3
     assert bodies.impact_z_m.notna().sum() == n  # every pellet reached the sieve
     assert bodies.impact_z_m.abs().max() < half_plate and bodies.impact_y_m.abs().max() < half_plate

@@ -12,7 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sievedem.config import wildcard
+from sievedem.naming import wildcard
+from sievedem.stages import Coord, CubeSpec, Var
 from sievedem.theory import deviation_pct
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
@@ -205,6 +206,41 @@ def search_runs(method: str, particle_type: str, plans, case_csvs) -> pd.DataFra
     return runs.assign(method=method, particle_type=particle_type)
 
 
+def search_summary(runs, experiment: dict, axes: dict, types: list, methods: list) -> dict:
+    """The searches over the (restitution, friction) grid, as arrays: the objective (max Eq. 7
+    deviation and mean |difference|) wherever any method ran a pair, which pairs each method
+    ran, and each method's best pair, its objective, runs and seeds pooled there."""
+    axis_e, axis_mu = axes["restitution"], axes["friction"]
+    shape = (len(types), len(axis_e), len(axis_mu))
+    out = {"objective": np.full((2, *shape), np.nan)}
+    out["evaluated"] = np.zeros((len(methods), *shape), dtype=np.int8)
+    for key in ("restitution", "friction", "max_dev", "mean_diff", "runs", "seeds"):
+        out[key] = np.full((len(methods), len(types)), np.nan)
+    unique = runs.drop_duplicates(["particle_type", "restitution", "friction", "sieve"])
+    for a, pt in enumerate(types):
+        for r in objectives(unique[unique.particle_type == pt], experiment[pt]).itertuples():
+            i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
+            out["objective"][:, a, i, j] = r.max_deviation_pct, r.mean_abs_diff_pp
+        mine = runs[runs.particle_type == pt]
+        for m, method in enumerate(methods):
+            search = mine[mine.method == method]
+            if not search.empty:
+                _method_summary(out, m, a, search, experiment[pt], axis_e, axis_mu)
+    return out
+
+
+def _method_summary(out: dict, m: int, a: int, search, experiment, axis_e, axis_mu) -> None:
+    """One method's pairs run and best pair for one particle type, into `out` at [m, a]."""
+    for e, mu in set(zip(search.restitution, search.friction, strict=True)):
+        out["evaluated"][m, a, axis_e.index(e), axis_mu.index(mu)] = 1
+    top = best(objectives(search, experiment))
+    out["restitution"][m, a], out["friction"][m, a] = top.restitution, top.friction
+    out["max_dev"][m, a], out["mean_diff"][m, a] = top.max_deviation_pct, top.mean_abs_diff_pp
+    out["runs"][m, a] = int(search.n_cases.sum())
+    at_best = (search.restitution == top.restitution) & (search.friction == top.friction)
+    out["seeds"][m, a] = int(search[at_best].n_cases.min())
+
+
 def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, section: dict):
     """`results/cubes/calibration.nc` from every search's runs (method, particle_type, round,
     restitution, friction, sieve, passed_count, n_released, dem_passed_pct, liggghts_version):
@@ -212,115 +248,110 @@ def assemble(searches: list[pd.DataFrame], experiment: dict, preset: dict, secti
     which pairs each method ran, and each method's best pair. `experiment` maps particle type to
     {sieve: batch %}."""
     import pandas as pd
-    import xarray as xr
 
     from sievedem import cube
 
     runs = pd.concat(searches, ignore_index=True)
-    axis_e = grid_values(*section["restitution_range"], preset["calibration_points"])
-    axis_mu = grid_values(*section["friction_range"], preset["calibration_points"])
+    axes = {
+        axis: grid_values(*section[f"{axis}_range"], preset["calibration_points"])
+        for axis in ("restitution", "friction")
+    }
     types = sorted(runs.particle_type.unique())
     methods = [m for m in METHODS if m in set(runs.method)]
     sieves = list(next(iter(experiment.values())))
-    objective = np.full((2, len(types), len(axis_e), len(axis_mu)), np.nan)
-    ran = np.zeros((len(methods), len(types), len(axis_e), len(axis_mu)), dtype=np.int8)
-    best_e, best_mu, best_dev, best_diff, n_runs, best_seeds = (
-        np.full((len(methods), len(types)), np.nan) for _ in range(6)
-    )
+    coords = {"particle_type": types, "sieve": sieves, **axes, "search_method": methods}
+    summary = search_summary(runs, experiment, axes, types, methods)
     unique = runs.drop_duplicates(["particle_type", "restitution", "friction", "sieve"])
-    cells = {"particle_type": types, "sieve": sieves, "restitution": axis_e, "friction": axis_mu}
-    pct = cube.grid(unique, cells, "dem_passed_pct", pool="first")
-    scripts = cube.grid(unique, cells, "input_sha256", pool="first")
-    for a, pt in enumerate(types):
-        mine = runs[runs.particle_type == pt]
-        table = objectives(unique[unique.particle_type == pt], experiment[pt])
-        for r in table.itertuples():
-            i, j = axis_e.index(r.restitution), axis_mu.index(r.friction)
-            objective[:, a, i, j] = r.max_deviation_pct, r.mean_abs_diff_pp
-        for m, method in enumerate(methods):
-            search = mine[mine.method == method]
-            if search.empty:
-                continue
-            for e, mu in set(zip(search.restitution, search.friction, strict=True)):
-                ran[m, a, axis_e.index(e), axis_mu.index(mu)] = 1
-            top = best(objectives(search, experiment[pt]))
-            best_e[m, a], best_mu[m, a] = top.restitution, top.friction
-            best_dev[m, a], best_diff[m, a] = top.max_deviation_pct, top.mean_abs_diff_pp
-            n_runs[m, a] = int(search.n_cases.sum())
-            at_best = (search.restitution == top.restitution) & (search.friction == top.friction)
-            best_seeds[m, a] = int(search[at_best].n_cases.min())
-    exp = np.array([[experiment[pt][s] for s in sieves] for pt in types])
-    grid_dims = ["particle_type", "restitution", "friction"]
-    data = {
-        "dem_passed_pct": cube.variable(
-            pct,
-            ["particle_type", "sieve", "restitution", "friction"],
+    cells = cube.Cells(unique, coords, params={"summary": summary, "experiment": experiment})
+    return cube.build(CUBE, cells, section, preset["fidelity"])
+
+
+RUN_DIMS = ("particle_type", "sieve", "restitution", "friction")
+GRID_DIMS = ("particle_type", "restitution", "friction")
+BY_METHOD = ("search_method", "particle_type")
+
+
+def summary_of(key: str, index: int | None = None):
+    """A cube `compute`: one array of `search_summary` (its `index`-th row)."""
+
+    def compute(cells):
+        values = cells.params["summary"][key]
+        return values if index is None else values[index]
+
+    return compute
+
+
+def experiment_batch(cells):
+    experiment = cells.params["experiment"]
+    return [
+        [experiment[pt][s] for s in cells.coords["sieve"]] for pt in cells.coords["particle_type"]
+    ]
+
+
+CUBE = CubeSpec(
+    title="sievedem calibration of restitution and friction (thesis Section 2.4.1.6, Appendix D)",
+    coords={
+        "particle_type": Coord("particle type"),
+        "sieve": Coord("experiment sieve"),
+        "restitution": Coord("coefficient of restitution", "1"),
+        "friction": Coord("coefficient of friction", "1"),
+        "search_method": Coord("calibration method (grid | adaptive)"),
+    },
+    variables={
+        "dem_passed_pct": Var(
+            RUN_DIMS,
             "percent",
             "DEM batch efficiency (as tube.counting says), seeds pooled; NaN where not run",
+            column="dem_passed_pct",
+            pool="first",
         ),
-        "experiment_passed_pct": cube.variable(
-            exp, ["particle_type", "sieve"], "percent", "experiment batch mean (Tables 14-17)"
+        "experiment_passed_pct": Var(
+            ("particle_type", "sieve"),
+            "percent",
+            "experiment batch mean (Tables 14-17)",
+            compute=experiment_batch,
         ),
-        "input_sha256": cube.variable(
-            scripts,
-            ["particle_type", "sieve", "restitution", "friction"],
+        "input_sha256": Var(
+            RUN_DIMS,
             "1",
             "SHA-256 of each case's rendered input script; empty where not run",
+            column="input_sha256",
+            pool="first",
         ),
-        "max_deviation_pct": cube.variable(
-            objective[0], grid_dims, "percent", "objective: max over sieves of Eq. 7"
+        "max_deviation_pct": Var(
+            GRID_DIMS,
+            "percent",
+            "objective: max over sieves of Eq. 7",
+            compute=summary_of("objective", 0),
         ),
-        "mean_abs_diff_pp": cube.variable(
-            objective[1], grid_dims, "percentage points", "mean |DEM - experiment| over sieves"
+        "mean_abs_diff_pp": Var(
+            GRID_DIMS,
+            "percentage points",
+            "mean |DEM - experiment| over sieves",
+            compute=summary_of("objective", 1),
         ),
-        "evaluated": cube.variable(
-            ran, ["search_method", *grid_dims], "1", "1 where the method ran"
-        ),
-        "best_restitution": cube.variable(
-            best_e, ["search_method", "particle_type"], "1", "best e"
-        ),
-        "best_friction": cube.variable(best_mu, ["search_method", "particle_type"], "1", "best mu"),
-        "best_max_deviation_pct": cube.variable(
-            best_dev, ["search_method", "particle_type"], "percent", "objective at the best pair"
-        ),
-        "best_mean_abs_diff_pp": cube.variable(
-            best_diff, ["search_method", "particle_type"], "percentage points", "at the best pair"
-        ),
-        "best_replicates": cube.variable(
-            best_seeds,
-            ["search_method", "particle_type"],
+        "evaluated": Var(
+            ("search_method", *GRID_DIMS),
             "1",
-            "seeds pooled at the best pair (per sieve)",
+            "1 where the method ran",
+            compute=summary_of("evaluated"),
         ),
-        "n_runs": cube.variable(
-            n_runs,
-            ["search_method", "particle_type"],
-            "1",
-            "tube cases the method ran (all sieves)",
+        "best_restitution": Var(BY_METHOD, "1", "best e", compute=summary_of("restitution")),
+        "best_friction": Var(BY_METHOD, "1", "best mu", compute=summary_of("friction")),
+        "best_max_deviation_pct": Var(
+            BY_METHOD, "percent", "objective at the best pair", compute=summary_of("max_dev")
         ),
-    }
-    coords = {
-        "particle_type": xr.Variable("particle_type", types, {"long_name": "particle type"}),
-        "sieve": xr.Variable("sieve", sieves, {"long_name": "experiment sieve"}),
-        "restitution": xr.Variable(
-            "restitution", axis_e, {"units": "1", "long_name": "coefficient of restitution"}
+        "best_mean_abs_diff_pp": Var(
+            BY_METHOD, "percentage points", "at the best pair", compute=summary_of("mean_diff")
         ),
-        "friction": xr.Variable(
-            "friction", axis_mu, {"units": "1", "long_name": "coefficient of friction"}
+        "best_replicates": Var(
+            BY_METHOD, "1", "seeds pooled at the best pair (per sieve)", compute=summary_of("seeds")
         ),
-        "search_method": xr.Variable(
-            "search_method", methods, {"long_name": "calibration method (grid | adaptive)"}
+        "n_runs": Var(
+            BY_METHOD, "1", "tube cases the method ran (all sieves)", compute=summary_of("runs")
         ),
-    }
-    ds = cube.dataset(
-        data,
-        coords,
-        "sievedem calibration of restitution and friction (thesis Section 2.4.1.6, Appendix D)",
-        preset["fidelity"],
-        section,
-        runs,
-    )
-    return ds
+    },
+)
 
 
 def best_table(ds, table10: pd.DataFrame) -> pd.DataFrame:

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import hashlib
 import json
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import yaml
 
@@ -161,31 +160,6 @@ def _filling_defaults(validator_class):
     return extend(validator_class, {"properties": properties})
 
 
-def wildcard(value) -> str:
-    """How a config value names case folders and wildcards (`10.0000001` -> `10`): the one
-    formatting every case name uses, so the config's duplicate check sees what the paths see."""
-    return f"{value:g}" if isinstance(value, float) else str(value)
-
-
 def preset(config: dict) -> dict:
     """The cost factors of the fidelity in force."""
     return dict(config["presets"][config["fidelity"]], fidelity=config["fidelity"])
-
-
-def section_sha256(section: Any) -> str:
-    """Stable checksum of a config slice (recorded in outputs as provenance)."""
-    text = json.dumps(section, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def canonical(section: Any) -> Any:
-    """A copy with every mapping's keys sorted.
-
-    Snakemake compares a rule's params as text; merging a `--configfile` reorders keys, which
-    would otherwise look like a change and rerun jobs whose values did not change.
-    """
-    if isinstance(section, dict):
-        return {k: canonical(section[k]) for k in sorted(section)}
-    if isinstance(section, list | tuple):
-        return [canonical(v) for v in section]
-    return section

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 
 from sievedem import theory
-from sievedem.config import wildcard
+from sievedem.naming import wildcard
 from sievedem.theory import RAYLEIGH_LIMIT  # why 55%: see there
 
 

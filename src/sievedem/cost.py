@@ -13,6 +13,7 @@ and misses a job's last seconds, so it reads about half of a 20-45 s case.
 from __future__ import annotations
 
 import math
+from itertools import product
 from pathlib import Path
 
 import numpy as np
@@ -49,17 +50,20 @@ def measured_cases(results: str | Path, table10: dict[str, tuple[str, str]]) -> 
     case's `job_cpu_time_s`, see the module's note), wall time (Snakemake's benchmark) and when
     it started and ended (the benchmark's mtime is its end).
     Tube batch cases away from Table 10's pairs (`table10`) are the calibration's."""
+    from sievedem import registry
+
     results = Path(results)
-    tables = {
-        "drop_test": ("drop_test/{case}/rebound.csv", None),
-        "preliminary": ("preliminary/{case}/case.csv", "n_inserted"),
-        "tube": ("tube/{case}/case.csv", "n_released"),
-        "space": ("space/{case}/case.csv", "n_inserted"),
+    bodies = {
+        "drop_test": None,
+        "preliminary": "n_inserted",
+        "tube": "n_released",
+        "space": "n_inserted",
     }
     rows = []
-    for stage, (pattern, bodies_column) in tables.items():
+    for stage, bodies_column in bodies.items():
+        table = registry.stage(stage).table
         for bench in sorted((results / "benchmarks" / stage).glob("*.tsv")):
-            case_csv = results / "sims" / pattern.format(case=bench.stem)
+            case_csv = results / "sims" / stage / bench.stem / table
             if not case_csv.is_file():
                 continue  # a case that failed or was removed
             case = pd.read_csv(case_csv).iloc[0].to_dict()
@@ -175,52 +179,58 @@ def plan(config: dict, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
     """Every LIGGGHTS case a config asks for, with its family, steps and bodies. The adaptive
     calibration's rounds depend on its results: it is planned at its most (every neighbour new),
     and the runs at the calibrated pairs as many as at Table 10's."""
-    from sievedem import calibration, drop_test, preliminary, space, tube
+    from sievedem import drop_test, preliminary, space, tube
     from sievedem.config import preset as preset_of
 
     preset = preset_of(config)
+    cases = [
+        ("drop_test", drop_test.STAGE, {"particle_type": pt})
+        for pt in config["drop_test"]["particle_types"]
+    ]
+    cases += [
+        ("preliminary", preliminary.STAGE, wc)
+        for wc in preliminary.case_grid(config["preliminary"], preset["replicates"])
+    ]
+    cases += [(name, tube.STAGE, wc) for name, wc in tube_plan(config, preset, table10)]
+    cases += [(name, space.STAGE, wc) for name, wc in space_plan(config, preset, table10)]
     rows = []
-
-    def add(stage, wildcards, steps, bodies):
+    for name, stage, wc in cases:
+        p = stage.case_params(config, preset, wc)
+        steps = p.get("n_steps") or p["fill_steps"] + p["impact_steps"] + p["rest_steps"]
+        fam = {**wc, "frame": config["preliminary"]["frame"]} if name == "preliminary" else wc
         rows.append(
             {
-                "stage": stage,
-                "family": family(stage, wildcards),
+                "stage": name,
+                "family": family(name, fam),
                 "steps": int(steps),
-                "bodies": int(bodies),
+                "bodies": int(p.get("n_particles", 1)),
             }
         )
+    return pd.DataFrame(rows)
 
-    for pt in config["drop_test"]["particle_types"]:
-        p = drop_test.case_params(
-            config["particle_types"][pt], config["drop_test"], config["materials"]
-        )
-        add("drop_test", {}, p["n_steps"], 1)
-    prelim = preliminary.physics(config["preliminary"])
-    for wc in preliminary.case_grid(prelim, preset["replicates"]):
-        p = preliminary.rule_params(prelim, config, preset, wc)
-        add("preliminary", {**wc, "frame": prelim["frame"]}, p["n_steps"], p["n_particles"])
 
-    def tube_case(stage, pt, sieve, release, pair, replicate):
-        wc = {
+def tube_plan(config: dict, preset: dict, table10: dict) -> list[tuple[str, dict]]:
+    """The tube's and the calibration's cases, as (stage in the cost table, wildcards)."""
+    from sievedem import calibration, tube
+
+    def case(pt, sieve, release, pair, replicate):
+        e, mu = pair
+        return {
             "particle_type": pt,
             "sieve": sieve,
             "release": release,
-            "restitution": pair[0],
-            "friction": pair[1],
+            "restitution": e,
+            "friction": mu,
             "replicate": str(replicate),
         }
-        p = tube.rule_params(config, preset, wc)
-        add(stage, wc, p["n_steps"], p["n_particles"])
 
     sieves, replicates = config["tube"]["sieves"], range(preset["replicates"])
+    calibrated = preset["calibration_particle_types"]
+    out = []
     for pt, pair in table10.items():
-        for sieve in sieves:
-            for release in tube.RELEASES:
-                for r in replicates:
-                    tube_case("tube", pt, sieve, release, pair, r)
-                    if pt in preset["calibration_particle_types"]:  # the calibrated pair's runs
-                        tube_case("tube", pt, sieve, release, pair, r)
+        for sieve, release, r in product(sieves, tube.RELEASES, replicates):
+            copies = 2 if pt in calibrated else 1  # the calibrated pair's runs as many again
+            out += [("tube", case(pt, sieve, release, pair, r))] * copies
     cal = config["calibration"]
     axes = [
         calibration.grid_values(*cal[f"{a}_range"], preset["calibration_points"])
@@ -230,25 +240,31 @@ def plan(config: dict, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
     pairs = max(calibration.most_pairs(m, *axes) for m in methods)
     confirm = cal["confirm"]
     extra = confirm["pairs"] * max(0, confirm["replicates"] - len(replicates))  # more seeds
-    for pt in preset["calibration_particle_types"]:
+    for pt in calibrated:
         for r in [*list(replicates) * pairs, *[len(replicates)] * extra]:
-            for sieve in sieves:
-                tube_case("calibration", pt, sieve, "batch", table10[pt], r)
-    for wc in [
-        {
-            "particle_type": pt,
-            "sieve": s,
-            "restitution": table10[pt][0],
-            "friction": table10[pt][1],
-            "replicate": str(r),
-        }
+            out += [("calibration", case(pt, s, "batch", table10[pt], r)) for s in sieves]
+    return out
+
+
+def space_plan(config: dict, preset: dict, table10: dict) -> list[tuple[str, dict]]:
+    """The space case's cases, as (stage in the cost table, wildcards)."""
+    from sievedem import space
+
+    return [
+        (
+            "space",
+            {
+                "particle_type": pt,
+                "sieve": s,
+                "restitution": table10[pt][0],
+                "friction": table10[pt][1],
+                "replicate": str(r),
+            },
+        )
         for pt in space.PARTICLE_TYPES
         for s in config["space"]["sieves"]
-        for r in replicates
-    ]:
-        p = space.rule_params(config, preset, wc)
-        add("space", wc, p["fill_steps"] + p["impact_steps"] + p["rest_steps"], p["n_particles"])
-    return pd.DataFrame(rows)
+        for r in range(preset["replicates"])
+    ]
 
 
 def outside_liggghts(measured: pd.DataFrame, cores: int = 2) -> float:

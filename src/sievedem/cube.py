@@ -1,18 +1,25 @@
-"""Result cubes: xarray datasets with units, long names and provenance, saved as netCDF4."""
+"""Result cubes: xarray datasets with units, long names and provenance, saved as netCDF4; and
+the one builder that turns any stage's case tables and its variable table (`stages.CubeSpec`)
+into its cube."""
 
 from __future__ import annotations
 
 import json
 from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
 import sievedem
-from sievedem.config import section_sha256
 from sievedem.io import atomic_path
-from sievedem.provenance import history
+from sievedem.provenance import history, section_sha256
+
+if TYPE_CHECKING:
+    from sievedem.stages import CubeSpec, Stage, Var
 
 
 def variable(data, dims, units: str, long_name: str, **attrs) -> xr.Variable:
@@ -104,3 +111,118 @@ def write(ds: xr.Dataset, path) -> None:
     }
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding)
+
+
+# --- the builder --------------------------------------------------------------------------
+
+
+@dataclass
+class Cells:
+    """What a cube's variables are made from: every case row (`table`), each coordinate's
+    values, the side tables, the cube rule's other inputs and params, and the variables made
+    so far (`values`, by name)."""
+
+    table: pd.DataFrame
+    coords: dict[str, list]
+    inputs: Mapping = field(default_factory=dict)
+    params: Mapping = field(default_factory=dict)
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    run_dims: tuple[str, ...] = ()
+    values: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def on(self, dims) -> dict[str, list]:
+        return {d: self.coords[d] for d in dims}
+
+    def grid(self, column: str, dims, pool: str = "sum", table: pd.DataFrame | None = None):
+        """`column` of the case rows (or of `table`) on the grid of `dims`."""
+        return grid(self.table if table is None else table, self.on(dims), column, pool)
+
+    def lists(self, column: str, dims) -> np.ndarray:
+        """A column of JSON lists on the cases' grid, summed over the run dims not in `dims`
+        (the list is the last of `dims`)."""
+        cells = self.grid(column, self.run_dims, "first")
+        values = np.array([json.loads(v) for v in cells.ravel()]).reshape(*cells.shape, -1)
+        pooled = [i for i, d in enumerate(self.run_dims) if d not in dims]
+        return values.sum(axis=tuple(pooled))
+
+
+def read_stage_cases(stage: Stage, inputs: Mapping) -> tuple[pd.DataFrame, dict]:
+    """A cube rule's case tables in one (`cases`, or `cases_<set>` with the set's name in the
+    stage's set dim), and each declared side table read from beside them."""
+    spec = stage.cube
+    groups = {
+        name.removeprefix("cases").lstrip("_"): list(paths)
+        for name, paths in inputs.items()
+        if name == "cases" or name.startswith("cases_")
+    }
+
+    def read(file: str | None) -> pd.DataFrame:
+        parts = []
+        for label, paths in groups.items():
+            named = {spec.set_dim: label} if spec.set_dim else {}
+            files = [Path(p).with_name(file) for p in paths] if file else paths
+            parts.append(read_cases(files, **named))
+        return pd.concat(parts, ignore_index=True)
+
+    return read(None), {name: read(name) for name in stage.side_tables}
+
+
+def build(spec: CubeSpec, cells: Cells, section: dict, fidelity: str) -> xr.Dataset:
+    """A stage's cube: its coordinates, then its variables in order, with the global
+    attributes every cube carries."""
+    for name, coord in spec.coords.items():
+        if coord.from_table:
+            cells.coords[name] = sorted(cells.table[name].unique().tolist())
+        elif coord.values is not None:
+            cells.coords[name] = list(coord.values(cells))
+    for name, values in cells.coords.items():  # case columns typed like their coordinate
+        if name in cells.table and values and isinstance(values[0], float):
+            cells.table[name] = cells.table[name].astype(float)
+    data = {}
+    for name, var in spec.variables.items():
+        made = make(name, var, cells)
+        cells.values |= {k: v.values for k, v in made.items()}
+        data |= made
+    coords = {
+        name: xr.Variable(name, cells.coords[name], coord_attrs(coord, cells))
+        for name, coord in spec.coords.items()
+    }
+    ds = dataset(data, coords, spec.title, fidelity, section, cells.table)
+    ds.attrs |= spec.attrs(section) if spec.attrs else {}
+    return ds
+
+
+def coord_attrs(coord, cells: Cells) -> dict:
+    units = {} if coord.units is None else {"units": coord.units}
+    return {**units, "long_name": coord.long_name, **(coord.attrs(cells) if coord.attrs else {})}
+
+
+def make(name: str, var: Var, cells: Cells) -> dict[str, xr.Variable]:
+    """One declared variable (a percent also gives its interval's two)."""
+    long_name = var.long_name(cells) if callable(var.long_name) else var.long_name
+    if var.compute is not None:
+        values = var.compute(cells)
+        if isinstance(values, dict):
+            return values
+    elif var.of is not None:
+        k, n = cells.grid(var.column, var.dims), cells.grid(var.of, var.dims)
+        if var.interval:
+            return percent(name, k, n, var.dims, long_name)
+        values = 100 * k / n
+    elif var.pool == "lists":
+        values = cells.lists(var.column, var.dims)
+    else:
+        values = cells.grid(var.column, var.dims, var.pool)
+    attrs = {} if var.units is None else {"units": var.units}
+    return {name: xr.Variable(var.dims, np.asarray(values), {**attrs, "long_name": long_name})}
+
+
+def stage_cube(stage: Stage, inputs: Mapping, params: Mapping) -> xr.Dataset:
+    """A stage's cube from a cube rule's named inputs (`cases` or `cases_<set>`, and the
+    thesis tables the variables read) and params (`coords`, `section`, `fidelity`, and what the
+    variables read)."""
+    table, side = read_stage_cases(stage, inputs)
+    others = {k: v for k, v in inputs.items() if k != "cases" and not k.startswith("cases_")}
+    spec = stage.cube
+    cells = Cells(table, dict(params["coords"]), others, params, side, spec.run_dims)
+    return build(spec, cells, params["section"], params["fidelity"])

@@ -11,12 +11,19 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sievedem import stages, theory
+from sievedem import theory
+from sievedem.stages import Coord, CubeSpec, Stage, Var
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
     import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
-(TRACE,) = stages.DROP_TEST.outputs
+TRACE = "drop_trace.txt"
+
+
+def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
+    """The stage's `case_params`: one pellet type's drop (no preset: a drop costs nothing)."""
+    particle = config["particle_types"][wildcards["particle_type"]]
+    return case_params(particle, config["drop_test"], config["materials"])
 
 
 def case_params(particle: dict, drop: dict, materials: dict) -> dict:
@@ -58,23 +65,20 @@ def rebound_height(trace: pd.DataFrame, radius_m: float) -> float:
     return float(after[: falling[0] + 1].max() - radius_m)
 
 
-def run(*, params: dict, **case) -> dict:
-    """Run one drop in LIGGGHTS (`stages.run_case`'s arguments) and write its one-row result."""
+def parse(name: str, folder: Path, params: dict, result) -> dict:
+    """A finished drop's one-row result: the heights and Eq. 8's restitution from them."""
     import pandas as pd
 
-    def parse(name: str, folder: Path, params: dict, result) -> dict:
-        trace = pd.read_csv(folder / TRACE, sep=r"\s+")
-        radius = params["diameter_m"] / 2
-        drop_h = params["start_z_m"] - radius
-        rebound_h = rebound_height(trace, radius)
-        return {
-            "restitution_set": params["restitution"],
-            "drop_height_mm": 1000 * drop_h,
-            "rebound_height_mm": 1000 * rebound_h,
-            "restitution_measured": theory.restitution_from_heights(drop_h, rebound_h),
-        }
-
-    return stages.run_case(stages.DROP_TEST, params=params, parse=parse, **case)
+    trace = pd.read_csv(folder / TRACE, sep=r"\s+")
+    radius = params["diameter_m"] / 2
+    drop_h = params["start_z_m"] - radius
+    rebound_h = rebound_height(trace, radius)
+    return {
+        "restitution_set": params["restitution"],
+        "drop_height_mm": 1000 * drop_h,
+        "rebound_height_mm": 1000 * rebound_h,
+        "restitution_measured": theory.restitution_from_heights(drop_h, rebound_h),
+    }
 
 
 COLUMNS = [
@@ -84,38 +88,32 @@ COLUMNS = [
     "rebound_height_mm",
     "restitution_measured",
 ]
-
-
-def assemble(case_csvs: list[str], fidelity: str, section: dict):
-    """`results/cubes/drop_test.nc`: restitution set and measured per particle type."""
-    import pandas as pd
-    import xarray as xr
-
-    from sievedem import cube
-
-    table = pd.concat([pd.read_csv(p) for p in case_csvs], ignore_index=True)
-    dims = ["particle_type"]
-    ds = cube.dataset(
-        {
-            "restitution_set": cube.variable(table.restitution_set, dims, "1", "e in LIGGGHTS"),
-            "drop_height_mm": cube.variable(table.drop_height_mm, dims, "mm", "drop height"),
-            "rebound_height_mm": cube.variable(
-                table.rebound_height_mm, dims, "mm", "first rebound's apex"
-            ),
-            "restitution_measured": cube.variable(
-                table.restitution_measured, dims, "1", "Eq. 8 from the heights"
-            ),
-            "input_sha256": cube.variable(
-                table.input_sha256.astype(str), dims, "1", "SHA-256 of the rendered input script"
-            ),
-        },
-        {"particle_type": xr.Variable(dims, table.particle_type, {"long_name": "pellet"})},
-        "sievedem virtual drop test (thesis Section 2.4.1.1, Eq. 8)",
-        fidelity,
-        section,
-        table,
-    )
-    return ds
+DIMS = ("particle_type",)
+CUBE = CubeSpec(
+    title="sievedem virtual drop test (thesis Section 2.4.1.1, Eq. 8)",
+    coords={"particle_type": Coord("pellet")},
+    variables={
+        name: Var(DIMS, units, long_name, column=name, pool="first")
+        for name, units, long_name in (
+            ("restitution_set", "1", "e in LIGGGHTS"),
+            ("drop_height_mm", "mm", "drop height"),
+            ("rebound_height_mm", "mm", "first rebound's apex"),
+            ("restitution_measured", "1", "Eq. 8 from the heights"),
+            ("input_sha256", "1", "SHA-256 of the rendered input script"),
+        )
+    },
+)
+STAGE = Stage(
+    name="drop_test",
+    label="{particle_type}",
+    template="drop_test.liggghts",
+    case_params=rule_params,
+    parse=parse,
+    outputs=(TRACE,),
+    kept=(TRACE,),
+    table="rebound.csv",
+    cube=CUBE,
+)
 
 
 def table(ds) -> pd.DataFrame:

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
     import trimesh
 
 from sievedem.io import atomic_path, write_table
-from sievedem.liggghts import write_mesh_record
+from sievedem.mesh_record import write_mesh_record
 
 MM = 1e-3  # config lengths are millimetres; meshes are metres
 
@@ -464,17 +464,30 @@ def sieve_placement(geometry: dict, family: str) -> dict:
 # --- enclosures and planes (each a dict name -> mesh, in metres) ------------------------------
 
 
-def sieve_box(box: dict, taper_height_mm: float) -> dict[str, trimesh.Trimesh]:
-    """Section 2.2.1: the closed box (centred, sieve plane z = 0) and a counting plane per config.
+SIEVE_CONFIGS = ("flat", "extruded")
 
-    The counting plane lies `counting_gap_mm` below the sieve's lowest point: below the plate
-    for flat sieves, below the funnel outlets for extruded ones.
-    """
-    lx, ly, lz = box["size_mm"]
+
+def counting_plane_z_mm(geometry: dict, sieve_config: str) -> float:
+    """Height of the sieve box's counting plane for a sieve configuration (mm; sieve plane at
+    0): `counting_gap_mm` below the sieve's lowest point, the plate for flat sieves and the
+    funnel outlets for extruded ones."""
+    extruded = sieve_config == "extruded"
+    depth = geometry["preliminary_sieves"]["taper"]["height_mm"] if extruded else 0.0
+    return -(depth + geometry["sieve_box"]["counting_gap_mm"])
+
+
+def sieve_box_planes(geometry: dict) -> dict:
+    """The sieve box's judging planes: the counting plane's height (m) per configuration."""
+    return {"counting_z_m": {c: counting_plane_z_mm(geometry, c) * MM for c in SIEVE_CONFIGS}}
+
+
+def sieve_box(geometry: dict) -> dict[str, trimesh.Trimesh]:
+    """Section 2.2.1: the closed box (centred, sieve plane z = 0) and a counting plane per
+    configuration, at `sieve_box_planes`."""
+    lx, ly, lz = geometry["sieve_box"]["size_mm"]
     walls = box_walls(np.array([-lx, -ly, -lz]) / 2 * MM, np.array([lx, ly, lz]) / 2 * MM)
     meshes = {"box": walls}
-    for config, depth in (("flat", 0.0), ("extruded", taper_height_mm)):
-        z = -(depth + box["counting_gap_mm"]) * MM
+    for config, z in sieve_box_planes(geometry)["counting_z_m"].items():
         meshes[f"counting_plane_{config}"] = rectangle(
             [0, 0, z], [lx / 2 * MM, 0, 0], [0, ly / 2 * MM, 0]
         )

@@ -61,21 +61,25 @@ def stage_logger(name: str, log_path: str | Path | None, echo: bool = True) -> l
     return logger
 
 
-def run_job(job, actions: dict) -> None:
-    """Run a script job's action (`actions[rule name]`) with its log file saying what it read
-    and wrote, and any warning raised meanwhile. A case rule's log is LIGGGHTS's own output,
-    written by the run itself."""
-    if job.rule.endswith("_case"):
-        actions[job.rule]()
-        return
+def run_job(job, action) -> None:
+    """Run a script job's `action` with its log file saying what it read and wrote, and any
+    warning raised meanwhile. (A case job's log is LIGGGHTS's own output: it does not come
+    here.)"""
     log = stage_logger(job.rule, job.log[0] if job.log else None, echo=False)
     logging.captureWarnings(True)  # warnings go to the log file, and still to stderr
     warnings_log = logging.getLogger("py.warnings")
     warnings_log.handlers = [*log.handlers, logging.StreamHandler(sys.stderr)]
     log.info("read %s", ", ".join(map(str, job.input)) or "nothing")
     try:
-        actions[job.rule]()
+        action()
     except Exception as exc:  # Snakemake prints the error itself; the log keeps it too
         log.error("failed: %s", exc)
         raise
     log.info("wrote %s", ", ".join(map(str, job.output)))
+
+
+def script_action(job, actions) -> None:
+    """Run the function of a stage's script that the rule names in `params.action` (never
+    chosen by the rule's own name, so renaming a rule breaks nothing)."""
+    chosen = {f.__name__: f for f in actions}
+    run_job(job, chosen[job.params.action])

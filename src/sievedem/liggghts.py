@@ -7,7 +7,6 @@ So an interrupted or failed run never leaves a file that Snakemake would accept 
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import os
 import re
@@ -19,6 +18,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from itertools import pairwise
 from pathlib import Path
+
+from sievedem.mesh_record import MeshError, check_mesh
 
 PLACEHOLDER = re.compile(r"\{\{\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}\}")
 INPUT_NAME = "in.liggghts"
@@ -152,7 +153,10 @@ def run_case(
     files = dict(extra_files or {})
     for name, source in files.items():
         if name.endswith(".stl"):
-            check_mesh(case, name, source)
+            try:
+                check_mesh(case, name, source)
+            except MeshError as exc:
+                raise LiggghtsError(str(exc)) from exc
     work = case_dir / ".work"
     if work.exists():
         shutil.rmtree(work)
@@ -293,48 +297,6 @@ def inputs_sha256(script: str, files: Mapping[str, str | Path]) -> str:
     return digest.hexdigest()
 
 
-# --- mesh integrity: what the geometry stage wrote, checked by every case that loads it -------
-
-MESH_RECORD_SUFFIX = ".json"
-
-
-def mesh_fingerprint(path: str | Path) -> dict:
-    """An ASCII STL's facet count and SHA-256."""
-    data = Path(path).read_bytes()
-    facets = sum(1 for line in data.splitlines() if line.lstrip().startswith(b"facet normal"))
-    return {"facets": facets, "sha256": hashlib.sha256(data).hexdigest()}
-
-
-def write_mesh_record(path: str | Path) -> None:
-    """Keep the mesh's fingerprint beside it (`<mesh>.stl.json`), for the cases to check."""
-    import json
-
-    from sievedem.io import atomic_path  # here: io imports pandas, the run path needs none
-
-    with atomic_path(f"{path}{MESH_RECORD_SUFFIX}") as tmp:
-        tmp.write_text(json.dumps(mesh_fingerprint(path), sort_keys=True))
-
-
-def check_mesh(case: str, name: str, path: str | Path) -> None:
-    """A mesh must be what the geometry stage wrote: same facet count, same checksum."""
-    import json
-
-    record = Path(f"{path}{MESH_RECORD_SUFFIX}")
-    if not record.is_file():
-        raise LiggghtsError(
-            f"case {case}: mesh {name} ({path}) has no record of what the geometry stage wrote "
-            f"({record.name}); rerun its geometry rule"
-        )
-    expected, found = json.loads(record.read_text()), mesh_fingerprint(path)
-    if found != expected:
-        why = (
-            f"{found['facets']} facets where the geometry stage wrote {expected['facets']}"
-            if found["facets"] != expected["facets"]
-            else "its checksum differs from what the geometry stage wrote"
-        )
-        raise LiggghtsError(f"case {case}: mesh {name} ({path}) is damaged or edited: {why}")
-
-
 def children_cpu_s() -> float:
     """User + system CPU seconds of this process's finished (waited-for) children."""
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -365,89 +327,3 @@ def _serial_env() -> dict:
     Unreachable"); without them it runs as the serial singleton every case is."""
     env = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
     return {**SINGLETON_MPI_ENV, **env}
-
-
-def read_massflow(path):
-    """A `fix massflow/mesh ... file F writeTime` record: one row per crossing (a DataFrame of
-    id, time, diameter, position, velocity; one row per sphere for multisphere clumps)."""
-    import pandas as pd
-
-    rows = []
-    for line in Path(path).read_text().splitlines():
-        words = line.split()
-        if not words or not words[0].lstrip("-").replace(".", "", 1).isdigit():
-            continue
-        rows.append([float(w) for w in words])
-    columns = ["id", "time_s", "diameter_m", "x", "y", "z", "vx", "vy", "vz"]
-    if not rows:
-        return pd.DataFrame(columns=columns)
-    return pd.DataFrame(rows).iloc[:, : len(columns)].set_axis(columns, axis=1)
-
-
-def read_dump(path):
-    """A LIGGGHTS `dump custom` / `write_dump` snapshot as a DataFrame."""
-    import numpy as np
-    import pandas as pd
-
-    lines = Path(path).read_text().splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    columns = lines[start].split()[2:]
-    data = np.loadtxt(lines[start + 1 :], ndmin=2) if len(lines) > start + 1 else np.zeros((0, 0))
-    return pd.DataFrame(data.reshape(-1, len(columns)), columns=columns)
-
-
-def read_dump_frames(path):
-    """Every frame of a `dump custom` file as one DataFrame, with the frame's `step` column."""
-    import numpy as np
-    import pandas as pd
-
-    lines = Path(path).read_text().splitlines()
-    rows, steps, columns, i = [], [], [], 0
-    while i < len(lines):
-        if not lines[i].startswith("ITEM: TIMESTEP"):
-            i += 1
-            continue
-        n = int(lines[i + 3])
-        columns = lines[i + 8].split()[2:]  # after the box bounds: "ITEM: ATOMS id ..."
-        rows += lines[i + 9 : i + 9 + n]
-        steps += [int(lines[i + 1])] * n
-        i += 9 + n
-    if not rows:
-        return pd.DataFrame(columns=[*columns, "step"])
-    # numpy's C text parser: half the time of float() on every word (an iron-ore track, 28 MB:
-    # 0.4 s, was 0.8)
-    values = np.fromstring(" ".join(rows), sep=" ")
-    if values.size != len(rows) * len(columns):
-        raise ValueError(f"{path}: a row of the dump is not {len(columns)} numbers")
-    data = values.reshape(len(rows), len(columns))
-    return pd.DataFrame(data, columns=columns).assign(step=np.array(steps))
-
-
-def prime_seeds(start: int, count: int) -> list[int]:
-    """`count` primes above `start`: LIGGGHTS wants a distinct prime > 10000 per random seed."""
-    return list(_prime_seeds(start, count))
-
-
-@functools.cache  # every case of a replicate asks for the same seeds while the DAG is built
-def _prime_seeds(start: int, count: int) -> tuple[int, ...]:
-    seeds, n = [], max(start, 10001)
-    while len(seeds) < count:
-        n += 1
-        if n % 2 and all(n % d for d in range(3, int(n**0.5) + 1, 2)):
-            seeds.append(n)
-    return tuple(seeds)
-
-
-def read_bodies(path):
-    """Body centres (x, y, z) from a one-frame dump: a clump's spheres (same `mol`) averaged."""
-    table = read_dump(path)
-    key = "mol" if "mol" in table else "id"
-    return table.groupby(key, as_index=False)[["x", "y", "z"]].mean()
-
-
-def read_body_frames(path, columns):
-    """Body tracks from a multi-frame dump: step, body and the mean of `columns` over each
-    body's spheres (a clump's `mol`, a sphere's `id`)."""
-    frames = read_dump_frames(path)
-    frames["body"] = frames["mol"] if "mol" in frames else frames["id"]
-    return frames.groupby(["step", "body"], as_index=False)[list(columns)].mean()

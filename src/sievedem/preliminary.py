@@ -13,24 +13,26 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sievedem import liggghts, stages
-from sievedem.config import wildcard
+from sievedem import dumps
+from sievedem.naming import wildcard
+from sievedem.seeds import SIEVE_BOX_SEED_BASE, replicate_seeds
+from sievedem.stages import Coord, CubeSpec, Stage, Var
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
     import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
 
-STAGE = stages.PRELIMINARY.name
 FIGURE_NUMBER = {"square": 23, "rectangular": 24, "circular": 25, "oval": 26}  # Figures 23-26
-PASSED, FINAL, CONTACT = stages.PRELIMINARY.outputs  # the contact dump: parsed, then deleted
+PASSED, FINAL, CONTACT = "passed.txt", "final.dump", "contact.dump"  # contact: parsed, deleted
 CONTACT_TOLERANCE_M = 0.001  # a particle within 1 mm of the sieve's top touches it
 LEFT_MARGIN_M = 0.002  # its bottom this far above the sieve's top: the interaction is over
+WALL_CLEARANCE_M = 0.005  # the domain reaches this far beyond the box at the stroke's extremes
+FEED_CLEARANCE_M = 0.001  # the feed region's floor: this far above the sieve, plus a radius
+SLAB_MARGIN_M = 0.001  # the contact dump's slab reaches this much above the contact zone...
+SLAB_BELOW_M = 0.002  # ...and this much below the counting plane
 
 
 class InvalidCase(RuntimeError):
     """A case ran but its result breaks an invariant (oversize below the sieve, lost particles)."""
-
-
-case_name = stages.PRELIMINARY.case_name
 
 
 def case_grid(prelim: dict, replicates: int) -> list[dict]:
@@ -77,37 +79,12 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
     amplitude = prelim["stroke_amplitude_mm"] * 1e-3
     stroke = np.array([math.cos(angle), 0.0, math.sin(angle)]) * amplitude
     half = np.asarray(box["size_mm"]) / 2 * 1e-3
-    reach = half + np.abs(stroke) + 0.005
+    reach = half + np.abs(stroke) + WALL_CLEARANCE_M
     diameters = np.asarray(prelim["particle_diameters_mm"]) * 1e-3
-    r_max = diameters.max() / 2
-    seeds = liggghts.prime_seeds(15485863 + 10007 * int(wildcards["replicate"]), len(diameters) + 2)
-    templates = "\n".join(
-        f"fix pts{i} all particletemplate/sphere {seeds[i]} atom_type 1 density constant "
-        f"{prelim['density_kg_m3']} radius constant {float(d) / 2!r}"
-        for i, d in enumerate(diameters, start=1)
-    )
-    share = 1.0 / len(diameters)
-    n_strokes = stroke_count(prelim, preset)
+    seeds = replicate_seeds(SIEVE_BOX_SEED_BASE, wildcards["replicate"], len(diameters) + 2)
     period = 1.0 / prelim["frequency_hz"]
     n_steps = int(round(simulated_time(prelim, preset) / prelim["timestep_s"]))
-    feed = [
-        -half[0] + r_max,
-        half[0] - r_max,
-        -half[1] + r_max,
-        half[1] - r_max,
-        r_max + 0.001,
-        half[2] - r_max,
-    ]
-    frame = prelim["frame"]
-    moving = frame == "lab"
-    undersize_r_max = diameters[diameters < box["cut_size_mm"] * 1e-3].max(initial=r_max) / 2
     n_inserted = inserted_count(int(wildcards["n_particles"]), len(diameters), preset)
-    # in the box's frame the box starts at rest: particles enter with the lab velocity minus
-    # the box's at t = 0 (the wiggle A sin(w t) starts at full speed A w)
-    omega = 2 * math.pi / period
-    entry_velocity = np.asarray(prelim["insertion_velocity_m_s"], float)
-    if frame == "box":
-        entry_velocity = entry_velocity - stroke * omega
     return {
         "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],
         "skin_m": prelim["neighbor_skin_mm"] * 1e-3,
@@ -116,31 +93,74 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
             key: float(prelim[key])
             for key in ("poisson_ratio", "restitution", "friction", "timestep_s", "gravity_m_s2")
         },
-        "templates": templates,
-        "seed_distribution": seeds[0],
-        "distribution": f"{len(diameters)} "
-        + " ".join(f"pts{i} {share!r}" for i in range(1, len(diameters) + 1)),
-        "feed_region_m": feed,
-        "seed_insertion": seeds[-1],
-        "insertion_velocity_m_s": [float(v) for v in entry_velocity],
+        **feed_params(prelim, diameters, half, seeds),
+        "insertion_velocity_m_s": entry_velocity(prelim, stroke, period),
         "n_particles": n_inserted,
-        "stroke_motion": stroke_motion(frame, stroke, period),
+        "stroke_motion": stroke_motion(prelim["frame"], stroke, period),
         "thermo_every": max(1, n_steps // 100),
-        "contact_every": max(1, round(prelim["contact_interval_s"] / prelim["timestep_s"])),
-        # the slab the contact dump keeps, in the simulation's frame (the lab's moves the sieve)
-        "contact_z_max_m": undersize_r_max + LEFT_MARGIN_M + 0.001 + abs(stroke[2] * moving),
-        "contact_z_min_m": box["counting_z_mm"] * 1e-3 - 0.002 - abs(stroke[2] * moving),
+        **contact_slab(prelim, box, diameters, stroke),
         "n_steps": n_steps,
         # not in the template: what the parser needs to know
         "_counting_z_m": box["counting_z_mm"] * 1e-3,
         "_cut_size_m": box["cut_size_mm"] * 1e-3,
-        "_strokes": n_strokes,
+        "_strokes": stroke_count(prelim, preset),
         "_diameters_m": diameters.tolist(),
-        "_frame": frame,
+        "_frame": prelim["frame"],
+        "_sieve_config": wildcards["sieve_config"],
         "_max_lost": math.floor(n_inserted * prelim["max_lost_pct"] / 100),
         "_max_oversize_below": math.floor(n_inserted * prelim["max_oversize_below_pct"] / 100),
         "_amplitude_m": stroke.tolist(),
         "_period_s": period,
+    }
+
+
+def feed_params(prelim: dict, diameters: np.ndarray, half: np.ndarray, seeds: list) -> dict:
+    """The particle templates (one per diameter, equal number shares) and the feed region: the
+    box's top half, a largest radius clear of every wall and just above the sieve."""
+    r_max = diameters.max() / 2
+    templates = "\n".join(
+        f"fix pts{i} all particletemplate/sphere {seeds[i]} atom_type 1 density constant "
+        f"{prelim['density_kg_m3']} radius constant {float(d) / 2!r}"
+        for i, d in enumerate(diameters, start=1)
+    )
+    share = 1.0 / len(diameters)
+    return {
+        "templates": templates,
+        "seed_distribution": seeds[0],
+        "distribution": f"{len(diameters)} "
+        + " ".join(f"pts{i} {share!r}" for i in range(1, len(diameters) + 1)),
+        "feed_region_m": [
+            -half[0] + r_max,
+            half[0] - r_max,
+            -half[1] + r_max,
+            half[1] - r_max,
+            r_max + FEED_CLEARANCE_M,
+            half[2] - r_max,
+        ],
+        "seed_insertion": seeds[-1],
+    }
+
+
+def entry_velocity(prelim: dict, stroke: np.ndarray, period_s: float) -> list[float]:
+    """The particles' velocity as they enter, in the simulation's frame: in the box's frame the
+    box starts at rest, so the lab velocity less the box's at t = 0 (the wiggle A sin(w t)
+    starts at full speed A w)."""
+    velocity = np.asarray(prelim["insertion_velocity_m_s"], float)
+    if prelim["frame"] == "box":
+        velocity = velocity - stroke * (2 * math.pi / period_s)
+    return [float(v) for v in velocity]
+
+
+def contact_slab(prelim: dict, box: dict, diameters: np.ndarray, stroke: np.ndarray) -> dict:
+    """How often, and in which slab of heights, the contact dump keeps the particles (in the
+    simulation's frame: the lab's moves the sieve up and down by the stroke's z)."""
+    undersize = diameters[diameters < box["cut_size_mm"] * 1e-3]
+    undersize_r_max = undersize.max(initial=diameters.max() / 2) / 2
+    sway = abs(stroke[2]) if prelim["frame"] == "lab" else 0.0
+    return {
+        "contact_every": max(1, round(prelim["contact_interval_s"] / prelim["timestep_s"])),
+        "contact_z_max_m": undersize_r_max + LEFT_MARGIN_M + SLAB_MARGIN_M + sway,
+        "contact_z_min_m": box["counting_z_mm"] * 1e-3 - SLAB_BELOW_M - sway,
     }
 
 
@@ -232,17 +252,27 @@ def physics(prelim: dict) -> dict:
     return {k: v for k, v in prelim.items() if k != "render_case"}
 
 
-def rule_params(prelim: dict, config: dict, preset: dict, wildcards: dict) -> dict:
-    """`case_params` with the sieve box and cut size taken from the geometry config."""
+def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
+    """The stage's `case_params`: `case_params` with the sieve box and cut size taken from the
+    geometry config, and what the checks allow."""
+    from sievedem.geometry import counting_plane_z_mm
+
     geo = config["geometry"]
-    extruded = wildcards["sieve_config"] == "extruded"
-    taper = geo["preliminary_sieves"]["taper"]["height_mm"] if extruded else 0.0
     box = {
         "size_mm": geo["sieve_box"]["size_mm"],
-        "counting_z_mm": -(taper + geo["sieve_box"]["counting_gap_mm"]),
+        "counting_z_mm": counting_plane_z_mm(geo, wildcards["sieve_config"]),
         "cut_size_mm": geo["preliminary_sieves"]["cut_size_mm"],
     }
-    return case_params(prelim, config["materials"], box, preset, wildcards)
+    prelim = config["preliminary"]
+    if "insertion_speed_m_s" in wildcards:  # the insertion sweep's cases
+        prelim = with_insertion_speed(prelim, wildcards["insertion_speed_m_s"])
+    params = case_params(prelim, config["materials"], box, preset, wildcards)
+    invalid_ok = prelim["allow_invalid_cases"]
+    return params | {
+        "_allow_invalid": invalid_ok,
+        "_check_bodies": not invalid_ok,
+        "_max_lost": None if invalid_ok else params["_max_lost"],
+    }
 
 
 def box_offset(params: dict, time_s) -> list:
@@ -327,196 +357,18 @@ def check(case: str, result: dict, allow_invalid: bool, max_oversize_below: int 
         )
 
 
-def run(
-    *, params: dict, allow_invalid: bool, stage: stages.Stage = stages.PRELIMINARY, **case
-) -> dict:
-    """Run one case of the grid (or of the insertion sweep: `stage`) in LIGGGHTS
-    (`stages.run_case`'s arguments); its one-row summary has lists as JSON."""
-
-    def parse(name: str, folder: Path, params: dict, result) -> dict:
-        summary = summarise(
-            liggghts.read_massflow(folder / PASSED), liggghts.read_dump(folder / FINAL), params
-        )
-        summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
-        summary |= first_contacts(liggghts.read_dump_frames(folder / CONTACT), params)
-        check(name, summary, allow_invalid, params["_max_oversize_below"])
-        return {k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()}
-
-    return stages.run_case(
-        stage,
-        params=params,
-        parse=parse,
-        check_bodies=not allow_invalid,
-        max_lost=None if allow_invalid else params["_max_lost"],
-        **case,
+def parse(name: str, folder: Path, params: dict, result) -> dict:
+    """A finished case's one-row summary (lists as JSON), its counting plane where the geometry
+    stage put it (planes.json), checked."""
+    planes = params["_planes"]["counting_z_m"]
+    params = {**params, "_counting_z_m": planes[params["_sieve_config"]]}
+    summary = summarise(
+        dumps.read_massflow(folder / PASSED), dumps.read_dump(folder / FINAL), params
     )
-
-
-# --- the cube ---------------------------------------------------------------------------------
-
-DIMS = list(stages.PRELIMINARY.dims)
-
-
-def _lists(table: pd.DataFrame, coords: dict, column: str) -> np.ndarray:
-    """A case-table column of JSON lists on the case grid, the list as a last dimension."""
-    from sievedem import cube
-
-    cells = cube.grid(table, coords, column, pool="first")
-    return np.array([json.loads(v) for v in cells.ravel()]).reshape(*cells.shape, -1)
-
-
-def assemble(case_csvs, thesis_passed, thesis_retained, prelim: dict, preset: dict, section: dict):
-    """`results/cubes/preliminary.nc` (an xarray Dataset) from the case tables and Appendix E."""
-    import pandas as pd
-    import xarray as xr
-
-    from sievedem import cube
-
-    table = cube.read_cases(case_csvs)
-    table["stroke_angle_deg"] = table.stroke_angle_deg.astype(float)
-    cases = {
-        "shape": list(prelim["shapes"]),
-        "sieve_config": list(prelim["sieve_configs"]),
-        "n_particles": [int(n) for n in prelim["particle_counts"]],
-        "stroke_angle_deg": [float(a) for a in prelim["stroke_angles_deg"]],
-        "replicate": sorted(table.replicate.unique().tolist()),
-    }
-    coords = {
-        **cases,
-        "stroke": list(range(1, stroke_count(prelim, preset) + 1)),
-        "particle_diameter_mm": [float(d) for d in prelim["particle_diameters_mm"]],
-    }
-    rdims = list(cases)
-    counts = {
-        c: cube.grid(table, cases, c)
-        for c in (
-            "passed_count",
-            "retained_count",
-            "undersize_fed",
-            "n_inserted",
-            "oversize_below_count",
-            "lost_count",
-            "first_contact_count",
-            "first_contact_passed_count",
-        )
-    }
-    fed = counts["undersize_fed"].sum(axis=-1)
-    passed, retained = counts["passed_count"].sum(axis=-1), counts["retained_count"].sum(axis=-1)
-    by_stroke = _lists(table, cases, "passed_count_by_stroke").sum(axis=-2)
-    by_size = _lists(table, cases, "passed_count_by_size").sum(axis=-2)
-    first_share = np.where(passed > 0, 100.0 * by_stroke[..., 0] / np.maximum(passed, 1), np.nan)
-    contact_passed = counts["first_contact_passed_count"].sum(axis=-1)
-    contact_share = np.where(passed > 0, 100.0 * contact_passed / np.maximum(passed, 1), np.nan)
-
-    def thesis(path, column):
-        return cube.grid(pd.read_csv(path), {d: cases[d] for d in DIMS}, column, pool="first")
-
-    pct = "percent"
-    data = {
-        **cube.percent(
-            "passed_pct",
-            passed,
-            fed,
-            DIMS,
-            "undersize particles counted through the counting plane "
-            "(efficiency, Eq. 6), pooled over replicates",
-        ),
-        **cube.percent(
-            "retained_pct", retained, fed, DIMS, "undersize particles below the sieve at the end"
-        ),
-        "passed_count_by_stroke": cube.variable(
-            by_stroke, DIMS + ["stroke"], "1", "undersize particles counted during each stroke"
-        ),
-        "passed_count_by_size": cube.variable(
-            by_size, DIMS + ["particle_diameter_mm"], "1", "particles counted, by diameter"
-        ),
-        "first_stroke_share_pct": cube.variable(
-            first_share, DIMS, pct, "share of the passed that passed in stroke 1"
-        ),
-        "first_contact_share_pct": cube.variable(
-            contact_share,
-            DIMS,
-            pct,
-            "share of the passed that passed at their first contact with the sieve "
-            "(Section 2.2.5's first interaction)",
-        ),
-        "first_contact_count": cube.variable(
-            counts["first_contact_count"], rdims, "1", "undersize particles that touched the sieve"
-        ),
-        "passed_pct_by_replicate": cube.variable(
-            100 * counts["passed_count"] / counts["undersize_fed"],
-            rdims,
-            pct,
-            "passed_pct of each replicate",
-        ),
-        "retained_pct_by_replicate": cube.variable(
-            100 * counts["retained_count"] / counts["undersize_fed"],
-            rdims,
-            pct,
-            "retained_pct of each replicate",
-        ),
-        "undersize_fed_count": cube.variable(
-            counts["undersize_fed"], rdims, "1", "undersize particles inserted (2 and 3 mm)"
-        ),
-        "inserted_count": cube.variable(
-            counts["n_inserted"], rdims, "1", "particles inserted (the preset scales the nominal)"
-        ),
-        "oversize_below_count": cube.variable(
-            counts["oversize_below_count"],
-            rdims,
-            "1",
-            "oversize particles found below the sieve (squeezed through; "
-            "preliminary.max_oversize_below_pct)",
-        ),
-        "lost_count": cube.variable(
-            counts["lost_count"],
-            rdims,
-            "1",
-            "particles lost from the domain (pinched through a wall; preliminary.max_lost_pct)",
-        ),
-        "wall_time_s": cube.variable(
-            cube.grid(table, cases, "wall_time_s"), rdims, "s", "LIGGGHTS wall time"
-        ),
-        "steps_per_s": cube.variable(
-            cube.grid(table, cases, "steps_per_s"),
-            rdims,
-            "1/s",
-            "LIGGGHTS time steps per wall-clock second",
-        ),
-        "input_sha256": xr.Variable(
-            rdims,
-            cube.grid(table, cases, "input_sha256", pool="sha256"),
-            {"long_name": "SHA-256 of the rendered in.liggghts"},
-        ),
-        "thesis_passed_pct": cube.variable(
-            thesis(thesis_passed, "passed_pct"), DIMS, pct, "thesis Appendix E, first table"
-        ),
-        "thesis_retained_pct": cube.variable(
-            thesis(thesis_retained, "retained_pct"), DIMS, pct, "thesis Appendix E, second table"
-        ),
-    }
-    units = {
-        "shape": ("", "aperture shape"),
-        "sieve_config": ("", "sieve configuration"),
-        "n_particles": ("1", "nominal particle count (thesis)"),
-        "stroke_angle_deg": ("degree", "stroke angle from the sieve plane"),
-        "replicate": ("1", "replicate (insertion seed)"),
-        "stroke": ("1", "stroke number"),
-        "particle_diameter_mm": ("mm", "sphere diameter"),
-    }
-    ds_coords = {
-        k: xr.Variable(k, v, {"units": units[k][0], "long_name": units[k][1]})
-        for k, v in coords.items()
-    }
-    ds = cube.dataset(
-        data,
-        ds_coords,
-        "sievedem preliminary sieve-box grid (thesis Section 2.2)",
-        preset["fidelity"],
-        section,
-        table,
-    )
-    return ds
+    summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
+    summary |= first_contacts(dumps.read_dump_frames(folder / CONTACT), params)
+    check(name, summary, params["_allow_invalid"], params["_max_oversize_below"])
+    return {k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()}
 
 
 def snapshot(final_dump, case: dict, wildcards: dict, fidelity: str):
@@ -525,10 +377,192 @@ def snapshot(final_dump, case: dict, wildcards: dict, fidelity: str):
 
     end = case["n_steps"] * case["timestep_s"]
     attrs = {
-        "case": case_name(**wildcards),
+        "case": STAGE.case_name(**wildcards),
         "fidelity": fidelity,
         "time_s": end,
         "box_offset_m": json.dumps(box_offset(case, end)),
         "frame": case["_frame"],
     }
-    return cube.spheres(liggghts.read_dump(final_dump), "particle", attrs)
+    return cube.spheres(dumps.read_dump(final_dump), "particle", attrs)
+
+
+# --- the stage and its cube -------------------------------------------------------------------
+
+DIMS = ("shape", "sieve_config", "n_particles", "stroke_angle_deg")
+RUN = (*DIMS, "replicate")
+PCT = "percent"
+
+
+def share_of_passed(column: str, first: bool = False):
+    """A cube `compute`: the share (%) of a cell's passed that `column` counts (the first of
+    its JSON list with `first`); NaN where none passed."""
+
+    def compute(cells):
+        passed = cells.grid("passed_count", DIMS)
+        part = cells.values[column][..., 0] if first else cells.grid(column, DIMS)
+        return np.where(passed > 0, 100.0 * part / np.maximum(passed, 1), np.nan)
+
+    return compute
+
+
+def thesis_grid(name: str, column: str):
+    """A cube `compute`: a transcribed Appendix E table (the cube rule's input `name`)."""
+
+    def compute(cells):
+        import pandas as pd
+
+        return cells.grid(column, DIMS, "first", table=pd.read_csv(cells.inputs[name]))
+
+    return compute
+
+
+CUBE = CubeSpec(
+    title="sievedem preliminary sieve-box grid (thesis Section 2.2)",
+    coords={
+        "shape": Coord("aperture shape", ""),
+        "sieve_config": Coord("sieve configuration", ""),
+        "n_particles": Coord("nominal particle count (thesis)", "1"),
+        "stroke_angle_deg": Coord("stroke angle from the sieve plane", "degree"),
+        "replicate": Coord("replicate (insertion seed)", "1", from_table=True),
+        "stroke": Coord("stroke number", "1"),
+        "particle_diameter_mm": Coord("sphere diameter", "mm"),
+    },
+    run_dims=RUN,
+    variables={
+        "passed_pct": Var(
+            DIMS,
+            PCT,
+            "undersize particles counted through the counting plane (efficiency, Eq. 6), "
+            "pooled over replicates",
+            column="passed_count",
+            of="undersize_fed",
+        ),
+        "retained_pct": Var(
+            DIMS,
+            PCT,
+            "undersize particles below the sieve at the end",
+            column="retained_count",
+            of="undersize_fed",
+        ),
+        "passed_count_by_stroke": Var(
+            (*DIMS, "stroke"),
+            "1",
+            "undersize particles counted during each stroke",
+            column="passed_count_by_stroke",
+            pool="lists",
+        ),
+        "passed_count_by_size": Var(
+            (*DIMS, "particle_diameter_mm"),
+            "1",
+            "particles counted, by diameter",
+            column="passed_count_by_size",
+            pool="lists",
+        ),
+        "first_stroke_share_pct": Var(
+            DIMS,
+            PCT,
+            "share of the passed that passed in stroke 1",
+            compute=share_of_passed("passed_count_by_stroke", first=True),
+        ),
+        "first_contact_share_pct": Var(
+            DIMS,
+            PCT,
+            "share of the passed that passed at their first contact with the sieve "
+            "(Section 2.2.5's first interaction)",
+            compute=share_of_passed("first_contact_passed_count"),
+        ),
+        "first_contact_count": Var(
+            RUN, "1", "undersize particles that touched the sieve", column="first_contact_count"
+        ),
+        "passed_pct_by_replicate": Var(
+            RUN,
+            PCT,
+            "passed_pct of each replicate",
+            column="passed_count",
+            of="undersize_fed",
+            interval=False,
+        ),
+        "retained_pct_by_replicate": Var(
+            RUN,
+            PCT,
+            "retained_pct of each replicate",
+            column="retained_count",
+            of="undersize_fed",
+            interval=False,
+        ),
+        "undersize_fed_count": Var(
+            RUN, "1", "undersize particles inserted (2 and 3 mm)", column="undersize_fed"
+        ),
+        "inserted_count": Var(
+            RUN, "1", "particles inserted (the preset scales the nominal)", column="n_inserted"
+        ),
+        "oversize_below_count": Var(
+            RUN,
+            "1",
+            "oversize particles found below the sieve (squeezed through; "
+            "preliminary.max_oversize_below_pct)",
+            column="oversize_below_count",
+        ),
+        "lost_count": Var(
+            RUN,
+            "1",
+            "particles lost from the domain (pinched through a wall; preliminary.max_lost_pct)",
+            column="lost_count",
+        ),
+        "wall_time_s": Var(RUN, "s", "LIGGGHTS wall time", column="wall_time_s"),
+        "steps_per_s": Var(
+            RUN, "1/s", "LIGGGHTS time steps per wall-clock second", column="steps_per_s"
+        ),
+        "input_sha256": Var(
+            RUN, None, "SHA-256 of the rendered in.liggghts", column="input_sha256", pool="sha256"
+        ),
+        "thesis_passed_pct": Var(
+            DIMS,
+            PCT,
+            "thesis Appendix E, first table",
+            compute=thesis_grid("thesis_passed", "passed_pct"),
+        ),
+        "thesis_retained_pct": Var(
+            DIMS,
+            PCT,
+            "thesis Appendix E, second table",
+            compute=thesis_grid("thesis_retained", "retained_pct"),
+        ),
+    },
+)
+
+
+def cube_coords(prelim: dict, preset: dict) -> dict:
+    """The cube's coordinates that come from config (the grid's axes, typed; strokes; sizes)."""
+    return {
+        "shape": list(prelim["shapes"]),
+        "sieve_config": list(prelim["sieve_configs"]),
+        "n_particles": [int(n) for n in prelim["particle_counts"]],
+        "stroke_angle_deg": [float(a) for a in prelim["stroke_angles_deg"]],
+        "stroke": list(range(1, stroke_count(prelim, preset) + 1)),
+        "particle_diameter_mm": [float(d) for d in prelim["particle_diameters_mm"]],
+    }
+
+
+STAGE = Stage(
+    name="preliminary",
+    label="{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}",
+    template="preliminary.liggghts",
+    case_params=rule_params,
+    parse=parse,
+    meshes=("box.stl", "sieve.stl", "counting_plane.stl"),
+    outputs=(PASSED, FINAL, CONTACT),
+    kept=(PASSED, FINAL),  # Figure 22's snapshot reads the final dump
+    cube=CUBE,
+)
+INSERTION_STAGE = Stage(  # the sweep that chose preliminary.insertion_velocity_m_s
+    name="preliminary_insertion",
+    label="{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}"
+    "_r{replicate}",
+    template=STAGE.template,
+    case_params=rule_params,
+    parse=parse,
+    meshes=STAGE.meshes,
+    outputs=STAGE.outputs,
+    kept=STAGE.kept,
+)

@@ -1,14 +1,18 @@
-"""Where a result came from: the code's git commit and the command that made it. Kept apart
-from the cubes (xarray) so that the Snakefile can name the archive without importing them."""
+"""Where a result came from: the code's git commit, the command that made it and the checksum
+of the config slice it read. Kept apart from the cubes (xarray) so that the Snakefile can name
+the archive without importing them."""
 
 from __future__ import annotations
 
 import datetime as dt
+import hashlib
+import json
 import os
 import re
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import sievedem
 
@@ -46,3 +50,9 @@ def history() -> str:
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     # the Snakefile exports its command line; a script job's own argv is a temporary file
     return f"{now}: {os.environ.get('SIEVEDEM_COMMAND', ' '.join(sys.argv))}; git {git_state()}"
+
+
+def section_sha256(section: Any) -> str:
+    """Stable checksum of a config slice (recorded in outputs as provenance)."""
+    text = json.dumps(section, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()

@@ -17,7 +17,6 @@ from pathlib import Path
 import yaml
 
 from sievedem import archive
-from sievedem.stages import STAGES
 
 REPO = Path(__file__).resolve().parents[2]
 WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "resources", "profiles")
@@ -40,9 +39,9 @@ def copy_workflow(dest: Path, repo: Path = REPO) -> Path:
 
 def case_table(stage: str, case: str) -> str:
     """Where a case's one-row table lives in a run (and in its archive)."""
-    if stage not in STAGES:
-        raise ValueError(f"no stage {stage!r}: one of {', '.join(STAGES)}")
-    return f"results/sims/{stage}/{case}/{STAGES[stage].table}"
+    from sievedem import registry
+
+    return f"results/sims/{stage}/{case}/{registry.stage(stage).table}"
 
 
 def rerun(archive_path, stage_case: str, workdir=None) -> tuple[bool, str]:

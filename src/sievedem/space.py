@@ -13,18 +13,18 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from sievedem import liggghts, particles, stages
+from sievedem import dumps, particles
 from sievedem.particles import PARTICLE_TYPES
+from sievedem.seeds import SIEVE_BOX_SEED_BASE, replicate_seeds
+from sievedem.stages import Coord, CubeSpec, Stage, Var
 
-STAGE = stages.SPACE.name
-FINAL, IMPACT = stages.SPACE.outputs
+FINAL, IMPACT = "final.dump", "impact.dump"
+DOMAIN_MARGIN_MM = 5.0  # the domain reaches this far beyond the chamber's walls
+FACE_BELOW_INLET_MM = 2.0  # the insertion face sits this far below the duct's mouth
 
 
 class SpaceCaseError(ValueError):
     """A space case that cannot work as configured (named, with the keys to change)."""
-
-
-case_name = stages.SPACE.case_name
 
 
 def timeline(space: dict, chamber: dict) -> dict:
@@ -71,7 +71,7 @@ def case_params(
 ) -> dict:
     """Template parameters of one space case (SI)."""
     n_types = len(clumps) if particle_type == "iron_ore" else 1
-    seeds = liggghts.prime_seeds(15485863 + 10007 * int(wildcards["replicate"]), n_types + 2)
+    seeds = replicate_seeds(SIEVE_BOX_SEED_BASE, wildcards["replicate"], n_types + 2)
     templates = particles.template_params(particle, particle_type, clumps, seeds)
     n_particles = particles.count(space["particle_count"], preset, particle_type, len(clumps))
     times = timeline(space, chamber)
@@ -79,7 +79,7 @@ def case_params(
     fill, impact, end = (int(round(times[k] / dt)) for k in ("fill_s", "impact_s", "end_s"))
     h = chamber["cross_section_mm"] / 2
     x_end = chamber["counting_plane_mm"] + chamber["trap_length_mm"] + h
-    margin = 5.0
+    margin = DOMAIN_MARGIN_MM
     lo = [-margin, -h - margin, -h - chamber["inlet_depth_mm"] - margin]
     hi = [x_end + margin, h + margin, h + margin]
     return {
@@ -95,7 +95,7 @@ def case_params(
         "n_particles": n_particles,
         "particle_rate": n_particles / space["insertion_window_s"],
         "insertion_speed_m_s": float(space["insertion_speed_m_s"]),
-        "extrude_m": (chamber["inlet_depth_mm"] - 2.0) * 1e-3,  # the duct below the face
+        "extrude_m": (chamber["inlet_depth_mm"] - FACE_BELOW_INLET_MM) * 1e-3,
         "sieve_speed_m_s": float(space["sieve_speed_m_s"]),
         "dump_columns": f"{templates['_body_columns']} x y z radius",
         "fill_steps": fill,
@@ -122,22 +122,17 @@ def sort_bodies(final, params: dict) -> dict:
     }
 
 
-def run(*, params: dict, allow_invalid: bool, **case) -> dict:
-    """Run one space case (`stages.run_case`'s arguments); its one-row result has the screened
-    count and %."""
-
-    def parse(name: str, folder: Path, params: dict, result) -> dict:
-        counts = sort_bodies(liggghts.read_bodies(folder / FINAL), params)
-        if counts["stray_count"] and not allow_invalid:
-            raise SpaceCaseError(
-                f"case {name}: {counts['stray_count']} of {counts['n_inserted']} bodies neither "
-                "went through the sieve nor were swept beyond the counting plane (still in the "
-                "duct: raise space.fill_time_s); set space.allow_invalid_cases: true to keep "
-                "such cases"
-            )
-        return {**counts, "screened_pct": 100.0 * counts["screened_count"] / counts["n_inserted"]}
-
-    return stages.run_case(stages.SPACE, params=params, parse=parse, **case)
+def parse(name: str, folder: Path, params: dict, result) -> dict:
+    """A finished case's one-row result: the bodies sorted, and the screened %."""
+    counts = sort_bodies(dumps.read_bodies(folder / FINAL), params)
+    if counts["stray_count"] and not params["_allow_invalid"]:
+        raise SpaceCaseError(
+            f"case {name}: {counts['stray_count']} of {counts['n_inserted']} bodies neither "
+            "went through the sieve nor were swept beyond the counting plane (still in the "
+            "duct: raise space.fill_time_s); set space.allow_invalid_cases: true to keep "
+            "such cases"
+        )
+    return {**counts, "screened_pct": 100.0 * counts["screened_count"] / counts["n_inserted"]}
 
 
 def largest_body_mm(config: dict) -> dict[str, float]:
@@ -155,13 +150,15 @@ def largest_body_mm(config: dict) -> dict[str, float]:
 
 
 def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
-    """`case_params` with the chamber and the clumps taken from the geometry config."""
+    """The stage's `case_params`: `case_params` with the chamber and the clumps taken from the
+    geometry config, and what the checks allow."""
     from sievedem.iron_ore import clump_files
 
     pt = wildcards["particle_type"]
     geo = config["geometry"]
     iron_ore = pt == "iron_ore"
-    return case_params(
+    allow = {"_allow_invalid": config["space"]["allow_invalid_cases"]}
+    return allow | case_params(
         config["particle_types"][pt],
         pt,
         config["space"],
@@ -190,9 +187,9 @@ def snapshot(impact_dump, case: dict, wildcards: dict, fidelity: str):
     """The particles of one case as the plate meets the stream (Figures 52, 53)."""
     from sievedem import cube
 
-    table = liggghts.read_dump(impact_dump)
+    table = dumps.read_dump(impact_dump)
     attrs = {
-        "case": case_name(**wildcards),
+        "case": STAGE.case_name(**wildcards),
         "fidelity": fidelity,
         "time_s": case["_impact_s"],
         "sieve_offset_m": json.dumps([case["_plate_shift_m"], 0.0, 0.0]),
@@ -204,106 +201,138 @@ def snapshot(impact_dump, case: dict, wildcards: dict, fidelity: str):
 OUR_CLUMPS = "our iron-ore clumps (sized from Table 19's scale-1 bounding spheres)"
 
 
-def assemble(case_csvs, bounding_csv, table21_csv, probability: dict, preset: dict, section):
-    """`results/cubes/space.nc`: screened % per particle type, sieve (and replicate) beside the
-    theory, Table 21 and our iron-ore templates' bounding-sphere range (Table 20's idea)."""
+# --- the stage and its cube -------------------------------------------------------------------
+
+DIMS = ("particle_type", "sieve")
+RUN = (*DIMS, "replicate")
+PCT = "percent"
+
+
+def thesis_table21(row: str | None = None):
+    """A cube `compute`: Table 21's values per particle type and sieve (or its `row`)."""
+
+    def compute(cells):
+        from sievedem import thesis
+
+        sieves = cells.coords["sieve"]
+        if row is None:
+            return thesis.values_pct(cells.inputs["table21_csv"], PARTICLE_TYPES, sieves)
+        return thesis.values_pct(cells.inputs["table21_csv"], [row], sieves)[0]
+
+    return compute
+
+
+def bounding_range(end: str):
+    """A cube `compute`: our clumps' bounding-sphere range on each sieve (`min` or `max`)."""
+
+    def compute(cells):
+        import pandas as pd
+
+        from sievedem import theory
+
+        table = pd.read_csv(cells.inputs["bounding_csv"])
+        ranges = theory.bounding_sphere_ranges(table).set_index("sieve")
+        return ranges.loc[cells.coords["sieve"], f"range_{end}_pct"].to_numpy()
+
+    return compute
+
+
+def within_bounding_range(cells):
+    """1 where iron ore's pooled screened % lies in our clumps' bounding-sphere range."""
     import numpy as np
-    import pandas as pd
-    import xarray as xr
 
-    from sievedem import cube, theory
-    from sievedem import thesis as thesis_tables
+    ore = cells.values["screened_pct"][PARTICLE_TYPES.index("iron_ore")]
+    low = cells.values["our_clumps_bounding_range_min_pct"]
+    high = cells.values["our_clumps_bounding_range_max_pct"]
+    return ((ore >= low) & (ore <= high)).astype(np.int8)
 
-    cases = cube.read_cases(case_csvs)
-    sieves = list(section["sieves"])
-    types = list(PARTICLE_TYPES)
-    cells = {"particle_type": types, "sieve": sieves}
-    replicates = sorted(cases.replicate.unique())
-    runs = {**cells, "replicate": replicates}
-    per_run = cube.grid(cases, runs, "screened_pct")
-    scripts = cube.grid(cases, runs, "input_sha256", pool="sha256")
-    inserted, counted, stray = (
-        cube.grid(cases, cells, c).astype(float) for c in ("n_inserted", "counted", "stray_count")
-    )
-    screened = cube.percent(
-        "screened_pct",
-        cube.grid(cases, cells, "screened_count"),
-        inserted,
-        list(cells),
-        "bodies behind the plate at the end (Section 3.4.1), all replicates",
-    )
-    pooled = screened["screened_pct"].values
-    restitution, friction = (
-        cube.grid(cases, {"particle_type": types}, c, pool="first")
-        for c in ("restitution", "friction")
-    )
-    theory_pct = np.array(
-        [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
-    )
-    thesis = thesis_tables.values_pct(table21_csv, types, sieves)
-    (thesis_theory,) = thesis_tables.values_pct(table21_csv, ["calculated_probability"], sieves)
-    ranges = theory.bounding_sphere_ranges(pd.read_csv(bounding_csv)).set_index("sieve")
-    range_min = ranges.loc[sieves, "range_min_pct"].to_numpy()
-    range_max = ranges.loc[sieves, "range_max_pct"].to_numpy()
-    ore = pooled[types.index("iron_ore")]
-    within = ((ore >= range_min) & (ore <= range_max)).astype(np.int8)
-    pct, dims = "percent", ["particle_type", "sieve"]
-    data = {
-        **screened,
-        "screened_pct_replicate": cube.variable(
-            per_run, [*dims, "replicate"], pct, "screened % of each run"
+
+def theory_pct(cells):
+    from sievedem.tube import theory_pct as eq_2_5
+
+    return eq_2_5(cells)
+
+
+CUBE = CubeSpec(
+    title="sievedem zero-g space case (thesis Sections 2.5, 3.4)",
+    coords={
+        "particle_type": Coord("particle type"),
+        "sieve": Coord("space-case sieve (flat)"),
+        "replicate": Coord("insertion seed", from_table=True),
+    },
+    variables={
+        "screened_pct": Var(
+            DIMS,
+            PCT,
+            "bodies behind the plate at the end (Section 3.4.1), all replicates",
+            column="screened_count",
+            of="n_inserted",
         ),
-        "input_sha256": cube.variable(
-            scripts, [*dims, "replicate"], "1", "SHA-256 of the rendered input script"
+        "screened_pct_replicate": Var(RUN, PCT, "screened % of each run", column="screened_pct"),
+        "input_sha256": Var(
+            RUN, "1", "SHA-256 of the rendered input script", column="input_sha256", pool="sha256"
         ),
-        "counted": cube.variable(counted, dims, "1", "bodies swept past the counting plane"),
-        "stray_count": cube.variable(
-            stray, dims, "1", "bodies neither through nor swept along (space.allow_invalid_cases)"
+        "counted": Var(DIMS, "1", "bodies swept past the counting plane", column="counted"),
+        "stray_count": Var(
+            DIMS,
+            "1",
+            "bodies neither through nor swept along (space.allow_invalid_cases)",
+            column="stray_count",
         ),
-        "inserted": cube.variable(inserted, dims, "1", "bodies inserted"),
-        "theory_pct": cube.variable(theory_pct, ["sieve"], pct, "Eq. 2-5 (Section 2.3.5)"),
-        "thesis_screened_pct": cube.variable(thesis, dims, pct, "thesis Table 21"),
-        "thesis_theory_pct": cube.variable(
-            thesis_theory, ["sieve"], pct, "thesis Table 21, calculated probabilities"
+        "inserted": Var(DIMS, "1", "bodies inserted", column="n_inserted"),
+        "theory_pct": Var(("sieve",), PCT, "Eq. 2-5 (Section 2.3.5)", compute=theory_pct),
+        "thesis_screened_pct": Var(DIMS, PCT, "thesis Table 21", compute=thesis_table21()),
+        "thesis_theory_pct": Var(
+            ("sieve",),
+            PCT,
+            "thesis Table 21, calculated probabilities",
+            compute=thesis_table21("calculated_probability"),
         ),
-        "our_clumps_bounding_range_min_pct": cube.variable(
-            range_min,
-            ["sieve"],
-            pct,
+        "our_clumps_bounding_range_min_pct": Var(
+            ("sieve",),
+            PCT,
             f"{OUR_CLUMPS}: Eq. 2-5 at the largest max bounding sphere (Table 20's range, low end)",
+            compute=bounding_range("min"),
         ),
-        "our_clumps_bounding_range_max_pct": cube.variable(
-            range_max,
-            ["sieve"],
-            pct,
+        "our_clumps_bounding_range_max_pct": Var(
+            ("sieve",),
+            PCT,
             f"{OUR_CLUMPS}: Eq. 2-5 at the smallest min bounding sphere (Table 20's range, "
             "high end)",
+            compute=bounding_range("max"),
         ),
-        "within_our_clumps_bounding_range": cube.variable(
-            within,
-            ["sieve"],
+        "within_our_clumps_bounding_range": Var(
+            ("sieve",),
             "1",
             f"1 where iron ore's screened % lies in the range of {OUR_CLUMPS} (not an "
             "independent check of Table 20: the clumps were sized from Table 19)",
+            compute=within_bounding_range,
         ),
-        "restitution": cube.variable(restitution, ["particle_type"], "1", "restitution used"),
-        "friction": cube.variable(friction, ["particle_type"], "1", "friction used"),
-    }
-    coords = {
-        "particle_type": xr.Variable("particle_type", types, {"long_name": "particle type"}),
-        "sieve": xr.Variable("sieve", sieves, {"long_name": "space-case sieve (flat)"}),
-        "replicate": xr.Variable("replicate", replicates, {"long_name": "insertion seed"}),
-    }
-    ds = cube.dataset(
-        data,
-        coords,
-        "sievedem zero-g space case (thesis Sections 2.5, 3.4)",
-        preset["fidelity"],
-        section,
-        cases,
-    )
-    ds.attrs["parameters"] = section["parameters"]
-    return ds
+        "restitution": Var(
+            ("particle_type",), "1", "restitution used", column="restitution", pool="first"
+        ),
+        "friction": Var(("particle_type",), "1", "friction used", column="friction", pool="first"),
+    },
+    attrs=lambda section: {"parameters": section["parameters"]},
+)
+
+
+def cube_coords(section: dict) -> dict:
+    """The cube's coordinates that come from config."""
+    return {"particle_type": list(PARTICLE_TYPES), "sieve": list(section["sieves"])}
+
+
+STAGE = Stage(
+    name="space",
+    label="{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}",
+    template="space.liggghts",
+    case_params=rule_params,
+    parse=parse,
+    meshes=("chamber.stl", "insertion_face.stl", "sieve.stl"),
+    outputs=(FINAL, IMPACT),
+    kept=(FINAL, IMPACT),  # Figures 52/53 render the impact
+    cube=CUBE,
+)
 
 
 def table21(ds):

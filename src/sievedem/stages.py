@@ -1,7 +1,10 @@
-"""Each simulation stage's case, declared once: where its case folders, logs and benchmarks
-live, how a case is named from its wildcards, the template and meshes it reads and the files
-LIGGGHTS writes; and the one checked path every case runs through. The rules, the modules and
-`sievedem rerun` take every case path from here."""
+"""A simulation stage, declared once: how a case is named from its wildcards and where its files
+live, the template and meshes it reads, its `case_params` (config slice + wildcards -> template
+parameters), its `parse` (a finished case folder -> one row) and the table of its cube's
+variables. One case path (`run_case`) and one cube builder (`sievedem.cube.build`) serve every
+stage; the stages themselves are declared beside their physics (`preliminary.STAGE`, ...) and
+found by name in `sievedem.registry`. Nothing here imports a heavy library: the Snakefile
+imports it."""
 
 from __future__ import annotations
 
@@ -10,6 +13,58 @@ import string
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
+
+# a stage's case_params: (config, preset, wildcards) -> the template's parameters (SI), with
+# the parser's own keys starting with `_`
+CaseParams = Callable[[dict, dict, dict], dict]
+# a stage's parse: (case name, case folder, params, run result) -> the row's own columns, or
+# (columns, {side table file name: DataFrame}) for a stage with side tables
+Parse = Callable[[str, Path, dict, Any], Any]
+
+
+@dataclass(frozen=True)
+class Coord:
+    """A cube coordinate: its long name and units; its values come from the cube rule's
+    `coords` param, from the case tables (`from_table`), or from `values` (a function of the
+    cube's `Cells`)."""
+
+    long_name: str
+    units: str | None = None
+    from_table: bool = False
+    values: Callable[[Any], Any] | None = None
+    attrs: Callable[[Any], dict] | None = None  # more attributes, from the cube's `Cells`
+
+
+@dataclass(frozen=True)
+class Var:
+    """A cube variable: dims, units (None: no units attribute), long name, and how it is made
+    from the case columns: `column` on the grid pooled by `pool` (sum, first, sha256, or lists:
+    a JSON list per case, summed over the dims the variable lacks); with `of`, the percent
+    100 column / of (and its 95% Wilson interval, unless `interval` is False); or `compute`, a
+    function of the cube's `Cells` giving the values (or a dict of whole variables)."""
+
+    dims: tuple[str, ...]
+    units: str | None
+    long_name: str | Callable[[Any], str]
+    column: str | None = None
+    pool: str = "sum"
+    of: str | None = None
+    interval: bool = True
+    compute: Callable[[Any], Any] | None = None
+
+
+@dataclass(frozen=True)
+class CubeSpec:
+    """A stage's cube: title, coordinates, variables (in order: a `compute` may read those
+    before it), the dims one case is a cell of, and any global attributes from its config."""
+
+    title: str
+    coords: Mapping[str, Coord]
+    variables: Mapping[str, Var]
+    run_dims: tuple[str, ...] = ()
+    set_dim: str | None = None  # inputs `cases_<set>`: the set's name as this coordinate
+    attrs: Callable[[dict], dict] | None = None
 
 
 @dataclass(frozen=True)
@@ -17,11 +72,14 @@ class Stage:
     name: str  # results/sims/<name>/, results/logs/<name>/, results/benchmarks/<name>/
     label: str  # a case folder's name, its wildcards in braces in order
     template: str  # workflow/templates/<template>
+    case_params: CaseParams
+    parse: Parse
     meshes: tuple[str, ...] = ()  # STL files the template reads (rule inputs by their stem)
     outputs: tuple[str, ...] = ()  # files LIGGGHTS writes
     kept: tuple[str, ...] = ()  # of those, the ones left in the case folder after parsing
-    dims: tuple[str, ...] = ()  # the stage cube's case dimensions
+    side_tables: tuple[str, ...] = ()  # tables `parse` writes beside the case table
     table: str = "case.csv"  # the case's one-row table in its folder
+    cube: CubeSpec | None = None
 
     @property
     def wildcards(self) -> tuple[str, ...]:
@@ -35,7 +93,12 @@ class Stage:
         return f"results/sims/{self.name}/{self.label}"
 
     def case_file(self, file: str | None = None) -> str:
+        """A file of a case folder, as a pattern of the stage's wildcards."""
         return f"{self.case_dir}/{file or self.table}"
+
+    def case_path(self, file: str | None = None, **wildcards) -> str:
+        """A file of one case folder."""
+        return self.case_file(file).format(**{k: wildcards[k] for k in self.wildcards})
 
     @property
     def log(self) -> str:
@@ -50,60 +113,9 @@ class Stage:
         return f"workflow/templates/{self.template}"
 
 
-DROP_TEST = Stage(
-    "drop_test",
-    "{particle_type}",
-    "drop_test.liggghts",
-    outputs=("drop_trace.txt",),
-    kept=("drop_trace.txt",),
-    dims=("particle_type",),
-    table="rebound.csv",
-)
-PRELIMINARY = Stage(
-    "preliminary",
-    "{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}",
-    "preliminary.liggghts",
-    meshes=("box.stl", "sieve.stl", "counting_plane.stl"),
-    outputs=("passed.txt", "final.dump", "contact.dump"),
-    kept=("passed.txt", "final.dump"),  # Figure 22's snapshot reads the final dump
-    dims=("shape", "sieve_config", "n_particles", "stroke_angle_deg"),
-)
-PRELIMINARY_INSERTION = Stage(
-    "preliminary_insertion",
-    "{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_v{insertion_speed_m_s}_r{replicate}",
-    PRELIMINARY.template,
-    meshes=PRELIMINARY.meshes,
-    outputs=PRELIMINARY.outputs,
-    kept=PRELIMINARY.kept,
-    dims=(*PRELIMINARY.dims, "insertion_speed_m_s"),
-)
-TUBE = Stage(
-    "tube",
-    "{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}",
-    "tube.liggghts",
-    meshes=("box.stl", "deflector.stl", "sieve.stl", "release_face.stl"),
-    outputs=("track.dump",),  # large: what it says lives on in the case tables
-    dims=("particle_type", "sieve", "release"),
-)
-SPACE = Stage(
-    "space",
-    "{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}",
-    "space.liggghts",
-    meshes=("chamber.stl", "insertion_face.stl", "sieve.stl"),
-    outputs=("final.dump", "impact.dump"),
-    kept=("final.dump", "impact.dump"),  # Figures 52/53 render the impact
-    dims=("particle_type", "sieve"),
-)
-STAGES = {s.name: s for s in (DROP_TEST, PRELIMINARY, PRELIMINARY_INSERTION, TUBE, SPACE)}
-
-
 def template_params(params: dict) -> dict:
     """A case's params less the parser's own (keys starting with `_`)."""
     return {k: v for k, v in params.items() if not k.startswith("_")}
-
-
-# a stage's parse: (case name, case folder, params, run result) -> the row's own columns
-Parse = Callable[[str, Path, dict, object], dict]
 
 
 def run_case(
@@ -117,25 +129,20 @@ def run_case(
     table: str | Path,
     log: str | Path,
     fidelity: str,
-    parse: Parse,
-    check_bodies: bool = True,
-    max_lost: int | None = 0,
     timeout_s: float | None = None,
     planes: str | Path | None = None,
 ) -> dict:
-    """One case of any stage: render the template with `params` (keys starting with `_` are
-    the parser's, not the template's), run LIGGGHTS with every check of `liggghts.run_case`,
-    parse, delete the bulky outputs, and write the case's one-row table (wildcards, the parsed
-    columns, timing and provenance). Nothing is written when any step fails.
+    """One case of any stage: render the template with `params`, run LIGGGHTS with every check
+    of `liggghts.run_case`, parse with the stage's `parse`, delete the bulky outputs, and write
+    the side tables, then the case's one-row table (wildcards, the parsed columns, timing and
+    provenance) last. Nothing is written when any step fails.
 
-    With `check_bodies`, the run must have inserted `n_particles` bodies (one when params have
-    no count) of `_spheres_per_body` spheres (default 1; None for clumps of mixed sizes), and
-    may lose at most `max_lost` spheres (None: any number). `planes`: the rig's judging
-    positions (JSON, from the geometry stage), given to the parser as params["_planes"]."""
-    import pandas as pd
-
+    The run must have inserted `n_particles` bodies (one when params have none) of
+    `_spheres_per_body` spheres (default 1; None for clumps of mixed sizes) unless
+    params["_check_bodies"] is false, and may lose at most params["_max_lost"] spheres (default
+    0; None: any number). `planes`: the rig's judging positions (JSON, from the geometry
+    stage), given to the parser as params["_planes"]."""
     from sievedem import liggghts
-    from sievedem.io import write_table
     from sievedem.theory import RAYLEIGH_LIMIT
 
     case_dir = Path(case_dir)
@@ -147,9 +154,9 @@ def run_case(
         script,
         outputs=stage.outputs,
         stdout_log=log,
-        expected_bodies=params.get("n_particles", 1) if check_bodies else None,
+        expected_bodies=params.get("n_particles", 1) if params.get("_check_bodies", True) else None,
         spheres_per_body=params.get("_spheres_per_body", 1),
-        max_lost=max_lost,
+        max_lost=params.get("_max_lost", 0),
         extra_files=files,
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,
@@ -157,34 +164,44 @@ def run_case(
     if planes is not None:
         params = {**params, "_planes": json.loads(Path(planes).read_text())}
     try:
-        row = {**wildcards, **parse(case, case_dir, params, result), **result.record()}
+        columns, side = _parsed(stage, stage.parse(case, case_dir, params, result))
     finally:
         for name in set(stage.outputs) - set(stage.kept):
             (case_dir / name).unlink(missing_ok=True)
-    row["job_cpu_time_s"] = liggghts.job_cpu_s()
-    write_table(pd.DataFrame([row]), table, fidelity)
+    row = {**wildcards, **columns, **result.record(), "job_cpu_time_s": liggghts.job_cpu_s()}
+    _write_rows(stage, case_dir, table, fidelity, row, side, wildcards)
     return row
 
 
-def cube_job(job, build: Callable[..., object]) -> Callable[[], None]:
-    """A cube rule's script job, to run: `build` called with the rule's named inputs and params
-    as keywords, its dataset written to the rule's output (xarray imported only then)."""
-
-    def write() -> None:
-        from sievedem import cube
-
-        cube.write(build(**dict(job.input.items()), **dict(job.params.items())), job.output[0])
-
-    return write
+def _parsed(stage: Stage, parsed) -> tuple[dict, dict]:
+    """A parse's (columns, side tables), every declared side table present."""
+    columns, side = parsed if stage.side_tables else (parsed, {})
+    missing = set(stage.side_tables) - set(side)
+    if missing:
+        raise ValueError(f"stage {stage.name}: parse gave no {', '.join(sorted(missing))}")
+    return columns, side
 
 
-def job_case(job, declared: Stage, run: Callable[..., dict], **extra) -> dict:
+def _write_rows(stage, case_dir: Path, table, fidelity, row, side, wildcards) -> None:
+    """The side tables (each with the case's wildcards), then the case table: it is the one a
+    finished case is known by, so it comes last."""
+    import pandas as pd
+
+    from sievedem.io import write_table
+
+    for name in stage.side_tables:
+        write_table(side[name].assign(**wildcards), case_dir / name, fidelity)
+    write_table(pd.DataFrame([row]), table, fidelity)
+
+
+def job_case(job, stage: Stage) -> dict:
     """A case rule's script job: its inputs (the template, each mesh by its stem, the clump
-    files), params (`case`, `case_dir`, `fidelity`), first output, log and runtime, passed to
-    the stage's `run`."""
-    files = {name: job.input[name.split(".")[0]] for name in declared.meshes}
+    files, the rig's planes), params (`case`, `case_dir`, `fidelity`), first output, log and
+    runtime, run through `run_case`."""
+    files = {name: job.input[name.split(".")[0]] for name in stage.meshes}
     files |= {Path(path).name: path for path in job.input.get("clumps", [])}
-    return run(
+    return run_case(
+        stage,
         wildcards=dict(job.wildcards),
         params=job.params.case,
         template=job.input.template,
@@ -195,5 +212,4 @@ def job_case(job, declared: Stage, run: Callable[..., dict], **extra) -> dict:
         fidelity=job.params.fidelity,
         timeout_s=60 * job.resources.runtime,
         planes=job.input.get("planes"),
-        **extra,
     )

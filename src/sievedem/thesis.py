@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 
-from sievedem.config import wildcard
+from sievedem.naming import wildcard
 
 
 def table10_parameters(table10_csv) -> dict:

@@ -14,17 +14,16 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from sievedem import liggghts, particles, stages
+from sievedem import dumps, particles
 from sievedem.geometry import IMPACT_OFFSET_MM
 from sievedem.particles import PARTICLE_TYPES
+from sievedem.seeds import TUBE_SEED_BASE, replicate_seeds
+from sievedem.stages import Coord, CubeSpec, Stage, Var
 
-STAGE = stages.TUBE.name
-(TRACK,) = stages.TUBE.outputs
+TRACK, FLIGHT = "track.dump", "flight.csv"
 RELEASES = ("single", "batch")
+DOMAIN_MARGIN_MM = 5.0  # the domain reaches this far beyond the rig's walls
 TRACKED = ("x", "y", "z", "vx", "vz")  # body-centre columns kept from the track dump
-
-
-case_name = stages.TUBE.case_name
 
 
 def particle_count(particle_type: str, tube: dict, preset: dict, n_templates: int) -> int:
@@ -57,7 +56,7 @@ def case_params(
     """
     iron_ore = particle_type == "iron_ore"
     n_types = len(clumps) if iron_ore else 1
-    seeds = liggghts.prime_seeds(32452843 + 10007 * int(wildcards["replicate"]), n_types + 2)
+    seeds = replicate_seeds(TUBE_SEED_BASE, wildcards["replicate"], n_types + 2)
     n_particles = particle_count(particle_type, tube, preset, len(clumps))
     n_steps = int(round(simulated_time(tube, preset) / tube["timestep_s"]))
     templates = particles.template_params(particle, particle_type, clumps, seeds)
@@ -153,51 +152,44 @@ def flight_angles(track, flight_x: float):
     return pd.DataFrame({"body": out.index.astype(int), "flight_angle_deg": angle})
 
 
-def run(*, params: dict, flight_table, **case) -> dict:
-    """Run one tube case (`stages.run_case`'s arguments); its one-row result has the passed
-    count and %, and `flight_table` each body's flight angle and impact point."""
-
-    from sievedem.io import write_table
-
-    def parse(name: str, folder: Path, params: dict, result) -> dict:
-        track = liggghts.read_body_frames(folder / TRACK, TRACKED)
-        planes = params["_planes"]  # written by the geometry stage beside the rig's meshes
-        bodies, passed, returned = one_chance(track, planes["pass_x_m"], planes["return_x_m"])
-        passed_end = passed_at_end(track, planes["pass_x_m"])
-        at_end = int(track[track.step == track.step.max()].body.nunique())
-        lost = result.atoms_lost or bodies - at_end  # clumps: a whole body lost while inserting
-        if lost:  # bodies blown out of the closed rig: the integration diverged
-            logging.getLogger("sievedem.tube").warning(
-                "case %s diverged: %d sphere(s) left the closed rig; recorded as diverged, never "
-                "used as a result (calibration objective and tube cube: NaN)",
-                name,
-                lost,
-            )
-        bodies_table = flight_angles(track, params["_flight_x_m"]).merge(
-            impact_points(track, planes["impact_x_m"]), on="body", how="outer"
+def parse(name: str, folder: Path, params: dict, result):
+    """A finished case's one-row result (the passed count and %) and its side table: each
+    body's flight angle and impact point. A diverged case is recorded as one, never used."""
+    track = dumps.read_body_frames(folder / TRACK, TRACKED)
+    planes = params["_planes"]  # written by the geometry stage beside the rig's meshes
+    bodies, passed, returned = one_chance(track, planes["pass_x_m"], planes["return_x_m"])
+    passed_end = passed_at_end(track, planes["pass_x_m"])
+    at_end = int(track[track.step == track.step.max()].body.nunique())
+    lost = result.atoms_lost or bodies - at_end  # clumps: a whole body lost while inserting
+    if lost:  # bodies blown out of the closed rig: the integration diverged
+        logging.getLogger("sievedem.tube").warning(
+            "case %s diverged: %d sphere(s) left the closed rig; recorded as diverged, never "
+            "used as a result (calibration objective and tube cube: NaN)",
+            name,
+            lost,
         )
-        write_table(bodies_table.assign(**case["wildcards"]), flight_table, case["fidelity"])
-        counted = passed_end if params["_counting"] == "end" else passed  # tube.counting
-        return {
-            "n_released": bodies,
-            "lost_spheres": lost,
-            "passed_first_count": passed,
-            "passed_end_count": passed_end,
-            "passed_count": counted,
-            "passed_pct": 100.0 * counted / bodies,
-            "counting": params["_counting"],
-            "returned_count": returned,
-            "flight_angle_median_deg": float(bodies_table.flight_angle_deg.median()),
-        }
-
-    # a diverged case is recorded as one, in parse
-    return stages.run_case(stages.TUBE, params=params, parse=parse, max_lost=None, **case)
+    bodies_table = flight_angles(track, params["_flight_x_m"]).merge(
+        impact_points(track, planes["impact_x_m"]), on="body", how="outer"
+    )
+    counted = passed_end if params["_counting"] == "end" else passed  # tube.counting
+    row = {
+        "n_released": bodies,
+        "lost_spheres": lost,
+        "passed_first_count": passed,
+        "passed_end_count": passed_end,
+        "passed_count": counted,
+        "passed_pct": 100.0 * counted / bodies,
+        "counting": params["_counting"],
+        "returned_count": returned,
+        "flight_angle_median_deg": float(bodies_table.flight_angle_deg.median()),
+    }
+    return row, {FLIGHT: bodies_table}
 
 
 def rig_params(rig: dict) -> dict:
     """The rig numbers a case needs, from `geometry.tube_rig` (mm)."""
     wy, wz = (v / 2 for v in rig["box_inner_mm"])
-    margin = 5.0
+    margin = DOMAIN_MARGIN_MM
     return {
         "domain_mm": [
             [-rig["box_back_mm"] - margin, -wy - margin, -wz - margin],
@@ -207,13 +199,14 @@ def rig_params(rig: dict) -> dict:
 
 
 def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
-    """`case_params` with the rig and the clumps taken from the geometry config."""
+    """The stage's `case_params`: `case_params` with the rig and the clumps taken from the
+    geometry config; any loss is recorded (a diverged case), not an error."""
     from sievedem import iron_ore
 
     pt = wildcards["particle_type"]
     geo = config["geometry"]
     clumps = iron_ore.clump_files(geo["iron_ore"]) if pt == "iron_ore" else []
-    return case_params(
+    params = case_params(
         config["particle_types"][pt],
         pt,
         config["tube"],
@@ -223,164 +216,242 @@ def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
         preset,
         wildcards,
     )
+    return params | {"_max_lost": None}
 
 
 FLIGHT_BINS_DEG = [2.5 * i for i in range(37)]  # 0 ... 90 deg
 
 
-def assemble(case_sets: dict, thesis: dict, probability: dict, preset: dict, section: dict):
-    """`results/cubes/tube.nc`: DEM against experiment and theory, per particle type, sieve,
-    release and parameter set. `case_sets` maps a parameter set's name (`thesis`: Table 10,
-    `calibrated`) to its case tables, each with its flight.csv beside it; `thesis` maps
-    table13, drops (Tables 14-17) and table18 to CSV paths."""
+# --- the stage and its cube -------------------------------------------------------------------
+
+DIMS = ("particle_type", "sieve", "release", "parameter_set")
+PCT = "percent"
+
+
+def diverged_count(cells):
+    """Cases per cell whose bodies left the closed rig (their cell has no result)."""
     import numpy as np
-    import pandas as pd
-    import xarray as xr
 
-    from sievedem import cube, theory
-    from sievedem import thesis as thesis_tables
+    table = cells.table.assign(diverged=(cells.table.get("lost_spheres", 0) > 0).astype(int))
+    return np.nan_to_num(cells.grid("diverged", DIMS, table=table)).astype(np.int32)
 
-    def pooled(file):
-        return pd.concat(
-            [
-                cube.read_cases([Path(p).with_name(file) for p in paths], parameter_set=name)
-                for name, paths in case_sets.items()
-            ],
-            ignore_index=True,
-        )
 
-    cases, flights = pooled("case.csv"), pooled("flight.csv")
-    sieves = list(section["sieves"])
-    coords = {
-        "particle_type": list(PARTICLE_TYPES),
-        "sieve": sieves,
-        "release": list(RELEASES),
-        "parameter_set": sorted(cases.parameter_set.unique()),
-    }
-    shape = [len(v) for v in coords.values()]
-    cases["diverged"] = (cases.get("lost_spheres", 0) > 0).astype(int)
-    diverged = np.nan_to_num(cube.grid(cases, coords, "diverged")).astype(np.int32)
-    usable = np.where(diverged == 0, 1.0, np.nan)  # a diverged cell has no result
-    released = cube.grid(cases, coords, "n_released") * usable
-    by_count = {
-        c: 100 * cube.grid(cases, coords, c) / released
-        for c in ("passed_first_count", "passed_end_count")
-    }
-    restitution = cube.grid(cases, coords, "restitution", pool="first")
-    friction = cube.grid(cases, coords, "friction", pool="first")
-    scripts = cube.grid(cases, coords, "input_sha256", pool="sha256")
-    # every body's impact point, the replicates' bodies one after another
-    flights["slot"] = flights.groupby(list(coords)).cumcount()
-    n_slots = int(flights.slot.max()) + 1 if len(flights) else 1
-    impact = {c: np.full([*shape, n_slots], np.nan) for c in ("impact_y_m", "impact_z_m")}
-    for row in flights.itertuples():
-        i = tuple(coords[d].index(getattr(row, d)) for d in coords) + (row.slot,)
-        for c, values in impact.items():
-            values[i] = 1e3 * getattr(row, c)
-    bins = np.asarray(FLIGHT_BINS_DEG)
-    centres = (bins[:-1] + bins[1:]) / 2
-    angle_count = np.zeros((len(PARTICLE_TYPES), len(coords["parameter_set"]), len(centres)))
+def released(cells):
+    """Bodies released per cell, NaN where a case diverged."""
+    import numpy as np
+
+    usable = np.where(diverged_count(cells) == 0, 1.0, np.nan)
+    return cells.grid("n_released", DIMS) * usable
+
+
+def dem_percent(cells):
+    from sievedem.cube import percent
+
+    counting = cells.params["section"]["counting"]
+    return percent(
+        "dem_passed_pct",
+        cells.grid("passed_count", DIMS),
+        released(cells),
+        DIMS,
+        f"DEM: particles through the sieve, counted as tube.counting = {counting!r} says",
+    )
+
+
+def share_released(column: str):
+    """A cube `compute`: 100 `column` / the bodies released, per cell."""
+    return lambda cells: 100 * cells.grid(column, DIMS) / released(cells)
+
+
+def body_slots(flights):
+    """Each body's slot in its cell: the replicates' bodies one after another."""
+    return flights.groupby(list(DIMS)).cumcount()
+
+
+def slot_count(flights) -> int:
+    """Slots a cell needs for its bodies (one when no body reached the impact plane)."""
+    return int(body_slots(flights).max()) + 1 if len(flights) else 1
+
+
+def impact(column: str):
+    """A cube `compute`: where each body first reaches the impact plane (mm), by slot."""
+
+    def compute(cells):
+        import numpy as np
+
+        flights = cells.tables[FLIGHT]
+        shape = [len(cells.coords[d]) for d in DIMS]
+        values = np.full([*shape, len(cells.coords["body"])], np.nan)
+        for row, slot in zip(flights.itertuples(), body_slots(flights), strict=True):
+            i = tuple(cells.coords[d].index(getattr(row, d)) for d in DIMS) + (slot,)
+            values[i] = 1e3 * getattr(row, column)
+        return values
+
+    return compute
+
+
+def flight_histogram(cells):
+    """Bodies per flight-angle bin, per particle type and parameter set (all sieves and
+    releases; angles clipped to 0-90 deg)."""
+    import numpy as np
+
+    sets, bins = cells.coords["parameter_set"], np.asarray(FLIGHT_BINS_DEG)
+    counts = np.zeros((len(PARTICLE_TYPES), len(sets), len(bins) - 1))
+    flights = cells.tables[FLIGHT]
     for (pt, name), rows in flights.groupby(["particle_type", "parameter_set"]):
-        counts, _ = np.histogram(rows.flight_angle_deg.clip(0, 90), bins=bins)
-        angle_count[PARTICLE_TYPES.index(pt), coords["parameter_set"].index(name)] = counts
-    counts = thesis_tables.experiment_counts(thesis["table13"], thesis["drops"], section)
-    exp_k, exp_n = (
+        counted, _ = np.histogram(rows.flight_angle_deg.clip(0, 90), bins=bins)
+        counts[PARTICLE_TYPES.index(pt), sets.index(name)] = counted
+    return counts
+
+
+def experiment_percent(cells):
+    """The experiment's counts (Table 13 single, Tables 14-17 batch pooled) as a percent."""
+    import numpy as np
+
+    from sievedem import thesis
+    from sievedem.cube import percent
+
+    inputs, sieves = cells.inputs, cells.coords["sieve"]
+    counts = thesis.experiment_counts(inputs["table13"], inputs["drops"], cells.params["section"])
+    k, n = (
         np.array(
             [[[counts[(pt, s, r)][i] for r in RELEASES] for s in sieves] for pt in PARTICLE_TYPES]
         )
         for i in (0, 1)
     )
-    experiment = cube.percent(
-        "experiment_passed_pct",
-        exp_k,
-        exp_n,
-        list(coords)[:3],
-        "vertical-tube experiment (Table 13 single, Tables 14-17 batch pooled)",
-    )
-    exp = experiment["experiment_passed_pct"].values
-    theory_pct = np.array(
-        [theory.probability_pct(s, probability["particle_mm"], probability) for s in sieves]
-    )
-    thesis_dem = thesis_tables.values_pct(thesis["table18"], PARTICLE_TYPES, sieves)
-    pct, dims = "percent", list(coords)
-    dem = cube.percent(
-        "dem_passed_pct",
-        cube.grid(cases, coords, "passed_count"),
-        released,
-        dims,
-        f"DEM: particles through the sieve, counted as tube.counting = {section['counting']!r} "
-        "says",
-    )
-    deviation = 100 * np.abs(exp[..., None] - dem["dem_passed_pct"].values) / exp[..., None]
-    data = {
-        **dem,
-        "dem_passed_end_pct": cube.variable(
-            by_count["passed_end_count"],
-            dims,
-            pct,
+    long_name = "vertical-tube experiment (Table 13 single, Tables 14-17 batch pooled)"
+    return percent("experiment_passed_pct", k, n, DIMS[:3], long_name)
+
+
+def theory_pct(cells):
+    """Eq. 2-5 for the particle of `probability` on each sieve (tube and space cubes)."""
+    from sievedem import theory
+
+    probability = cells.params["probability"]
+    return [
+        theory.probability_pct(s, probability["particle_mm"], probability)
+        for s in cells.coords["sieve"]
+    ]
+
+
+def deviation(cells):
+    """Eq. 7: |experiment - DEM| / experiment, in percent."""
+    import numpy as np
+
+    exp = cells.values["experiment_passed_pct"][..., None]
+    return 100 * np.abs(exp - cells.values["dem_passed_pct"]) / exp
+
+
+def thesis_dem(cells):
+    from sievedem import thesis
+
+    return thesis.values_pct(cells.inputs["table18"], PARTICLE_TYPES, cells.coords["sieve"])
+
+
+def impact_long_name(axis: str) -> str:
+    return f"where a body's centre first reaches {IMPACT_OFFSET_MM:g} mm before the sieve: {axis}"
+
+
+def flight_bin_centres(cells):
+    return [(a + b) / 2 for a, b in zip(FLIGHT_BINS_DEG[:-1], FLIGHT_BINS_DEG[1:], strict=True)]
+
+
+CUBE = CubeSpec(
+    title="sievedem vertical-tube experiment in DEM (thesis Sections 2.3-2.4)",
+    coords={
+        "particle_type": Coord("particle type"),
+        "sieve": Coord("sieve"),
+        "release": Coord("release"),
+        "parameter_set": Coord("parameter set", from_table=True),
+        "body": Coord(
+            "body (replicates one after another)",
+            values=lambda cells: range(slot_count(cells.tables[FLIGHT])),
+        ),
+        "flight_angle_deg": Coord(
+            "flight angle below the horizontal, deflector to sieve",
+            "degree",
+            values=flight_bin_centres,
+            attrs=lambda cells: {
+                "measured_at": f"x = {cells.params['section']['flight_plane_mm']} mm"
+            },
+        ),
+    },
+    set_dim="parameter_set",
+    variables={
+        "dem_passed_pct": Var(DIMS, PCT, "DEM passed", compute=dem_percent),
+        "dem_passed_end_pct": Var(
+            DIMS,
+            PCT,
             "DEM: bodies behind the sieve at the end (as the experiment counted, Section 2.3.1)",
+            compute=share_released("passed_end_count"),
         ),
-        "dem_passed_first_pct": cube.variable(
-            by_count["passed_first_count"], dims, pct, "DEM: bodies through at their first chance"
+        "dem_passed_first_pct": Var(
+            DIMS,
+            PCT,
+            "DEM: bodies through at their first chance",
+            compute=share_released("passed_first_count"),
         ),
-        "impact_y_mm": cube.variable(
-            impact["impact_y_m"],
-            [*dims, "body"],
+        "impact_y_mm": Var(
+            (*DIMS, "body"), "mm", impact_long_name("across (y)"), compute=impact("impact_y_m")
+        ),
+        "impact_z_mm": Var(
+            (*DIMS, "body"),
             "mm",
-            f"where a body's centre first reaches {IMPACT_OFFSET_MM:g} mm before the sieve: "
-            "across (y)",
+            impact_long_name("height (z, 0 = the field's centre)"),
+            compute=impact("impact_z_m"),
         ),
-        "impact_z_mm": cube.variable(
-            impact["impact_z_m"],
-            [*dims, "body"],
-            "mm",
-            f"where a body's centre first reaches {IMPACT_OFFSET_MM:g} mm before the sieve: "
-            "height (z, 0 = the field's centre)",
+        "experiment_passed_pct": Var(DIMS[:3], PCT, "experiment", compute=experiment_percent),
+        "theory_pct": Var(("sieve",), PCT, "Eq. 2-5 (Section 2.3.5)", compute=theory_pct),
+        "deviation_pct": Var(
+            DIMS, PCT, "Eq. 7: |experiment - DEM| / experiment", compute=deviation
         ),
-        **experiment,
-        "theory_pct": cube.variable(theory_pct, ["sieve"], pct, "Eq. 2-5 (Section 2.3.5)"),
-        "deviation_pct": cube.variable(
-            deviation, dims, pct, "Eq. 7: |experiment - DEM| / experiment"
+        "thesis_dem_pct": Var(DIMS[:2], PCT, "thesis Table 18 (its DEM)", compute=thesis_dem),
+        "diverged_cases": Var(
+            DIMS,
+            "1",
+            "cases whose bodies left the closed rig (dem_passed_pct: NaN)",
+            compute=diverged_count,
         ),
-        "thesis_dem_pct": cube.variable(thesis_dem, dims[:2], pct, "thesis Table 18 (its DEM)"),
-        "diverged_cases": cube.variable(
-            diverged, dims, "1", "cases whose bodies left the closed rig (dem_passed_pct: NaN)"
+        "restitution": Var(
+            DIMS, "1", "coefficient of restitution used", column="restitution", pool="first"
         ),
-        "restitution": cube.variable(restitution, dims, "1", "coefficient of restitution used"),
-        "friction": cube.variable(friction, dims, "1", "coefficient of friction used"),
-        "input_sha256": cube.variable(
-            scripts, dims, "1", "SHA-256 of each case's rendered input script"
+        "friction": Var(DIMS, "1", "coefficient of friction used", column="friction", pool="first"),
+        "input_sha256": Var(
+            DIMS,
+            "1",
+            "SHA-256 of each case's rendered input script",
+            column="input_sha256",
+            pool="sha256",
         ),
-        "flight_angle_count": cube.variable(
-            angle_count,
-            ["particle_type", "parameter_set", "flight_angle_deg"],
+        "flight_angle_count": Var(
+            ("particle_type", "parameter_set", "flight_angle_deg"),
             "1",
             "bodies per flight-angle bin, all sieves and releases (cf. Figure 46)",
+            compute=flight_histogram,
         ),
+    },
+)
+
+
+def cube_coords(section: dict) -> dict:
+    """The cube's coordinates that come from config."""
+    return {
+        "particle_type": list(PARTICLE_TYPES),
+        "sieve": list(section["sieves"]),
+        "release": list(RELEASES),
     }
-    ds = cube.dataset(
-        data,
-        {
-            **{k: xr.Variable(k, v, {"long_name": k.replace("_", " ")}) for k, v in coords.items()},
-            "body": xr.Variable(
-                "body", np.arange(n_slots), {"long_name": "body (replicates one after another)"}
-            ),
-            "flight_angle_deg": xr.Variable(
-                "flight_angle_deg",
-                centres,
-                {
-                    "units": "degree",
-                    "long_name": "flight angle below the horizontal, deflector to sieve",
-                    "measured_at": f"x = {section['flight_plane_mm']} mm",
-                },
-            ),
-        },
-        "sievedem vertical-tube experiment in DEM (thesis Sections 2.3-2.4)",
-        preset["fidelity"],
-        section,
-        cases,
-    )
-    return ds
+
+
+STAGE = Stage(
+    name="tube",
+    label="{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}",
+    template="tube.liggghts",
+    case_params=rule_params,
+    parse=parse,
+    meshes=("box.stl", "deflector.stl", "sieve.stl", "release_face.stl"),
+    outputs=(TRACK,),  # large: what it says lives on in the case and flight tables
+    side_tables=(FLIGHT,),
+    cube=CUBE,
+)
 
 
 def comparison_tables(ds, table22_csv):

@@ -1,11 +1,25 @@
-# Helpers shared by every stage: the fidelity preset and the thesis's reference data.
-
-from sievedem import io
-from sievedem.config import canonical, preset
+# The shared base every rules file may use (included first): the fidelity preset, the thesis's
+# reference data, shared paths, the case rules' params, and the lists of every stage's cases
+# (some wait on checkpoints: the calibration's rounds and its best pairs). A stage's rules file
+# uses only names from here and its own.
+from sievedem import calibration, drop_test, iron_ore, preliminary, space, theory, thesis, tube
+from sievedem.config import preset
+from sievedem.naming import canonical
 
 PRESET = preset(config)
 FIDELITY = PRESET["fidelity"]
 FROM_ARCHIVE = config.get("from_archive")
+GEO = "results/geometry"
+IRON_ORE = [
+    f"{GEO}/iron_ore/{iron_ore.multisphere_name(number, scale)}"
+    for number in range(1, len(config["geometry"]["iron_ore"]["templates"]) + 1)
+    for scale in config["geometry"]["iron_ore"]["scales"]
+]
+PROBABILITY = canonical(
+    theory.probability_inputs(
+        config["theory"]["probability"], config["geometry"]["experiment_sieves"]
+    )
+)
 
 
 def unless_archived(inputs):
@@ -40,3 +54,128 @@ def short_commit():
 
     state = git_state()
     return "nogit" if state == "unknown" else state[:7]
+
+
+def case_params_of(stage):
+    """A case rule's `case` param: the stage's template parameters for the case's wildcards."""
+    return lambda wc: canonical(stage.case_params(config, PRESET, dict(wc)))
+
+
+def case_dir_of(stage):
+    """A case rule's `case_dir` param: the case's folder."""
+    return lambda wc: stage.case_dir.format(**wc)
+
+
+# --- every stage's cases ----------------------------------------------------------------------
+
+TABLE10 = thesis.table10_parameters(thesis_data("table10_best_parameters"))
+PRELIM_CASES = preliminary.case_grid(config["preliminary"], PRESET["replicates"])
+TUBE_SIEVES = config["tube"]["sieves"]
+CAL = config["calibration"]
+CAL_AXES = {
+    axis: calibration.grid_values(*CAL[f"{axis}_range"], PRESET["calibration_points"])
+    for axis in ("restitution", "friction")
+}
+CAL_METHODS = calibration.METHODS if PRESET["calibration_compare_methods"] else [CAL["method"]]
+CAL_TYPES = PRESET["calibration_particle_types"]
+CAL_ROUNDS = {m: calibration.n_rounds(m, *CAL_AXES.values(), CAL["confirm"]) for m in CAL_METHODS}
+CAL_DIR = "results/calibration/{method}/{particle_type}"
+
+
+def preliminary_cases():
+    return [preliminary.STAGE.case_path(**c) for c in PRELIM_CASES]
+
+
+def tube_cases(pairs, releases, replicates=None):
+    """Case tables for {particle_type: (restitution, friction)} on every sieve and replicate
+    (the preset's replicates unless `replicates` says otherwise)."""
+    return [
+        tube.STAGE.case_path(
+            particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=i
+        )
+        for pt, (e, mu) in pairs.items()
+        for s in TUBE_SIEVES
+        for r in releases
+        for i in range(replicates or PRESET["replicates"])
+    ]
+
+
+def calibration_plans(method, particle_type, rounds):
+    """The plan files of a search's first `rounds` rounds (each round a checkpoint)."""
+    return [
+        checkpoints.calibration_round.get(
+            method=method, particle_type=particle_type, round=str(k)
+        ).output[0]
+        for k in range(rounds)
+    ]
+
+
+def calibration_cases(method, particle_type, rounds):
+    """The batch cases the plans of a search's first `rounds` rounds ask for."""
+    plans = calibration_plans(method, particle_type, rounds)
+    if not plans:
+        return []
+    pairs = calibration.read_plans(plans)
+    return [
+        path
+        for e, mu, n in zip(pairs.restitution, pairs.friction, pairs.replicates, strict=True)
+        for path in tube_cases(
+            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))},
+            ["batch"],
+            replicates=int(n),
+        )
+    ]
+
+
+def calibrated_cases():
+    """Both releases at each calibrated pair (calibration.method's, from calibration_best):
+    the batch on the seeds the objective pooled there, single drops on the preset's."""
+    best = checkpoints.calibration_best.get().output[0]
+    pairs = calibration.calibrated_pairs(best, CAL["method"])
+    seeds = calibration.calibrated_replicates(best, CAL["method"])
+    return tube_cases(pairs, ["single"]) + [
+        path
+        for pt, pair in pairs.items()
+        for path in tube_cases({pt: pair}, ["batch"], replicates=seeds[pt])
+    ]
+
+
+def space_pairs():
+    """Restitution and friction per particle type, as `space.parameters` says."""
+    calibrated = None
+    if config["space"]["parameters"] == "calibrated":
+        best = checkpoints.calibration_best.get().output[0]
+        calibrated = calibration.calibrated_pairs(best, CAL["method"])
+    return space.parameter_pairs(config["space"]["parameters"], TABLE10, calibrated)
+
+
+def space_wildcards(particle_type, sieve, replicate=0):
+    restitution, friction = space_pairs()[particle_type]
+    return {"particle_type": particle_type, "sieve": sieve, "restitution": restitution,
+            "friction": friction, "replicate": str(replicate)}
+
+
+def space_cases():
+    return [
+        space.STAGE.case_path(**space_wildcards(pt, s, i))
+        for pt in space.PARTICLE_TYPES
+        for s in config["space"]["sieves"]
+        for i in range(PRESET["replicates"])
+    ]
+
+
+def drop_test_cases():
+    return [
+        drop_test.STAGE.case_path(particle_type=pt)
+        for pt in config["drop_test"]["particle_types"]
+    ]
+
+
+def case_tables(wildcards):
+    """Every LIGGGHTS case's one-row table (the archive keeps them: `sievedem rerun`)."""
+    tables = preliminary_cases() + tube_cases(TABLE10, tube.RELEASES) + calibrated_cases()
+    tables += space_cases() + drop_test_cases()
+    for method in CAL_METHODS:
+        for pt in CAL_TYPES:
+            tables += calibration_cases(method, pt, CAL_ROUNDS[method])
+    return sorted(set(tables))

@@ -1,60 +1,57 @@
 # Virtual drop test (Section 2.4.1.1, Eq. 8): one real LIGGGHTS run per pellet type.
-from sievedem import drop_test
-from sievedem import stages
-
 DROP_TEST_TABLE = "results/tables/virtual_drop_test.csv"
 
 
 rule drop_test_case:
+    """One pellet dropped onto a steel plane in LIGGGHTS: its rebound's one-row table."""
     input:
-        template=stages.DROP_TEST.template_path,
+        template=drop_test.STAGE.template_path,
     output:
-        stages.DROP_TEST.case_file(),
+        drop_test.STAGE.case_file(),
     params:
-        case=lambda wc: canonical(
-            drop_test.case_params(
-                config["particle_types"][wc.particle_type],
-                config["drop_test"],
-                config["materials"],
-            )
-        ),
-        case_dir=lambda wc: stages.DROP_TEST.case_dir.format(**wc),
+        stage=drop_test.STAGE.name,
+        case=case_params_of(drop_test.STAGE),
+        case_dir=case_dir_of(drop_test.STAGE),
         fidelity=FIDELITY,
     log:
-        stages.DROP_TEST.log,
+        drop_test.STAGE.log,
     benchmark:
-        stages.DROP_TEST.benchmark
+        drop_test.STAGE.benchmark
     resources:
         runtime=config["case_runtime_min"]["drop_test"],
     wildcard_constraints:
         particle_type="|".join(config["drop_test"]["particle_types"]),
     script:
-        "../scripts/drop_test.py"
+        "../scripts/case.py"
 
 
 rule drop_test_cube:
+    """results/cubes/drop_test.nc: restitution set and measured per pellet type."""
     localrule: True  # light work: never sent to a cluster
     input:
-        unless_archived(
-            expand(stages.DROP_TEST.case_file(), particle_type=config["drop_test"]["particle_types"])
-        ),
+        cases=unless_archived(drop_test_cases()),
     output:
         "results/cubes/drop_test.nc",
     params:
-        fidelity=FIDELITY,
+        stage=drop_test.STAGE.name,
+        coords={"particle_type": config["drop_test"]["particle_types"]},
         section=slice_of("drop_test"),
+        fidelity=FIDELITY,
     log:
         "results/logs/drop_test/cube.log",
     script:
-        "../scripts/drop_test.py"
+        "../scripts/cube.py"
 
 
 rule drop_test_table:
+    """The virtual drop test's table, from its cube."""
     localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/drop_test.nc",
     output:
         reported(DROP_TEST_TABLE, "virtual_drop_test", "3 Drop test"),
+    params:
+        action="table",
     log:
         "results/logs/drop_test/table.log",
     script:

@@ -1,7 +1,6 @@
 # Geometry stage: every sieve, rig and particle template, generated with trimesh (sievedem.geometry).
 from sievedem import geometry, iron_ore
 
-GEO = "results/geometry"
 SIEVES = [
     (family, shape, sieve_config)
     for family in geometry.FAMILIES
@@ -15,11 +14,6 @@ TUBE_RIG = {name: f"{GEO}/experiment/{name}.stl"
                          "release_face")}
 CHAMBER = {name: f"{GEO}/space/{name}.stl"
            for name in ("chamber", "insertion_face", "counting_plane")}
-IRON_ORE = [
-    f"{GEO}/iron_ore/{iron_ore.multisphere_name(number, scale)}"
-    for number in range(1, len(config["geometry"]["iron_ore"]["templates"]) + 1)
-    for scale in config["geometry"]["iron_ore"]["scales"]
-]
 GEOMETRY_RENDERS = [
     *(f"results/figures/geometry/sieve_{f}_{s}_{c}.png" for f, s, c in SIEVES),
     "results/figures/geometry/sieve_box.png",
@@ -48,6 +42,7 @@ rule sieve:
         stl=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
         areas=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.csv",
     params:
+        action="sieve",
         spec=lambda wc: canonical(
             geometry.sieve_spec(config["geometry"], wc.family, wc.shape, wc.sieve_config)
         ),
@@ -69,6 +64,7 @@ rule sieve_open_areas:
     output:
         reported("results/tables/sieve_open_areas.csv", "sieve_open_areas", "2 Geometry"),
     params:
+        action="open_areas",
         fidelity=FIDELITY,
     log:
         "results/logs/geometry/sieve_open_areas.log",
@@ -80,9 +76,13 @@ rule sieve_box:
     priority: 2
     output:
         **SIEVE_BOX,
+        planes=f"{GEO}/preliminary/planes.json",
     params:
-        box=slice_of("geometry", "sieve_box"),
-        taper_height_mm=config["geometry"]["preliminary_sieves"]["taper"]["height_mm"],
+        action="sieve_box",
+        geometry={
+            "sieve_box": slice_of("geometry", "sieve_box"),
+            "preliminary_sieves": {"taper": slice_of("geometry", "preliminary_sieves", "taper")},
+        },
     log:
         "results/logs/geometry/sieve_box.log",
     script:
@@ -95,6 +95,7 @@ rule tube_rig:
         **TUBE_RIG,
         planes=f"{GEO}/experiment/planes.json",
     params:
+        action="tube_rig",
         rig=slice_of("geometry", "tube_rig"),
     log:
         "results/logs/geometry/tube_rig.log",
@@ -108,6 +109,7 @@ rule zero_g_chamber:
         **CHAMBER,
         planes=f"{GEO}/space/planes.json",
     params:
+        action="chamber",
         chamber=slice_of("geometry", "zero_g_chamber"),
     log:
         "results/logs/geometry/zero_g_chamber.log",
@@ -130,6 +132,7 @@ rule iron_ore_particles:
         ),
         ranges="results/tables/bounding_sphere_ranges.csv",
     params:
+        action="particles",
         iron_ore=slice_of("geometry", "iron_ore"),
         probability=PROBABILITY,
         fidelity=FIDELITY,
@@ -144,6 +147,8 @@ rule render_sieve:
         f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
     output:
         reported("results/figures/geometry/sieve_{family}_{shape}_{sieve_config}.png", "geometry_render", "2 Geometry"),
+    params:
+        action="render_sieve",
     log:
         "results/logs/geometry/render_sieve_{family}_{shape}_{sieve_config}.log",
     script:
@@ -158,6 +163,7 @@ rule render_sieve_box:
     output:
         reported("results/figures/geometry/sieve_box.png", "geometry_render", "2 Geometry"),
     params:
+        action="render_assembly",
         parts=[("box", "wall"), ("sieve", "sieve"), ("counting", "counting")],
         title="sieve box (Section 2.2.1) with the flat square sieve",
     log:
@@ -173,6 +179,7 @@ rule render_tube_rig:
     output:
         reported("results/figures/geometry/tube_rig.png", "geometry_render", "2 Geometry"),
     params:
+        action="render_assembly",
         parts=[("box", "wall"), ("deflector", "deflector"), ("tube", "tube"), ("sieve", "sieve"),
                ("counting_plane", "counting"), ("release_face", "inlet")],
         title="vertical-tube rig (Section 2.3.1) with the square sieve",
@@ -189,6 +196,7 @@ rule render_zero_g_chamber:
     output:
         reported("results/figures/geometry/zero_g_chamber.png", "geometry_render", "2 Geometry"),
     params:
+        action="render_assembly",
         parts=[("chamber", "wall"), ("insertion_face", "inlet"), ("sieve", "sieve"),
                ("counting_plane", "counting")],
         title="zero-g chamber (Section 2.5.2) with the square sieve",
@@ -204,6 +212,7 @@ rule render_iron_ore:
     output:
         reported("results/figures/geometry/iron_ore_particles.png", "geometry_render", "2 Geometry"),
     params:
+        action="render_iron_ore",
         iron_ore=slice_of("geometry", "iron_ore"),
     log:
         "results/logs/geometry/render_iron_ore.log",

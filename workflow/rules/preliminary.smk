@@ -1,13 +1,8 @@
 # Preliminary stage (Section 2.2): the 168-case sieve-box grid in LIGGGHTS (sievedem.preliminary).
-import os
-
 from sievedem import preliminary
-from sievedem.config import wildcard
-from sievedem import stages
+from sievedem.naming import wildcard
 
 PRELIM = config["preliminary"]
-PRELIM_CASES = preliminary.case_grid(PRELIM, PRESET["replicates"])
-PRELIM_CASE_DIR = stages.PRELIMINARY.case_dir
 FIGURE_NUMBERS = preliminary.FIGURE_NUMBER
 PRELIM_SHAPES = [s for s in FIGURE_NUMBERS if s in PRELIM["shapes"]]
 PRELIM_FIGURES = [f"results/figures/fig{FIGURE_NUMBERS[s]}_{s}.png" for s in PRELIM_SHAPES]
@@ -21,40 +16,7 @@ PRELIMINARY_OUTPUTS = [
     "results/figures/preliminary_first_stroke.png",
     "results/figures/fig22_snapshot.png",
 ]
-PRELIM_PHYSICS = preliminary.physics(PRELIM)
-PRELIM_CASE_FILE = os.path.join(PRELIM_CASE_DIR, "{file}")
-
-
-rule preliminary_case:
-    input:
-        template=stages.PRELIMINARY.template_path,
-        box=f"{GEO}/preliminary/box.stl",
-        sieve=f"{GEO}/preliminary/sieve_{{shape}}_{{sieve_config}}.stl",
-        counting_plane=f"{GEO}/preliminary/counting_plane_{{sieve_config}}.stl",
-    output:
-        summary=PRELIM_CASE_FILE.replace("{file}", "case.csv"),
-        dump=PRELIM_CASE_FILE.replace("{file}", "final.dump"),
-    params:
-        case=lambda wc: canonical(preliminary.rule_params(PRELIM_PHYSICS, config, PRESET, dict(wc))),
-        case_dir=lambda wc: PRELIM_CASE_DIR.format(**wc),
-        allow_invalid=PRELIM["allow_invalid_cases"],
-        fidelity=FIDELITY,
-    log:
-        stages.PRELIMINARY.log,
-    benchmark:
-        stages.PRELIMINARY.benchmark
-    resources:
-        runtime=config["case_runtime_min"]["preliminary"],
-    wildcard_constraints:
-        n_particles=r"\d+",
-        stroke_angle_deg=r"[0-9.]+",
-        replicate=r"\d+",
-    script:
-        "../scripts/preliminary.py"
-
-
 SWEEP = config["preliminary_insertion_sweep"]
-SWEEP_CASE_DIR = stages.PRELIMINARY_INSERTION.case_dir
 SWEEP_OUTPUTS = {
     "speeds": "results/tables/preliminary_insertion_sweep.csv",
     "cases": "results/tables/preliminary_insertion_sweep_cases.csv",
@@ -62,26 +24,49 @@ SWEEP_OUTPUTS = {
 }
 
 
-use rule preliminary_case as preliminary_insertion_case with:
+rule preliminary_case:
+    """One case of the grid: a LIGGGHTS sieve-box run and its one-row table."""
+    input:
+        template=preliminary.STAGE.template_path,
+        box=f"{GEO}/preliminary/box.stl",
+        sieve=f"{GEO}/preliminary/sieve_{{shape}}_{{sieve_config}}.stl",
+        counting_plane=f"{GEO}/preliminary/counting_plane_{{sieve_config}}.stl",
+        planes=f"{GEO}/preliminary/planes.json",
     output:
-        summary=os.path.join(SWEEP_CASE_DIR, "case.csv"),
-        dump=os.path.join(SWEEP_CASE_DIR, "final.dump"),
+        summary=preliminary.STAGE.case_file(),
+        dump=preliminary.STAGE.case_file("final.dump"),
     params:
-        case=lambda wc: canonical(
-            preliminary.rule_params(
-                preliminary.with_insertion_speed(PRELIM_PHYSICS, wc.insertion_speed_m_s),
-                config,
-                PRESET,
-                dict(wc),
-            )
-        ),
-        case_dir=lambda wc: SWEEP_CASE_DIR.format(**wc),
-        allow_invalid=PRELIM["allow_invalid_cases"],
+        stage=preliminary.STAGE.name,
+        case=case_params_of(preliminary.STAGE),
+        case_dir=case_dir_of(preliminary.STAGE),
         fidelity=FIDELITY,
     log:
-        stages.PRELIMINARY_INSERTION.log,
+        preliminary.STAGE.log,
     benchmark:
-        stages.PRELIMINARY_INSERTION.benchmark
+        preliminary.STAGE.benchmark
+    resources:
+        runtime=config["case_runtime_min"]["preliminary"],
+    wildcard_constraints:
+        n_particles=r"\d+",
+        stroke_angle_deg=r"[0-9.]+",
+        replicate=r"\d+",
+    script:
+        "../scripts/case.py"
+
+
+use rule preliminary_case as preliminary_insertion_case with:
+    output:
+        summary=preliminary.INSERTION_STAGE.case_file(),
+        dump=preliminary.INSERTION_STAGE.case_file("final.dump"),
+    params:
+        stage=preliminary.INSERTION_STAGE.name,
+        case=case_params_of(preliminary.INSERTION_STAGE),
+        case_dir=case_dir_of(preliminary.INSERTION_STAGE),
+        fidelity=FIDELITY,
+    log:
+        preliminary.INSERTION_STAGE.log,
+    benchmark:
+        preliminary.INSERTION_STAGE.benchmark
     wildcard_constraints:
         n_particles=r"\d+",
         stroke_angle_deg=r"[0-9.]+",
@@ -90,15 +75,17 @@ use rule preliminary_case as preliminary_insertion_case with:
 
 
 rule preliminary_insertion_sweep:
+    """The insertion-speed sweep's tables and figure (it chose the insertion velocity)."""
     localrule: True  # light work: never sent to a cluster
     input:
         cases=[
-            os.path.join(SWEEP_CASE_DIR, "case.csv").format(**c)
+            preliminary.INSERTION_STAGE.case_path(**c)
             for c in preliminary.insertion_sweep_grid(SWEEP, PRESET["replicates"])
         ],
     output:
         **SWEEP_OUTPUTS,
     params:
+        action="insertion_sweep",
         target=SWEEP["target_first_stroke_share_pct"],
         chosen_speed=-PRELIM["insertion_velocity_m_s"][2],
         figures=slice_of("figures"),
@@ -110,40 +97,42 @@ rule preliminary_insertion_sweep:
 
 
 rule insertion_sweep:
-    localrule: True  # light work: never sent to a cluster
     """The sweep that sets preliminary.insertion_velocity_m_s (not part of `all`)."""
+    localrule: True  # light work: never sent to a cluster
     input:
         SWEEP_OUTPUTS.values(),
 
 
 rule preliminary_cube:
+    """results/cubes/preliminary.nc: the grid's case tables beside Appendix E."""
     localrule: True  # light work: never sent to a cluster
     input:
-        case_csvs=unless_archived(
-            [PRELIM_CASE_FILE.format(**c, file="case.csv") for c in PRELIM_CASES]
-        ),
+        cases=unless_archived(preliminary_cases()),
         thesis_passed=thesis_data("appendix_e_passed"),
         thesis_retained=thesis_data("appendix_e_retained"),
     output:
         "results/cubes/preliminary.nc",
     params:
-        prelim=PRELIM_PHYSICS,
-        preset=PRESET,
-        section=PRELIM_PHYSICS,
+        stage=preliminary.STAGE.name,
+        coords=preliminary.cube_coords(PRELIM, PRESET),
+        section=preliminary.physics(PRELIM),
+        fidelity=FIDELITY,
     log:
         "results/logs/preliminary/cube.log",
     script:
-        "../scripts/preliminary.py"
+        "../scripts/cube.py"
 
 
 rule preliminary_snapshot:
+    """The particles of Figure 22's case at its end, as a small cube."""
     localrule: True  # light work: never sent to a cluster
     input:
-        final_dump=unless_archived(PRELIM_CASE_FILE.format(**RENDER_CASE, file="final.dump")),
+        final_dump=unless_archived(preliminary.STAGE.case_path("final.dump", **RENDER_CASE)),
     output:
         "results/cubes/preliminary_snapshot.nc",
     params:
-        case=canonical(preliminary.rule_params(PRELIM_PHYSICS, config, PRESET, RENDER_CASE)),
+        action="snapshot",
+        case=canonical(preliminary.rule_params(config, PRESET, RENDER_CASE)),
         wildcards=RENDER_CASE,
         fidelity=FIDELITY,
     log:
@@ -153,6 +142,7 @@ rule preliminary_snapshot:
 
 
 rule preliminary_tables:
+    """The grid's efficiency, best and worst cases, and statistics against Appendix E."""
     localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/preliminary.nc",
@@ -166,6 +156,8 @@ rule preliminary_tables:
         appendix_e=reported(
             "results/tables/preliminary_vs_appendix_e.csv", "preliminary_vs_appendix_e", "4 Preliminary grid"
         ),
+    params:
+        action="tables",
     log:
         "results/logs/preliminary/tables.log",
     script:
@@ -173,6 +165,7 @@ rule preliminary_tables:
 
 
 rule preliminary_figures:
+    """Figures 23-26 and the first-stroke figure, from the cube."""
     localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/preliminary.nc",
@@ -182,6 +175,7 @@ rule preliminary_figures:
             "results/figures/preliminary_first_stroke.png", "preliminary_first_stroke", "4 Preliminary grid"
         ),
     params:
+        action="figures",
         figures=slice_of("figures"),
         shapes=PRELIM_SHAPES,
     log:
@@ -191,6 +185,7 @@ rule preliminary_figures:
 
 
 rule preliminary_snapshot_figure:
+    """Figure 22: the sieve box and its particles at the end of one case."""
     localrule: True  # light work: never sent to a cluster
     input:
         snapshot="results/cubes/preliminary_snapshot.nc",
@@ -198,6 +193,8 @@ rule preliminary_snapshot_figure:
         box=f"{GEO}/preliminary/box.stl",
     output:
         reported("results/figures/fig22_snapshot.png", "fig22_snapshot", "4 Preliminary grid"),
+    params:
+        action="snapshot_figure",
     log:
         "results/logs/preliminary/snapshot_figure.log",
     script:

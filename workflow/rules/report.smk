@@ -34,6 +34,8 @@ if FROM_ARCHIVE:
             FROM_ARCHIVE,
         output:
             "results/cubes/{cube}.nc",
+        params:
+            action="unpack",
         log:
             "results/logs/report/unpack_{cube}.log",
         wildcard_constraints:
@@ -64,6 +66,7 @@ rule reproduction_summary:
         digest=report("results/report/summary.md", caption="../report/summary.rst",
                       category="7 Summary"),
     params:
+        action="summary",
         fidelity=FIDELITY,
     log:
         "results/logs/report/summary.log",
@@ -78,7 +81,7 @@ ARCHIVED_CUBES = [
     "results/cubes/calibration.nc",
     "results/cubes/tube.nc",
     "results/cubes/space.nc",
-    *(f"results/cubes/space_snapshot_{s}.nc" for s in SPACE["sieves"]),
+    *(f"results/cubes/space_snapshot_{s}.nc" for s in config["space"]["sieves"]),
 ]
 
 
@@ -90,6 +93,8 @@ if FROM_ARCHIVE:
             FROM_ARCHIVE,
         output:
             "results/tables/study_cost.csv",
+        params:
+            action="study_cost",
         log:
             "results/logs/report/study_cost.log",
         script:
@@ -106,6 +111,7 @@ else:
         output:
             reported("results/tables/study_cost.csv", "study_cost", "7 Summary"),
         params:  # what the plan reads: not the figures, the theory or the time limits
+            action="study_cost",
             config=canonical({k: v for k, v in config.items()
                               if k not in ("figures", "theory", "case_runtime_min", "from_archive")}),
         log:
@@ -126,6 +132,8 @@ if not FROM_ARCHIVE:
             case_tables,
         output:
             ARCHIVE,
+        params:
+            action="make_archive",
         log:
             "results/logs/report/archive.log",
         script:
@@ -148,6 +156,8 @@ rule docs:
         DOCS_FIGURES,
     output:
         [f"docs/figures/{os.path.basename(f)}" for f in DOCS_FIGURES],
+    params:
+        action="docs",
     log:
         "results/logs/report/docs.log",
     script:

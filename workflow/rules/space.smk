@@ -1,31 +1,33 @@
 # Space stage (Sections 2.5, 3.4): the 16 zero-g moving-sieve runs (sievedem.space).
-import os
-
-from sievedem import space
-
-# case paths and the functions listing cases: workflow/rules/cases.smk
+SPACE_OUTPUTS = [
+    "results/cubes/space.nc",
+    "results/tables/table21_space.csv",
+    "results/figures/space_efficiency.png",
+    *(f"results/figures/space_snapshot_{s}.png" for s in config["space"]["sieves"]),
+]
 
 
 rule space_case:
+    """One zero-g case: the plate sweeps a stream of bodies; its one-row table."""
     input:
-        template=stages.SPACE.template_path,
+        template=space.STAGE.template_path,
         chamber=f"{GEO}/space/chamber.stl",
         insertion_face=f"{GEO}/space/insertion_face.stl",
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
         planes=f"{GEO}/space/planes.json",
         clumps=lambda wc: IRON_ORE if wc.particle_type == "iron_ore" else [],
     output:
-        case=os.path.join(SPACE_CASE_DIR, "case.csv"),
-        impact=os.path.join(SPACE_CASE_DIR, "impact.dump"),
+        case=space.STAGE.case_file(),
+        impact=space.STAGE.case_file("impact.dump"),
     params:
-        case=lambda wc: canonical(space.rule_params(config, PRESET, dict(wc))),
-        case_dir=lambda wc: SPACE_CASE_DIR.format(**wc),
-        allow_invalid=config["space"]["allow_invalid_cases"],
+        stage=space.STAGE.name,
+        case=case_params_of(space.STAGE),
+        case_dir=case_dir_of(space.STAGE),
         fidelity=FIDELITY,
     log:
-        stages.SPACE.log,
+        space.STAGE.log,
     benchmark:
-        stages.SPACE.benchmark
+        space.STAGE.benchmark
     resources:
         runtime=config["case_runtime_min"]["space"],
     wildcard_constraints:
@@ -34,38 +36,41 @@ rule space_case:
         friction=r"[0-9.]+",
         replicate=r"\d+",
     script:
-        "../scripts/space.py"
+        "../scripts/case.py"
 
 
 rule space_cube:
+    """results/cubes/space.nc: screened % per particle type and sieve beside Table 21."""
     localrule: True  # light work: never sent to a cluster
     input:
-        case_csvs=unless_archived(lambda wc: space_cases()),
+        cases=unless_archived(lambda wc: space_cases()),
         bounding_csv="results/tables/bounding_sphere_probabilities.csv",
         table21_csv=thesis_data("table21_space"),
     output:
         "results/cubes/space.nc",
     params:
+        stage=space.STAGE.name,
+        coords=space.cube_coords(config["space"]),
         probability=PROBABILITY,
-        preset=PRESET,
         section=slice_of("space"),
+        fidelity=FIDELITY,
     log:
         "results/logs/space/cube.log",
     script:
-        "../scripts/space.py"
+        "../scripts/cube.py"
 
 
 rule space_snapshot:
+    """The iron ore's bodies as the plate meets them, on one sieve, as a small cube."""
     localrule: True  # light work: never sent to a cluster
     input:
         impact_dump=unless_archived(
-            lambda wc: os.path.join(SPACE_CASE_DIR, "impact.dump").format(
-                **space_wildcards("iron_ore", wc.sieve)
-            )
+            lambda wc: space.STAGE.case_path("impact.dump", **space_wildcards("iron_ore", wc.sieve))
         ),
     output:
         "results/cubes/space_snapshot_{sieve}.nc",
     params:
+        action="snapshot",
         case=lambda wc: canonical(
             space.rule_params(config, PRESET, space_wildcards("iron_ore", wc.sieve))
         ),
@@ -78,11 +83,14 @@ rule space_snapshot:
 
 
 rule space_table:
+    """Table 21: ours beside the thesis's, from the cube."""
     localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/space.nc",
     output:
         reported("results/tables/table21_space.csv", "table21_space", "6 Space case"),
+    params:
+        action="table",
     log:
         "results/logs/space/table.log",
     script:
@@ -90,12 +98,14 @@ rule space_table:
 
 
 rule space_figure:
+    """The space case's screened % per particle type and sieve, from the cube."""
     localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/space.nc",
     output:
         reported("results/figures/space_efficiency.png", "space_efficiency", "6 Space case"),
     params:
+        action="figure",
         figures=slice_of("figures"),
     log:
         "results/logs/space/figure.log",
@@ -104,6 +114,7 @@ rule space_figure:
 
 
 rule space_snapshot_figure:
+    """Figures 52/53: the chamber, the sieve and the iron ore as they meet."""
     localrule: True  # light work: never sent to a cluster
     input:
         snapshot="results/cubes/space_snapshot_{sieve}.nc",
@@ -111,6 +122,8 @@ rule space_snapshot_figure:
         chamber=f"{GEO}/space/chamber.stl",
     output:
         reported("results/figures/space_snapshot_{sieve}.png", "space_snapshot", "6 Space case"),
+    params:
+        action="snapshot_figure",
     log:
         "results/logs/space/snapshot_figure_{sieve}.log",
     script:

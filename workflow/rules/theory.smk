@@ -1,12 +1,6 @@
 # Theory stage: Equations 1-10, no simulation (sievedem.theory).
 from sievedem import theory
 
-PROBABILITY = canonical(
-    theory.probability_inputs(
-        config["theory"]["probability"], config["geometry"]["experiment_sieves"]
-    )
-)
-
 THEORY_TABLES = [
     "results/tables/theory_probabilities.csv",
     "results/tables/rayleigh_timesteps.csv",
@@ -21,6 +15,7 @@ rule theory_probabilities:
     output:
         reported("results/tables/theory_probabilities.csv", "theory_probabilities", "1 Theory and the experiment"),
     params:
+        action="probabilities",
         probability=PROBABILITY,
         fidelity=FIDELITY,
     log:
@@ -34,6 +29,7 @@ rule rayleigh_timesteps:
     output:
         reported("results/tables/rayleigh_timesteps.csv", "rayleigh_timesteps", "1 Theory and the experiment"),
     params:
+        action="rayleigh",
         rayleigh=slice_of("theory", "rayleigh"),
         particle_types=canonical(theory.rayleigh_inputs(config["particle_types"])),
         fidelity=FIDELITY,
@@ -58,6 +54,7 @@ rule bounding_sphere_probabilities_thesis:
             "1 Theory and the experiment",
         ),
     params:
+        action="bounding_spheres",
         probability=PROBABILITY,
         fidelity=FIDELITY,
     log:
@@ -75,6 +72,7 @@ rule experiment_efficiency:
     output:
         reported("results/tables/experiment_efficiency.csv", "experiment_efficiency", "1 Theory and the experiment"),
     params:
+        action="experiment",
         probability=PROBABILITY,
         fidelity=FIDELITY,
     log:

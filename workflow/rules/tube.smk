@@ -2,13 +2,24 @@
 # calibration of restitution and friction against it (sievedem.calibration).
 import os
 
-from sievedem import calibration, tube
+TUBE_OUTPUTS = [
+    "results/cubes/tube.nc",
+    "results/tables/table18_tube_dem.csv",
+    "results/tables/table22_experiment_vs_dem.csv",
+    "results/cubes/calibration.nc",
+    "results/tables/calibration_best.csv",
+    *(f"results/figures/calibration_{pt}.png" for pt in CAL_TYPES),
+    "results/figures/deflection_angles.png",
+    "results/figures/tube_comparison.png",
+    "results/figures/tube_impact_points.png",
+]
 
-# case paths and the functions listing cases: workflow/rules/cases.smk
 
 rule tube_case:
+    """One vertical-tube case: a drop onto the deflector and the sieve; its one-row table and
+    each body's flight and impact point."""
     input:
-        template=stages.TUBE.template_path,
+        template=tube.STAGE.template_path,
         box=f"{GEO}/experiment/box.stl",
         deflector=f"{GEO}/experiment/deflector.stl",
         release_face=f"{GEO}/experiment/release_face.stl",
@@ -16,16 +27,17 @@ rule tube_case:
         planes=f"{GEO}/experiment/planes.json",
         clumps=lambda wc: IRON_ORE if wc.particle_type == "iron_ore" else [],
     output:
-        case=os.path.join(TUBE_CASE_DIR, "case.csv"),
-        flight=os.path.join(TUBE_CASE_DIR, "flight.csv"),
+        case=tube.STAGE.case_file(),
+        flight=tube.STAGE.case_file(tube.FLIGHT),
     params:
-        case=lambda wc: canonical(tube.rule_params(config, PRESET, dict(wc))),
-        case_dir=lambda wc: TUBE_CASE_DIR.format(**wc),
+        stage=tube.STAGE.name,
+        case=case_params_of(tube.STAGE),
+        case_dir=case_dir_of(tube.STAGE),
         fidelity=FIDELITY,
     log:
-        stages.TUBE.log,
+        tube.STAGE.log,
     benchmark:
-        stages.TUBE.benchmark
+        tube.STAGE.benchmark
     resources:
         runtime=config["case_runtime_min"]["tube"],
     # the calibration's rounds wait on each other: their cases first, and the independent
@@ -38,10 +50,11 @@ rule tube_case:
         friction=r"[0-9.]+",
         replicate=r"\d+",
     script:
-        "../scripts/tube.py"
+        "../scripts/case.py"
 
 
 checkpoint calibration_round:
+    """One round of a calibration search: the pairs it asks for next."""
     localrule: True  # light work: never sent to a cluster
     priority: 2  # the calibration's critical path: each round waits on this
     input:
@@ -51,6 +64,7 @@ checkpoint calibration_round:
     output:
         os.path.join(CAL_DIR, "round{round}.csv"),
     params:
+        action="calibration_round",
         axes=CAL_AXES,
         keep=CAL["adaptive_keep"],
         confirm=CAL["confirm"],
@@ -68,6 +82,7 @@ checkpoint calibration_round:
 
 
 rule calibration_search:
+    """A calibration search's every run, labelled with its round."""
     localrule: True  # light work: never sent to a cluster
     priority: 2
     input:
@@ -76,6 +91,7 @@ rule calibration_search:
     output:
         os.path.join(CAL_DIR, "runs.csv"),
     params:
+        action="calibration_search",
         fidelity=FIDELITY,
     log:
         "results/logs/calibration/{method}_{particle_type}_search.log",
@@ -87,6 +103,7 @@ rule calibration_search:
 
 
 rule calibration_cube:
+    """results/cubes/calibration.nc: the searches' efficiency and objective over the grid."""
     localrule: True  # light work: never sent to a cluster
     priority: 2
     input:
@@ -97,6 +114,7 @@ rule calibration_cube:
     output:
         "results/cubes/calibration.nc",
     params:
+        action="calibration_cube",
         preset=PRESET,
         section=slice_of("calibration"),
         sieves=TUBE_SIEVES,
@@ -107,6 +125,7 @@ rule calibration_cube:
 
 
 checkpoint calibration_best:
+    """Each method's best pair per particle type, beside Table 10."""
     localrule: True  # light work: never sent to a cluster
     priority: 2
     input:
@@ -114,6 +133,8 @@ checkpoint calibration_best:
         table10=thesis_data("table10_best_parameters"),
     output:
         reported("results/tables/calibration_best.csv", "calibration_best", "5 Vertical tube and calibration"),
+    params:
+        action="calibration_best",
     log:
         "results/logs/calibration/best.log",
     script:
@@ -121,12 +142,14 @@ checkpoint calibration_best:
 
 
 rule calibration_figure:
+    """A particle type's calibration heatmaps, from the cube."""
     localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/calibration.nc",
     output:
         reported("results/figures/calibration_{particle_type}.png", "calibration_figure", "5 Vertical tube and calibration"),
     params:
+        action="calibration_figure",
         figures=slice_of("figures"),
     log:
         "results/logs/calibration/figure_{particle_type}.log",
@@ -137,28 +160,31 @@ rule calibration_figure:
 
 
 rule tube_cube:
+    """results/cubes/tube.nc: DEM at Table 10's and at the calibrated pairs beside the
+    experiment and the theory."""
     localrule: True  # light work: never sent to a cluster
     input:
-        thesis_cases=unless_archived(tube_cases(TABLE10, tube.RELEASES)),
-        thesis_flights=unless_archived(tube_cases(TABLE10, tube.RELEASES, "flight.csv")),
-        calibrated_cases=unless_archived(lambda wc: calibrated_cases()),
-        calibrated_flights=unless_archived(lambda wc: calibrated_cases("flight.csv")),
+        cases_thesis=unless_archived(tube_cases(TABLE10, tube.RELEASES)),
+        cases_calibrated=unless_archived(lambda wc: calibrated_cases()),
         table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
         table18=thesis_data("table18_dem_tube"),
     output:
         "results/cubes/tube.nc",
     params:
+        stage=tube.STAGE.name,
+        coords=tube.cube_coords(config["tube"]),
         probability=PROBABILITY,
-        preset=PRESET,
         section=slice_of("tube"),
+        fidelity=FIDELITY,
     log:
         "results/logs/tube/cube.log",
     script:
-        "../scripts/tube.py"
+        "../scripts/cube.py"
 
 
 rule tube_tables:
+    """Tables 18 and 22: ours beside the thesis's, from the cube."""
     localrule: True  # light work: never sent to a cluster
     input:
         cube="results/cubes/tube.nc",
@@ -168,6 +194,8 @@ rule tube_tables:
         table22=reported(
             "results/tables/table22_experiment_vs_dem.csv", "table22_experiment_vs_dem", "5 Vertical tube and calibration"
         ),
+    params:
+        action="tables",
     log:
         "results/logs/tube/tables.log",
     script:
@@ -175,6 +203,7 @@ rule tube_tables:
 
 
 rule tube_figures:
+    """The deflection angles, the comparison with the experiment and the impact points."""
     localrule: True  # light work: never sent to a cluster
     input:
         "results/cubes/tube.nc",
@@ -183,6 +212,7 @@ rule tube_figures:
         comparison=reported("results/figures/tube_comparison.png", "tube_comparison", "5 Vertical tube and calibration"),
         impacts=reported("results/figures/tube_impact_points.png", "tube_impact_points", "5 Vertical tube and calibration"),
     params:
+        action="figures",
         figures=slice_of("figures"),
         field_mm=config["geometry"]["experiment_sieves"]["field_mm"],
         plate_mm=config["geometry"]["experiment_sieves"]["plate_mm"],

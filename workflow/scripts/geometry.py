@@ -20,9 +20,8 @@ def open_areas():
 
 
 def sieve_box():
-    geometry.write_meshes(
-        geometry.sieve_box(job.params.box, job.params.taper_height_mm), job.output
-    )
+    geo = job.params.geometry
+    geometry.write_meshes(geometry.sieve_box(geo), job.output, geometry.sieve_box_planes(geo))
 
 
 def tube_rig():
@@ -71,19 +70,17 @@ def render_iron_ore():
     geometry_render.particles(job.params.iron_ore, job.output[0], "iron-ore clumps (mm)")
 
 
-io.run_job(
+io.script_action(
     job,
-    {
-        "sieve": sieve,
-        "sieve_open_areas": open_areas,
-        "sieve_box": sieve_box,
-        "tube_rig": tube_rig,
-        "zero_g_chamber": chamber,
-        "iron_ore_particles": particles,
-        "render_sieve": render_sieve,
-        "render_sieve_box": render_assembly,
-        "render_tube_rig": render_assembly,
-        "render_zero_g_chamber": render_assembly,
-        "render_iron_ore": render_iron_ore,
-    },
+    [
+        sieve,
+        open_areas,
+        sieve_box,
+        tube_rig,
+        chamber,
+        particles,
+        render_sieve,
+        render_assembly,
+        render_iron_ore,
+    ],
 )

@@ -1,16 +1,8 @@
-"""The preliminary stage's rules, each one call into sievedem (a script, not `run:`, because a
-script job starts in a fraction of the time a `run:` job does, and this stage has 168 of them)."""
+"""The preliminary stage's table, figure and snapshot rules, each one call into sievedem."""
 
-from sievedem import io, preliminary, stages
+from sievedem import io, preliminary
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
-
-
-def case():  # the hot path: 168 jobs; the other rules import what they need themselves
-    stage = stages.PRELIMINARY_INSERTION if "insertion" in job.rule else stages.PRELIMINARY
-    stages.job_case(
-        job, stage, preliminary.run, stage=stage, allow_invalid=job.params.allow_invalid
-    )
 
 
 def tables():
@@ -52,6 +44,16 @@ def insertion_sweep():
     preliminary_figures.insertion_sweep_figure(speeds, cases, job.params.target, job.output.figure)
 
 
+def snapshot():
+    from sievedem import cube
+
+    params = job.params
+    cube.write(
+        preliminary.snapshot(job.input.final_dump, params.case, params.wildcards, params.fidelity),
+        job.output[0],
+    )
+
+
 def snapshot_figure():
     from sievedem import preliminary_figures
 
@@ -60,16 +62,4 @@ def snapshot_figure():
     )
 
 
-io.run_job(
-    job,
-    {
-        "preliminary_case": case,
-        "preliminary_insertion_case": case,
-        "preliminary_cube": stages.cube_job(job, preliminary.assemble),
-        "preliminary_snapshot": stages.cube_job(job, preliminary.snapshot),
-        "preliminary_tables": tables,
-        "preliminary_figures": figures,
-        "preliminary_snapshot_figure": snapshot_figure,
-        "preliminary_insertion_sweep": insertion_sweep,
-    },
-)
+io.script_action(job, [tables, figures, insertion_sweep, snapshot, snapshot_figure])

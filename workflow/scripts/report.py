@@ -62,13 +62,4 @@ def docs():
             shutil.copyfile(source, tmp)
 
 
-io.run_job(
-    job,
-    {
-        "docs": docs,
-        "reproduction_summary": summary,
-        "archive": make_archive,
-        "unpack_cube": unpack,
-        "study_cost": study_cost,
-    },
-)
+io.script_action(job, [docs, summary, make_archive, unpack, study_cost])

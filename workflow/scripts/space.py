@@ -1,12 +1,8 @@
 """The space stage's rules, each one call into sievedem.space or sievedem.space_figures."""
 
-from sievedem import io, space, stages
+from sievedem import io, space
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
-
-
-def case():
-    stages.job_case(job, stages.SPACE, space.run, allow_invalid=job.params.allow_invalid)
 
 
 def table():
@@ -26,6 +22,16 @@ def figure():
         space_figures.efficiency_figure(ds, job.output[0])
 
 
+def snapshot():
+    from sievedem import cube
+
+    params = job.params
+    cube.write(
+        space.snapshot(job.input.impact_dump, params.case, params.wildcards, params.fidelity),
+        job.output[0],
+    )
+
+
 def snapshot_figure():
     from sievedem import space_figures
 
@@ -34,14 +40,4 @@ def snapshot_figure():
     )
 
 
-io.run_job(
-    job,
-    {
-        "space_case": case,
-        "space_cube": stages.cube_job(job, space.assemble),
-        "space_snapshot": stages.cube_job(job, space.snapshot),
-        "space_table": table,
-        "space_figure": figure,
-        "space_snapshot_figure": snapshot_figure,
-    },
-)
+io.script_action(job, [snapshot, table, figure, snapshot_figure])

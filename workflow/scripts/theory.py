@@ -27,12 +27,4 @@ def experiment():
     io.write_table(theory.experiment_efficiency_table(**tables, p=p), job.output[0], fidelity, log)
 
 
-io.run_job(
-    job,
-    {
-        "theory_probabilities": probabilities,
-        "rayleigh_timesteps": rayleigh,
-        "bounding_sphere_probabilities_thesis": bounding_spheres,
-        "experiment_efficiency": experiment,
-    },
-)
+io.script_action(job, [probabilities, rayleigh, bounding_spheres, experiment])

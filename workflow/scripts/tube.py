@@ -1,13 +1,9 @@
 """The tube stage's rules, each one call into sievedem.tube, sievedem.calibration or
 sievedem.tube_figures."""
 
-from sievedem import calibration, io, stages, thesis, tube
+from sievedem import calibration, io, thesis, tube
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
-
-
-def case():
-    stages.job_case(job, stages.TUBE, tube.run, flight_table=job.output.flight)
 
 
 def experiment(particle_type):
@@ -76,20 +72,6 @@ def calibration_figure():
         tube_figures.calibration_figure(ds, job.wildcards.particle_type, method, job.output[0])
 
 
-def assemble():
-    from sievedem import cube
-
-    thesis = {k: job.input[k] for k in ("table13", "drops", "table18")}
-    ds = tube.assemble(
-        {"thesis": job.input.thesis_cases, "calibrated": job.input.calibrated_cases},
-        thesis,
-        job.params.probability,
-        job.params.preset,
-        job.params.section,
-    )
-    cube.write(ds, job.output[0])
-
-
 def tables():
     import xarray as xr
 
@@ -112,17 +94,15 @@ def figures():
         tube_figures.impact_figure(ds, job.params.field_mm, job.params.plate_mm, job.output.impacts)
 
 
-io.run_job(
+io.script_action(
     job,
-    {
-        "tube_case": case,
-        "calibration_round": calibration_round,
-        "calibration_search": calibration_search,
-        "calibration_cube": calibration_cube,
-        "calibration_best": calibration_best,
-        "calibration_figure": calibration_figure,
-        "tube_cube": assemble,
-        "tube_tables": tables,
-        "tube_figures": figures,
-    },
+    [
+        calibration_round,
+        calibration_search,
+        calibration_cube,
+        calibration_best,
+        calibration_figure,
+        tables,
+        figures,
+    ],
 )

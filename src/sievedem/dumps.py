@@ -1,0 +1,77 @@
+"""Readers of what LIGGGHTS writes: massflow records, one-frame and multi-frame dumps, and body
+centres of multisphere clumps (pandas imported where used: case jobs import this module)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def read_massflow(path):
+    """A `fix massflow/mesh ... file F writeTime` record: one row per crossing (a DataFrame of
+    id, time, diameter, position, velocity; one row per sphere for multisphere clumps)."""
+    import pandas as pd
+
+    rows = []
+    for line in Path(path).read_text().splitlines():
+        words = line.split()
+        if not words or not words[0].lstrip("-").replace(".", "", 1).isdigit():
+            continue
+        rows.append([float(w) for w in words])
+    columns = ["id", "time_s", "diameter_m", "x", "y", "z", "vx", "vy", "vz"]
+    if not rows:
+        return pd.DataFrame(columns=columns)
+    return pd.DataFrame(rows).iloc[:, : len(columns)].set_axis(columns, axis=1)
+
+
+def read_dump(path):
+    """A LIGGGHTS `dump custom` / `write_dump` snapshot as a DataFrame."""
+    import numpy as np
+    import pandas as pd
+
+    lines = Path(path).read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    columns = lines[start].split()[2:]
+    data = np.loadtxt(lines[start + 1 :], ndmin=2) if len(lines) > start + 1 else np.zeros((0, 0))
+    return pd.DataFrame(data.reshape(-1, len(columns)), columns=columns)
+
+
+def read_dump_frames(path):
+    """Every frame of a `dump custom` file as one DataFrame, with the frame's `step` column."""
+    import numpy as np
+    import pandas as pd
+
+    lines = Path(path).read_text().splitlines()
+    rows, steps, columns, i = [], [], [], 0
+    while i < len(lines):
+        if not lines[i].startswith("ITEM: TIMESTEP"):
+            i += 1
+            continue
+        n = int(lines[i + 3])
+        columns = lines[i + 8].split()[2:]  # after the box bounds: "ITEM: ATOMS id ..."
+        rows += lines[i + 9 : i + 9 + n]
+        steps += [int(lines[i + 1])] * n
+        i += 9 + n
+    if not rows:
+        return pd.DataFrame(columns=[*columns, "step"])
+    # numpy's C text parser: half the time of float() on every word (an iron-ore track, 28 MB:
+    # 0.4 s, was 0.8)
+    values = np.fromstring(" ".join(rows), sep=" ")
+    if values.size != len(rows) * len(columns):
+        raise ValueError(f"{path}: a row of the dump is not {len(columns)} numbers")
+    data = values.reshape(len(rows), len(columns))
+    return pd.DataFrame(data, columns=columns).assign(step=np.array(steps))
+
+
+def read_bodies(path):
+    """Body centres (x, y, z) from a one-frame dump: a clump's spheres (same `mol`) averaged."""
+    table = read_dump(path)
+    key = "mol" if "mol" in table else "id"
+    return table.groupby(key, as_index=False)[["x", "y", "z"]].mean()
+
+
+def read_body_frames(path, columns):
+    """Body tracks from a multi-frame dump: step, body and the mean of `columns` over each
+    body's spheres (a clump's `mol`, a sphere's `id`)."""
+    frames = read_dump_frames(path)
+    frames["body"] = frames["mol"] if "mol" in frames else frames["id"]
+    return frames.groupby(["step", "body"], as_index=False)[list(columns)].mean()
