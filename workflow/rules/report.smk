@@ -157,7 +157,7 @@ rule docs:
     output:
         [f"docs/figures/{os.path.basename(f)}" for f in DOCS_FIGURES],
     params:
-        action="docs",
+        action="copy_docs_figures",
     log:
         "results/logs/report/docs.log",
     script:

@@ -54,7 +54,7 @@ def study_cost():
     io.write_table(table, job.output[0], job.params.config["fidelity"], job.log[0])
 
 
-def docs():
+def copy_docs_figures():
     import shutil
 
     for source, dest in zip(job.input, job.output, strict=True):
@@ -62,4 +62,4 @@ def docs():
             shutil.copyfile(source, tmp)
 
 
-io.script_action(job, [docs, summary, make_archive, unpack, study_cost])
+io.script_action(job, [copy_docs_figures, summary, make_archive, unpack, study_cost])
