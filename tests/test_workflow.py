@@ -6,7 +6,7 @@ import re
 import pandas as pd
 import pytest
 
-from conftest import snakemake
+from conftest import REPO, snakemake
 
 pytestmark = [pytest.mark.workflow, pytest.mark.liggghts]
 SPACE_SIEVES = ["square", "rectangular", "circular", "oval"]
@@ -351,12 +351,12 @@ def test_the_preliminary_restitution_reruns_only_the_preliminary_stage(smoke_run
 
 
 def test_each_stage_names_its_cases_and_paths_once():
-    from sievedem import preliminary, stages, tube
+    from sievedem import drop_test, preliminary, registry
 
     wc = {"shape": "oval", "sieve_config": "flat", "n_particles": "200"}
     wc |= {"stroke_angle_deg": "45", "replicate": "0"}
-    assert preliminary.case_name(**wc) == "oval_flat_n200_a45_r0"
-    stage = stages.PRELIMINARY
+    stage = preliminary.STAGE
+    assert stage.case_name(**wc) == "oval_flat_n200_a45_r0"
     assert stage.wildcards == (
         "shape",
         "sieve_config",
@@ -364,9 +364,10 @@ def test_each_stage_names_its_cases_and_paths_once():
         "stroke_angle_deg",
         "replicate",
     )
-    assert (
-        stage.case_file().format(**wc) == "results/sims/preliminary/oval_flat_n200_a45_r0/case.csv"
-    )
+    assert stage.case_path(**wc) == "results/sims/preliminary/oval_flat_n200_a45_r0/case.csv"
     assert stage.log.format(**wc) == "results/logs/preliminary/oval_flat_n200_a45_r0.log"
-    assert stages.DROP_TEST.case_file() == "results/sims/drop_test/{particle_type}/rebound.csv"
-    assert tube.case_name == stages.TUBE.case_name  # the same bound method
+    assert drop_test.STAGE.case_file() == "results/sims/drop_test/{particle_type}/rebound.csv"
+    assert registry.stage("preliminary") is stage
+    # no rules file spells a case folder itself: every one comes from its Stage
+    for smk in (REPO / "workflow/rules").glob("*.smk"):
+        assert "results/sims/" not in smk.read_text(), smk
