@@ -5,8 +5,6 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
-
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "sievedem"
 MAX_FUNCTION_LINES = 60
 
@@ -59,7 +57,6 @@ def test_no_import_cycle_in_the_package():
     assert find_cycle(graph) is None, " -> ".join(find_cycle(graph))
 
 
-@pytest.mark.xfail(strict=True, reason="liggghts.run_case is still 122 lines: to be split")
 def test_no_function_longer_than_60_lines():
     long = []
     for path in sorted(PACKAGE.glob("*.py")):

@@ -7,7 +7,7 @@ import trimesh
 import yaml
 
 from conftest import ONE_MATERIAL, liggghts_preamble
-from sievedem import geometry, iron_ore
+from sievedem import geometry, iron_ore, rigs
 from sievedem.geometry import GeometryError
 from sievedem.seeds import SIEVE_BOX_SEED_BASE, prime_seeds
 
@@ -84,9 +84,9 @@ def test_plates_are_near_the_fewest_triangles_and_never_sharp(sieves, geo):
 def test_meshes_are_clean(sieves, geo):
     meshes = {f"sieve {k}": m for k, (m, _, _) in sieves.items()}
     for build in (
-        geometry.tube_rig(geo["tube_rig"]),
-        geometry.zero_g_chamber(geo["zero_g_chamber"]),
-        geometry.sieve_box(geo),
+        rigs.tube_rig(geo["tube_rig"]),
+        rigs.zero_g_chamber(geo["zero_g_chamber"]),
+        rigs.sieve_box(geo),
     ):
         meshes.update(build)
     for name, mesh in meshes.items():
@@ -162,14 +162,14 @@ def test_placement_puts_the_experiment_sieve_upright_at_130_mm(sieves, geo):
 
 
 def test_stl_is_in_metres(tmp_path, geo):
-    walls = geometry.sieve_box(geo)["box"]
+    walls = rigs.sieve_box(geo)["box"]
     geometry.save_stl(walls, tmp_path / "box.stl", "box")
     loaded = trimesh.load_mesh(tmp_path / "box.stl")
     assert loaded.extents == pytest.approx([0.2, 0.1, 0.2])
 
 
 def test_counting_planes_sit_below_each_sieve(geo, sieves):
-    box = geometry.sieve_box(geo)
+    box = rigs.sieve_box(geo)
     for config in ("flat", "extruded"):
         sieve_bottom = sieves["preliminary", "square", config][0].bounds[0, 2]
         plane_z = box[f"counting_plane_{config}"].vertices[:, 2]
@@ -248,9 +248,9 @@ def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
 
     meshes = {f"sieve_{f}_{s}_{c}": m for (f, s, c), (m, _, _) in sieves.items()}
     for name, build in (
-        ("rig", geometry.tube_rig(geo["tube_rig"])),
-        ("chamber", geometry.zero_g_chamber(geo["zero_g_chamber"])),
-        ("box", geometry.sieve_box(geo)),
+        ("rig", rigs.tube_rig(geo["tube_rig"])),
+        ("chamber", rigs.zero_g_chamber(geo["zero_g_chamber"])),
+        ("box", rigs.sieve_box(geo)),
     ):
         meshes.update({f"{name}_{k}": m for k, m in build.items()})
     lines = []

@@ -252,7 +252,7 @@ def real_case(repo, config, tmp_path, geometry_files, preset="smoke", **kw):
 
 @pytest.fixture(scope="module")
 def geometry_files(config, tmp_path_factory):
-    from sievedem import geometry
+    from sievedem import geometry, rigs
 
     folder = tmp_path_factory.mktemp("geo")
     geo = config["geometry"]
@@ -261,7 +261,7 @@ def geometry_files(config, tmp_path_factory):
         spec = geometry.sieve_spec(geo, "preliminary", shape, sieve_config)
         mesh, _ = geometry.build_sieve(spec)
         geometry.save_stl(mesh, folder / f"{shape}_{sieve_config}.stl", "sieve")
-        meshes = geometry.sieve_box(geo)
+        meshes = rigs.sieve_box(geo)
         geometry.save_stl(meshes["box"], folder / "box.stl", "box")
         plane = meshes[f"counting_plane_{sieve_config}"]
         geometry.save_stl(plane, folder / f"plane_{sieve_config}.stl", "plane")

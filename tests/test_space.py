@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import dumps, geometry, space, stages
+from sievedem import dumps, geometry, rigs, space, stages
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +57,7 @@ def test_calibrated_parameters_need_every_particle_type():
 def run_case(cfg, tmp_path, sieve_mesh, name):
     """One smoke-sized pellet case against `sieve_mesh` (already placed in the chamber)."""
     geo = cfg["geometry"]
-    chamber = geometry.zero_g_chamber(geo["zero_g_chamber"])
+    chamber = rigs.zero_g_chamber(geo["zero_g_chamber"])
     files = {}
     for part, mesh in (
         ("chamber", chamber["chamber"]),
@@ -67,7 +67,7 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
         geometry.save_stl(mesh, tmp_path / f"{part}.stl", part)
         files[f"{part}.stl"] = tmp_path / f"{part}.stl"
     planes = tmp_path / "planes.json"
-    planes.write_text(json.dumps(geometry.chamber_planes(geo["zero_g_chamber"])))
+    planes.write_text(json.dumps(rigs.chamber_planes(geo["zero_g_chamber"])))
     preset = dict(cfg["presets"]["smoke"], fidelity="smoke")
     wc = {
         "particle_type": "steel_pellet",
@@ -129,4 +129,4 @@ def test_a_plate_without_apertures_screens_nothing_and_reaches_the_counting_plan
     row, params, final = run_case(cfg, tmp_path, blank, "blank")
     assert row["screened_count"] == 0 and row["counted"] == row["n_inserted"]
     # the plate swept every body beyond the counting plane (those it struck run ahead of it)
-    assert final.x.min() > geometry.chamber_planes(ch)["counting_x_m"]
+    assert final.x.min() > rigs.chamber_planes(ch)["counting_x_m"]

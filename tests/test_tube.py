@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from conftest import liggghts_preamble
-from sievedem import geometry, iron_ore, stages, tube
+from sievedem import geometry, iron_ore, rigs, stages, tube
 
 
 def track(*paths):
@@ -58,14 +58,14 @@ def setup(repo, tmp_path_factory):
     cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
     geo = cfg["geometry"]
     folder = tmp_path_factory.mktemp("rig")
-    rig = geometry.tube_rig(geo["tube_rig"])
+    rig = rigs.tube_rig(geo["tube_rig"])
     files = {}
     for name in ("box", "deflector", "release_face"):
         geometry.save_stl(rig[name], folder / f"{name}.stl", name)
         files[f"{name}.stl"] = folder / f"{name}.stl"
     rig_params = tube.rig_params(geo["tube_rig"])
     # the judging planes, as the geometry stage writes them beside the rig's meshes
-    (folder / "planes.json").write_text(json.dumps(geometry.tube_rig_planes(geo["tube_rig"])))
+    (folder / "planes.json").write_text(json.dumps(rigs.tube_rig_planes(geo["tube_rig"])))
 
     def sieve(shape):
         spec = geometry.sieve_spec(geo, "experiment", shape, "flat")

@@ -201,7 +201,7 @@ def tube_rig_problems(config: dict) -> list[str]:
     """The deflector and the release face inside the box, the release above the deflector."""
     import math
 
-    from sievedem.geometry import deflector_hit_z_mm
+    from sievedem.rigs import deflector_hit_z_mm
 
     rig = config["geometry"]["tube_rig"]
     key = "geometry.tube_rig"

@@ -151,20 +151,55 @@ def run_case(
     """
     case_dir = Path(case_dir)
     files = dict(extra_files or {})
+    work = _scratch(case, case_dir, script, files)
+    stdout, wall, cpu = _launch(case, work, executable, stdout_log, timeout_s)
+    rows = parse_thermo(stdout)
+    if not rows:
+        raise LiggghtsError(f"case {case}: LIGGGHTS wrote no thermo rows (nothing was run?)")
+    atoms, inserted, lost = _count_bodies(
+        case, stdout, rows, expected_bodies, spheres_per_body, max_lost
+    )
+    if rayleigh_limit is not None:
+        check_timestep(case, rows, rayleigh_limit)
+    _keep(case, work, case_dir, outputs)
+    return RunResult(
+        case=case,
+        wall_time_s=wall,
+        cpu_time_s=cpu,
+        steps=_steps(rows),
+        atoms_final=atoms[-1] if atoms else None,
+        bodies_inserted=inserted,
+        liggghts_version=_version(stdout),
+        input_sha256=inputs_sha256(script, files),
+        atoms_lost=lost,
+    )
+
+
+SCRATCH = ".work"  # a case's scratch folder, inside its case folder
+
+
+def _scratch(case: str, case_dir: Path, script: str, files: Mapping[str, str | Path]) -> Path:
+    """A fresh scratch folder (a failed attempt's is removed) holding the script and `files`,
+    each STL among them checked against the record the geometry stage wrote beside it."""
     for name, source in files.items():
         if name.endswith(".stl"):
             try:
                 check_mesh(case, name, source)
             except MeshError as exc:
                 raise LiggghtsError(str(exc)) from exc
-    work = case_dir / ".work"
+    work = case_dir / SCRATCH
     if work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True)
     (work / INPUT_NAME).write_text(script)
     for name, source in files.items():
         shutil.copyfile(source, work / name)
+    return work
 
+
+def _launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, float, float]:
+    """Run LIGGGHTS in `work`: its output (also written to `stdout_log`), wall and CPU seconds;
+    a run that cannot start, times out, is killed or exits non-zero is an error."""
     cmd = [executable, "-in", INPUT_NAME, "-log", LOG_NAME]
     if shutil.which("stdbuf"):  # line-buffer: some fatal errors reach stdout only
         cmd = ["stdbuf", "-oL", "-eL", *cmd]
@@ -191,7 +226,6 @@ def run_case(
         ) from exc
     wall, cpu = time.perf_counter() - start, children_cpu_s() - cpu_start
     stdout = _write_log(stdout_log, proc.stdout, proc.stderr)
-
     if proc.returncode < 0:
         raise LiggghtsError(
             f"case {case}: LIGGGHTS killed by signal {-proc.returncode} after {wall:.0f} s"
@@ -200,11 +234,15 @@ def run_case(
         raise LiggghtsError(
             f"case {case}: LIGGGHTS exited with status {proc.returncode}: {_error_line(stdout)}"
         )
-    rows = parse_thermo(stdout)
-    if not rows:
-        raise LiggghtsError(f"case {case}: LIGGGHTS wrote no thermo rows (nothing was run?)")
+    return stdout, wall, cpu
+
+
+def _count_bodies(case, stdout, rows, expected_bodies, spheres_per_body, max_lost):
+    """The thermo rows' atom counts, the bodies inserted and the spheres lost; with
+    `expected_bodies`, fewer or more inserted is an error, and so are more than `max_lost`
+    spheres lost."""
     atoms = [int(r["Atoms"]) for r in rows if "Atoms" in r]
-    if (expected_bodies is not None or max_lost is not None) and not atoms:
+    if not atoms and (expected_bodies is not None or max_lost is not None):
         raise LiggghtsError(f"case {case}: thermo output has no Atoms column to check losses")
     lost = sum(a - b for a, b in pairwise(atoms) if b < a)
     inserted = inserted_bodies(stdout, atoms, spheres_per_body)
@@ -222,27 +260,19 @@ def run_case(
             f"(atom count fell to {atoms[-1]} from a peak of {max(atoms)}; at most {max_lost} "
             "may be)"
         )
-    if rayleigh_limit is not None:
-        check_timestep(case, rows, rayleigh_limit)
+    return atoms, inserted, lost
+
+
+def _keep(case, work: Path, case_dir: Path, outputs) -> None:
+    """Move the script, the log and every expected output from the scratch folder into the
+    case folder (each by an atomic rename), then remove the scratch folder."""
     missing = [name for name in outputs if not (work / name).is_file()]
     if missing:
         raise LiggghtsError(f"case {case}: LIGGGHTS wrote no {', '.join(missing)}")
-
     for name in [INPUT_NAME, LOG_NAME, *outputs]:
         if (work / name).exists():
             os.replace(work / name, case_dir / name)
     shutil.rmtree(work)
-    return RunResult(
-        case=case,
-        wall_time_s=wall,
-        cpu_time_s=cpu,
-        steps=_steps(rows),
-        atoms_final=atoms[-1] if atoms else None,
-        bodies_inserted=inserted,
-        liggghts_version=_version(stdout),
-        input_sha256=inputs_sha256(script, files),
-        atoms_lost=lost,
-    )
 
 
 # fix insert/*'s running total, printed after each insertion

@@ -255,7 +255,7 @@ def physics(prelim: dict) -> dict:
 def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
     """The stage's `case_params`: `case_params` with the sieve box and cut size taken from the
     geometry config, and what the checks allow."""
-    from sievedem.geometry import counting_plane_z_mm
+    from sievedem.rigs import counting_plane_z_mm
 
     geo = config["geometry"]
     box = {

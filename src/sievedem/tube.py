@@ -15,8 +15,8 @@ import logging
 from pathlib import Path
 
 from sievedem import dumps, particles
-from sievedem.geometry import IMPACT_OFFSET_MM
 from sievedem.particles import PARTICLE_TYPES
+from sievedem.rigs import IMPACT_OFFSET_MM
 from sievedem.seeds import TUBE_SEED_BASE, replicate_seeds
 from sievedem.stages import Coord, CubeSpec, Stage, Var
 

@@ -1,6 +1,6 @@
 """The geometry stage's rules, each one call into sievedem (see workflow/rules/geometry.smk)."""
 
-from sievedem import geometry, io
+from sievedem import geometry, io, rigs
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -21,19 +21,17 @@ def open_areas():
 
 def sieve_box():
     geo = job.params.geometry
-    geometry.write_meshes(geometry.sieve_box(geo), job.output, geometry.sieve_box_planes(geo))
+    rigs.write_meshes(rigs.sieve_box(geo), job.output, rigs.sieve_box_planes(geo))
 
 
 def tube_rig():
     rig = job.params.rig
-    geometry.write_meshes(geometry.tube_rig(rig), job.output, geometry.tube_rig_planes(rig))
+    rigs.write_meshes(rigs.tube_rig(rig), job.output, rigs.tube_rig_planes(rig))
 
 
 def chamber():
     chamber = job.params.chamber
-    geometry.write_meshes(
-        geometry.zero_g_chamber(chamber), job.output, geometry.chamber_planes(chamber)
-    )
+    rigs.write_meshes(rigs.zero_g_chamber(chamber), job.output, rigs.chamber_planes(chamber))
 
 
 def particles():
