@@ -38,6 +38,7 @@ include: "workflow/rules/tube.smk"
 include: "workflow/rules/space.smk"
 include: "workflow/rules/drop_test.smk"
 
+
 ALL_OUTPUTS = [
     *THEORY_TABLES,
     *GEOMETRY_OUTPUTS,
@@ -52,8 +53,9 @@ include: "workflow/rules/report.smk"
 
 
 rule all:
-    localrule: True  # light work: never sent to a cluster
+    """The thesis study: every table, figure and cube, and the summary beside the thesis."""
     default_target: True
+    localrule: True  # light work: never sent to a cluster
     input:
         ALL_OUTPUTS,
         REPORT_OUTPUTS,

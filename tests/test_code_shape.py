@@ -1,11 +1,16 @@
-"""The package's shape: no import cycle among its modules, no long function."""
+"""The code's shape: no import cycle among the modules, no long function, every file formatted
+(ruff, snakefmt), every rule with its docstring."""
 
 from __future__ import annotations
 
 import ast
+import re
+import subprocess
+import sys
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parents[1] / "src" / "sievedem"
+REPO = Path(__file__).resolve().parents[1]
+PACKAGE = REPO / "src" / "sievedem"
 MAX_FUNCTION_LINES = 60
 
 
@@ -66,3 +71,29 @@ def test_no_function_longer_than_60_lines():
                 if lines > MAX_FUNCTION_LINES:
                     long.append(f"{path.name}:{node.lineno} {node.name} ({lines} lines)")
     assert not long, long
+
+
+def test_code_and_rules_are_formatted():
+    """ruff (the Python) and snakefmt (the Snakefile and the rules files; its settings in
+    pyproject.toml) leave every file unchanged."""
+    bin_dir = Path(sys.executable).parent
+    for cmd in (
+        [bin_dir / "ruff", "check", "--quiet", "src", "tests", "workflow/scripts"],
+        [bin_dir / "ruff", "format", "--check", "--quiet", "src", "tests", "workflow/scripts"],
+        [bin_dir / "snakefmt", "--check", "Snakefile", "workflow/rules"],
+    ):
+        proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
+        assert proc.returncode == 0, f"{' '.join(map(str, cmd[:2]))}:\n{proc.stdout}{proc.stderr}"
+
+
+def test_every_rule_says_what_it_makes():
+    """A one-line docstring opens every rule and checkpoint (a `use rule` has none)."""
+    missing = []
+    for path in [REPO / "Snakefile", *sorted((REPO / "workflow/rules").glob("*.smk"))]:
+        lines = path.read_text().splitlines()
+        for i, line in enumerate(lines):
+            if re.match(r"\s*(rule|checkpoint) \w+:", line):
+                doc = lines[i + 1].strip()
+                if not (doc.startswith('"""') and doc.endswith('"""') and len(doc) > 6):
+                    missing.append(f"{path.name}:{i + 1} {line.strip()}")
+    assert not missing, missing

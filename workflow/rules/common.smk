@@ -151,8 +151,13 @@ def space_pairs():
 
 def space_wildcards(particle_type, sieve, replicate=0):
     restitution, friction = space_pairs()[particle_type]
-    return {"particle_type": particle_type, "sieve": sieve, "restitution": restitution,
-            "friction": friction, "replicate": str(replicate)}
+    return {
+        "particle_type": particle_type,
+        "sieve": sieve,
+        "restitution": restitution,
+        "friction": friction,
+        "replicate": str(replicate),
+    }
 
 
 def space_cases():
@@ -166,8 +171,7 @@ def space_cases():
 
 def drop_test_cases():
     return [
-        drop_test.STAGE.case_path(particle_type=pt)
-        for pt in config["drop_test"]["particle_types"]
+        drop_test.STAGE.case_path(particle_type=pt) for pt in config["drop_test"]["particle_types"]
     ]
 
 

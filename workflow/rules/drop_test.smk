@@ -8,51 +8,51 @@ rule drop_test_case:
         template=drop_test.STAGE.template_path,
     output:
         drop_test.STAGE.case_file(),
+    log:
+        drop_test.STAGE.log,
+    benchmark:
+        drop_test.STAGE.benchmark
+    wildcard_constraints:
+        particle_type="|".join(config["drop_test"]["particle_types"]),
+    resources:
+        runtime=config["case_runtime_min"]["drop_test"],
     params:
         stage=drop_test.STAGE.name,
         case=case_params_of(drop_test.STAGE),
         case_dir=case_dir_of(drop_test.STAGE),
         fidelity=FIDELITY,
-    log:
-        drop_test.STAGE.log,
-    benchmark:
-        drop_test.STAGE.benchmark
-    resources:
-        runtime=config["case_runtime_min"]["drop_test"],
-    wildcard_constraints:
-        particle_type="|".join(config["drop_test"]["particle_types"]),
     script:
         "../scripts/case.py"
 
 
 rule drop_test_cube:
     """results/cubes/drop_test.nc: restitution set and measured per pellet type."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         cases=unless_archived(drop_test_cases()),
     output:
         "results/cubes/drop_test.nc",
+    log:
+        "results/logs/drop_test/cube.log",
     params:
         stage=drop_test.STAGE.name,
         coords={"particle_type": config["drop_test"]["particle_types"]},
         section=slice_of("drop_test"),
         fidelity=FIDELITY,
-    log:
-        "results/logs/drop_test/cube.log",
     script:
         "../scripts/cube.py"
 
 
 rule drop_test_table:
     """The virtual drop test's table, from its cube."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         "results/cubes/drop_test.nc",
     output:
         reported(DROP_TEST_TABLE, "virtual_drop_test", "3 Drop test"),
-    params:
-        action="table",
     log:
         "results/logs/drop_test/table.log",
+    params:
+        action="table",
     script:
         "../scripts/drop_test.py"

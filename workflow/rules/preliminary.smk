@@ -35,21 +35,21 @@ rule preliminary_case:
     output:
         summary=preliminary.STAGE.case_file(),
         dump=preliminary.STAGE.case_file("final.dump"),
+    log:
+        preliminary.STAGE.log,
+    benchmark:
+        preliminary.STAGE.benchmark
+    wildcard_constraints:
+        n_particles=r"\d+",
+        stroke_angle_deg=r"[0-9.]+",
+        replicate=r"\d+",
+    resources:
+        runtime=config["case_runtime_min"]["preliminary"],
     params:
         stage=preliminary.STAGE.name,
         case=case_params_of(preliminary.STAGE),
         case_dir=case_dir_of(preliminary.STAGE),
         fidelity=FIDELITY,
-    log:
-        preliminary.STAGE.log,
-    benchmark:
-        preliminary.STAGE.benchmark
-    resources:
-        runtime=config["case_runtime_min"]["preliminary"],
-    wildcard_constraints:
-        n_particles=r"\d+",
-        stroke_angle_deg=r"[0-9.]+",
-        replicate=r"\d+",
     script:
         "../scripts/case.py"
 
@@ -58,11 +58,6 @@ use rule preliminary_case as preliminary_insertion_case with:
     output:
         summary=preliminary.INSERTION_STAGE.case_file(),
         dump=preliminary.INSERTION_STAGE.case_file("final.dump"),
-    params:
-        stage=preliminary.INSERTION_STAGE.name,
-        case=case_params_of(preliminary.INSERTION_STAGE),
-        case_dir=case_dir_of(preliminary.INSERTION_STAGE),
-        fidelity=FIDELITY,
     log:
         preliminary.INSERTION_STAGE.log,
     benchmark:
@@ -72,11 +67,16 @@ use rule preliminary_case as preliminary_insertion_case with:
         stroke_angle_deg=r"[0-9.]+",
         insertion_speed_m_s=r"[0-9.]+",
         replicate=r"\d+",
+    params:
+        stage=preliminary.INSERTION_STAGE.name,
+        case=case_params_of(preliminary.INSERTION_STAGE),
+        case_dir=case_dir_of(preliminary.INSERTION_STAGE),
+        fidelity=FIDELITY,
 
 
 rule preliminary_insertion_sweep:
     """The insertion-speed sweep's tables and figure (it chose the insertion velocity)."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         cases=[
             preliminary.INSERTION_STAGE.case_path(**c)
@@ -84,118 +84,126 @@ rule preliminary_insertion_sweep:
         ],
     output:
         **SWEEP_OUTPUTS,
+    log:
+        "results/logs/preliminary_insertion/sweep.log",
     params:
         action="insertion_sweep",
         target=SWEEP["target_first_stroke_share_pct"],
         chosen_speed=-PRELIM["insertion_velocity_m_s"][2],
         figures=slice_of("figures"),
         fidelity=FIDELITY,
-    log:
-        "results/logs/preliminary_insertion/sweep.log",
     script:
         "../scripts/preliminary.py"
 
 
 rule insertion_sweep:
     """The sweep that sets preliminary.insertion_velocity_m_s (not part of `all`)."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         SWEEP_OUTPUTS.values(),
 
 
 rule preliminary_cube:
     """results/cubes/preliminary.nc: the grid's case tables beside Appendix E."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         cases=unless_archived(preliminary_cases()),
         thesis_passed=thesis_data("appendix_e_passed"),
         thesis_retained=thesis_data("appendix_e_retained"),
     output:
         "results/cubes/preliminary.nc",
+    log:
+        "results/logs/preliminary/cube.log",
     params:
         stage=preliminary.STAGE.name,
         coords=preliminary.cube_coords(PRELIM, PRESET),
         section=preliminary.physics(PRELIM),
         fidelity=FIDELITY,
-    log:
-        "results/logs/preliminary/cube.log",
     script:
         "../scripts/cube.py"
 
 
 rule preliminary_snapshot:
     """The particles of Figure 22's case at its end, as a small cube."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         final_dump=unless_archived(preliminary.STAGE.case_path("final.dump", **RENDER_CASE)),
     output:
         "results/cubes/preliminary_snapshot.nc",
+    log:
+        "results/logs/preliminary/snapshot.log",
     params:
         action="snapshot",
         case=canonical(preliminary.rule_params(config, PRESET, RENDER_CASE)),
         wildcards=RENDER_CASE,
         fidelity=FIDELITY,
-    log:
-        "results/logs/preliminary/snapshot.log",
     script:
         "../scripts/preliminary.py"
 
 
 rule preliminary_tables:
     """The grid's efficiency, best and worst cases, and statistics against Appendix E."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         "results/cubes/preliminary.nc",
     output:
         efficiency=reported(
-            "results/tables/preliminary_efficiency.csv", "preliminary_efficiency", "4 Preliminary grid"
+            "results/tables/preliminary_efficiency.csv",
+            "preliminary_efficiency",
+            "4 Preliminary grid",
         ),
         best_worst=reported(
-            "results/tables/preliminary_best_worst.csv", "preliminary_best_worst", "4 Preliminary grid"
+            "results/tables/preliminary_best_worst.csv",
+            "preliminary_best_worst",
+            "4 Preliminary grid",
         ),
         appendix_e=reported(
-            "results/tables/preliminary_vs_appendix_e.csv", "preliminary_vs_appendix_e", "4 Preliminary grid"
+            "results/tables/preliminary_vs_appendix_e.csv",
+            "preliminary_vs_appendix_e",
+            "4 Preliminary grid",
         ),
-    params:
-        action="tables",
     log:
         "results/logs/preliminary/tables.log",
+    params:
+        action="tables",
     script:
         "../scripts/preliminary.py"
 
 
 rule preliminary_figures:
     """Figures 23-26 and the first-stroke figure, from the cube."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         "results/cubes/preliminary.nc",
     output:
         efficiency=[reported(f, "preliminary_figure", "4 Preliminary grid") for f in PRELIM_FIGURES],
         first_stroke=reported(
-            "results/figures/preliminary_first_stroke.png", "preliminary_first_stroke", "4 Preliminary grid"
+            "results/figures/preliminary_first_stroke.png",
+            "preliminary_first_stroke",
+            "4 Preliminary grid",
         ),
+    log:
+        "results/logs/preliminary/figures.log",
     params:
         action="figures",
         figures=slice_of("figures"),
         shapes=PRELIM_SHAPES,
-    log:
-        "results/logs/preliminary/figures.log",
     script:
         "../scripts/preliminary.py"
 
 
 rule preliminary_snapshot_figure:
     """Figure 22: the sieve box and its particles at the end of one case."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         snapshot="results/cubes/preliminary_snapshot.nc",
         sieve=f"{GEO}/preliminary/sieve_{RENDER_CASE['shape']}_{RENDER_CASE['sieve_config']}.stl",
         box=f"{GEO}/preliminary/box.stl",
     output:
         reported("results/figures/fig22_snapshot.png", "fig22_snapshot", "4 Preliminary grid"),
-    params:
-        action="snapshot_figure",
     log:
         "results/logs/preliminary/snapshot_figure.log",
+    params:
+        action="snapshot_figure",
     script:
         "../scripts/preliminary.py"

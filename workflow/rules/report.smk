@@ -5,11 +5,19 @@ import os
 
 from sievedem import archive
 
+
 report: "../report/workflow.rst"
 
+
 SUMMARY_TABLES = [
-    "sieve_open_areas", "iron_ore_particles", "experiment_efficiency", "preliminary_efficiency",
-    "table18_tube_dem", "table22_experiment_vs_dem", "calibration_best", "table21_space",
+    "sieve_open_areas",
+    "iron_ore_particles",
+    "experiment_efficiency",
+    "preliminary_efficiency",
+    "table18_tube_dem",
+    "table22_experiment_vs_dem",
+    "calibration_best",
+    "table21_space",
 ]
 REPORT_OUTPUTS = [
     "results/tables/reproduction_summary.csv",
@@ -29,17 +37,18 @@ ARCHIVE = os.path.join(
 if FROM_ARCHIVE:
 
     rule unpack_cube:
+        """A cube of the archive named by from_archive, unpacked in place of running its stage."""
         localrule: True
         input:
             FROM_ARCHIVE,
         output:
             "results/cubes/{cube}.nc",
-        params:
-            action="unpack",
         log:
             "results/logs/report/unpack_{cube}.log",
         wildcard_constraints:
-            cube="|".join(n[len("results/cubes/"):-3] for n in archive.cube_names(FROM_ARCHIVE)),
+            cube="|".join(n[len("results/cubes/") : -3] for n in archive.cube_names(FROM_ARCHIVE)),
+        params:
+            action="unpack",
         script:
             "../scripts/report.py"
 
@@ -53,7 +62,8 @@ if FROM_ARCHIVE:
 
 
 rule reproduction_summary:
-    localrule: True  # light work: never sent to a cluster
+    """results/tables/reproduction_summary.csv and summary.md: ours beside the thesis."""
+    localrule: True
     input:
         **{name: f"results/tables/{name}.csv" for name in SUMMARY_TABLES},
         probabilities="results/tables/theory_probabilities.csv",
@@ -61,15 +71,19 @@ rule reproduction_summary:
         table18=thesis_data("table18_dem_tube"),
         printed_timesteps=thesis_data("eq10_rayleigh_timesteps"),
     output:
-        table=report("results/tables/reproduction_summary.csv",
-                     caption="../report/reproduction_summary.rst", category="7 Summary"),
-        digest=report("results/report/summary.md", caption="../report/summary.rst",
-                      category="7 Summary"),
+        table=report(
+            "results/tables/reproduction_summary.csv",
+            caption="../report/reproduction_summary.rst",
+            category="7 Summary",
+        ),
+        digest=report(
+            "results/report/summary.md", caption="../report/summary.rst", category="7 Summary"
+        ),
+    log:
+        "results/logs/report/summary.log",
     params:
         action="summary",
         fidelity=FIDELITY,
-    log:
-        "results/logs/report/summary.log",
     script:
         "../scripts/report.py"
 
@@ -87,22 +101,24 @@ ARCHIVED_CUBES = [
 
 if FROM_ARCHIVE:
 
-    rule study_cost:  # what the archived run cost, as it measured it
+    rule study_cost:
+        """results/tables/study_cost.csv: what the archived run cost, as it measured it."""
         localrule: True
         input:
             FROM_ARCHIVE,
         output:
             "results/tables/study_cost.csv",
-        params:
-            action="study_cost",
         log:
             "results/logs/report/study_cost.log",
+        params:
+            action="study_cost",
         script:
             "../scripts/report.py"
 
 else:
 
-    rule study_cost:  # the plan priced by the cost model beside what this run measured
+    rule study_cost:
+        """results/tables/study_cost.csv: the cost model's price of the plan beside what ran."""
         localrule: True
         input:
             cubes=ARCHIVED_CUBES,
@@ -110,20 +126,27 @@ else:
             table10=thesis_data("table10_best_parameters"),
         output:
             reported("results/tables/study_cost.csv", "study_cost", "7 Summary"),
-        params:  # what the plan reads: not the figures, the theory or the time limits
-            action="study_cost",
-            config=canonical({k: v for k, v in config.items()
-                              if k not in ("figures", "theory", "case_runtime_min", "from_archive")}),
         log:
             "results/logs/report/study_cost.log",
+        params:  # what the plan reads: not the figures, the theory or the time limits
+            action="study_cost",
+            config=canonical(
+                {
+                    k: v
+                    for k, v in config.items()
+                    if k not in ("figures", "theory", "case_runtime_min", "from_archive")
+                }
+            ),
         script:
             "../scripts/report.py"
 
 
 if not FROM_ARCHIVE:
+
     # An archive holds simulated cubes, not those of another archive (whose file may well be
     # this rule's output, results/archive/<the same name>: a cycle).
     rule archive:
+        """results/archive/<name>.tar.gz: the config, the cubes, the tables and the environment."""
         localrule: True
         input:
             ARCHIVED_CUBES,
@@ -132,10 +155,10 @@ if not FROM_ARCHIVE:
             case_tables,
         output:
             ARCHIVE,
-        params:
-            action="make_archive",
         log:
             "results/logs/report/archive.log",
+        params:
+            action="make_archive",
         script:
             "../scripts/report.py"
 
@@ -151,14 +174,15 @@ DOCS_FIGURES = [
 
 
 rule docs:
+    """docs/figures/: the figures the README shows, copied from results/figures/."""
     localrule: True
     input:
         DOCS_FIGURES,
     output:
         [f"docs/figures/{os.path.basename(f)}" for f in DOCS_FIGURES],
-    params:
-        action="copy_docs_figures",
     log:
         "results/logs/report/docs.log",
+    params:
+        action="copy_docs_figures",
     script:
         "../scripts/report.py"

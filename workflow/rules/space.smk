@@ -19,56 +19,60 @@ rule space_case:
     output:
         case=space.STAGE.case_file(),
         impact=space.STAGE.case_file("impact.dump"),
-    params:
-        stage=space.STAGE.name,
-        case=case_params_of(space.STAGE),
-        case_dir=case_dir_of(space.STAGE),
-        fidelity=FIDELITY,
     log:
         space.STAGE.log,
     benchmark:
         space.STAGE.benchmark
-    resources:
-        runtime=config["case_runtime_min"]["space"],
     wildcard_constraints:
         particle_type="|".join(space.PARTICLE_TYPES),
         restitution=r"[0-9.]+",
         friction=r"[0-9.]+",
         replicate=r"\d+",
+    resources:
+        runtime=config["case_runtime_min"]["space"],
+    params:
+        stage=space.STAGE.name,
+        case=case_params_of(space.STAGE),
+        case_dir=case_dir_of(space.STAGE),
+        fidelity=FIDELITY,
     script:
         "../scripts/case.py"
 
 
 rule space_cube:
     """results/cubes/space.nc: screened % per particle type and sieve beside Table 21."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         cases=unless_archived(lambda wc: space_cases()),
         bounding_csv="results/tables/bounding_sphere_probabilities.csv",
         table21_csv=thesis_data("table21_space"),
     output:
         "results/cubes/space.nc",
+    log:
+        "results/logs/space/cube.log",
     params:
         stage=space.STAGE.name,
         coords=space.cube_coords(config["space"]),
         probability=PROBABILITY,
         section=slice_of("space"),
         fidelity=FIDELITY,
-    log:
-        "results/logs/space/cube.log",
     script:
         "../scripts/cube.py"
 
 
 rule space_snapshot:
     """The iron ore's bodies as the plate meets them, on one sieve, as a small cube."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         impact_dump=unless_archived(
-            lambda wc: space.STAGE.case_path("impact.dump", **space_wildcards("iron_ore", wc.sieve))
+            lambda wc: space.STAGE.case_path(
+                "impact.dump", **space_wildcards("iron_ore", wc.sieve)
+            )
         ),
     output:
         "results/cubes/space_snapshot_{sieve}.nc",
+    log:
+        "results/logs/space/snapshot_{sieve}.log",
     params:
         action="snapshot",
         case=lambda wc: canonical(
@@ -76,55 +80,53 @@ rule space_snapshot:
         ),
         wildcards=lambda wc: space_wildcards("iron_ore", wc.sieve),
         fidelity=FIDELITY,
-    log:
-        "results/logs/space/snapshot_{sieve}.log",
     script:
         "../scripts/space.py"
 
 
 rule space_table:
     """Table 21: ours beside the thesis's, from the cube."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         "results/cubes/space.nc",
     output:
         reported("results/tables/table21_space.csv", "table21_space", "6 Space case"),
-    params:
-        action="table",
     log:
         "results/logs/space/table.log",
+    params:
+        action="table",
     script:
         "../scripts/space.py"
 
 
 rule space_figure:
     """The space case's screened % per particle type and sieve, from the cube."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         "results/cubes/space.nc",
     output:
         reported("results/figures/space_efficiency.png", "space_efficiency", "6 Space case"),
+    log:
+        "results/logs/space/figure.log",
     params:
         action="figure",
         figures=slice_of("figures"),
-    log:
-        "results/logs/space/figure.log",
     script:
         "../scripts/space.py"
 
 
 rule space_snapshot_figure:
     """Figures 52/53: the chamber, the sieve and the iron ore as they meet."""
-    localrule: True  # light work: never sent to a cluster
+    localrule: True
     input:
         snapshot="results/cubes/space_snapshot_{sieve}.nc",
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
         chamber=f"{GEO}/space/chamber.stl",
     output:
         reported("results/figures/space_snapshot_{sieve}.png", "space_snapshot", "6 Space case"),
-    params:
-        action="snapshot_figure",
     log:
         "results/logs/space/snapshot_figure_{sieve}.log",
+    params:
+        action="snapshot_figure",
     script:
         "../scripts/space.py"

@@ -11,36 +11,47 @@ THEORY_TABLES = [
 
 
 rule theory_probabilities:
-    localrule: True  # light work: never sent to a cluster
+    """results/tables/theory_probabilities.csv: Eq. 1-5 for every sieve and size."""
+    localrule: True
     output:
-        reported("results/tables/theory_probabilities.csv", "theory_probabilities", "1 Theory and the experiment"),
+        reported(
+            "results/tables/theory_probabilities.csv",
+            "theory_probabilities",
+            "1 Theory and the experiment",
+        ),
+    log:
+        "results/logs/theory/theory_probabilities.log",
     params:
         action="probabilities",
         probability=PROBABILITY,
         fidelity=FIDELITY,
-    log:
-        "results/logs/theory/theory_probabilities.log",
     script:
         "../scripts/theory.py"
 
 
 rule rayleigh_timesteps:
-    localrule: True  # light work: never sent to a cluster
+    """results/tables/rayleigh_timesteps.csv: Eq. 10 per particle type."""
+    localrule: True
     output:
-        reported("results/tables/rayleigh_timesteps.csv", "rayleigh_timesteps", "1 Theory and the experiment"),
+        reported(
+            "results/tables/rayleigh_timesteps.csv",
+            "rayleigh_timesteps",
+            "1 Theory and the experiment",
+        ),
+    log:
+        "results/logs/theory/rayleigh_timesteps.log",
     params:
         action="rayleigh",
         rayleigh=slice_of("theory", "rayleigh"),
         particle_types=canonical(theory.rayleigh_inputs(config["particle_types"])),
         fidelity=FIDELITY,
-    log:
-        "results/logs/theory/rayleigh_timesteps.log",
     script:
         "../scripts/theory.py"
 
 
 rule bounding_sphere_probabilities_thesis:
-    localrule: True  # light work: never sent to a cluster
+    """Table 20's bounding-sphere probabilities, from the thesis's ranges."""
+    localrule: True
     input:
         table19=thesis_data("table19_bounding_spheres"),
     output:
@@ -50,32 +61,38 @@ rule bounding_sphere_probabilities_thesis:
             "1 Theory and the experiment",
         ),
         ranges=reported(
-            "results/tables/bounding_sphere_ranges_thesis.csv", "bounding_sphere_ranges_thesis",
+            "results/tables/bounding_sphere_ranges_thesis.csv",
+            "bounding_sphere_ranges_thesis",
             "1 Theory and the experiment",
         ),
+    log:
+        "results/logs/theory/bounding_sphere_probabilities_thesis.log",
     params:
         action="bounding_spheres",
         probability=PROBABILITY,
         fidelity=FIDELITY,
-    log:
-        "results/logs/theory/bounding_sphere_probabilities_thesis.log",
     script:
         "../scripts/theory.py"
 
 
 rule experiment_efficiency:
-    localrule: True  # light work: never sent to a cluster
+    """results/tables/experiment_efficiency.csv: Eq. 6-7 on Tables 13-17."""
+    localrule: True
     input:
         single=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
         means=thesis_data("table14_17_batch_means"),
     output:
-        reported("results/tables/experiment_efficiency.csv", "experiment_efficiency", "1 Theory and the experiment"),
+        reported(
+            "results/tables/experiment_efficiency.csv",
+            "experiment_efficiency",
+            "1 Theory and the experiment",
+        ),
+    log:
+        "results/logs/theory/experiment_efficiency.log",
     params:
         action="experiment",
         probability=PROBABILITY,
         fidelity=FIDELITY,
-    log:
-        "results/logs/theory/experiment_efficiency.log",
     script:
         "../scripts/theory.py"
