@@ -1,5 +1,5 @@
 """Benchmark: the spread of passed and retained % over seeds against one run's 95% Wilson
-interval, from a preliminary cube with replicates (issue 15).
+interval, from a preliminary cube with replicates.
 
     .venv/bin/snakemake -j2 results/cubes/preliminary.nc --configfile bench/seeds3_n200.yaml
     .venv/bin/python bench/seed_spread.py results/cubes/preliminary.nc

@@ -1,4 +1,4 @@
-# Issue 15: 3 seeds of every N = 200 preliminary case at thesis fidelity (the thesis ran one).
+# 3 seeds of every N = 200 preliminary case at thesis fidelity (the thesis ran one).
 presets:
   thesis:
     replicates: 3

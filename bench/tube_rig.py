@@ -1,10 +1,12 @@
-"""Benchmark: the decisive tube cases of issue 16, run through Snakemake in a workflow folder.
+"""Benchmark: the tube cases that decided the deflector's placement, run through Snakemake in a
+workflow folder.
 
 At Table 10's pairs, every particle type on the square and rectangular sieves in both
 releases, plus the yellow pellet at e = 0.1 (Appendix D: the thesis's DEM still passes 0-6%).
 Prints passed (first chance and at the end) beside the experiment, and draws the impact points
 (tube_figures.impact_figure) to OUT.png. Run from a workflow folder (a clone of this
-repository) before and after a rig change (bench/tube_rig_before.yaml: the rig before issue 16):
+repository) before and after a rig change (bench/tube_rig_before.yaml: the rig before the
+deflector was placed by the thesis's evidence):
 
     .venv/bin/python bench/tube_rig.py OUT [-j 2] [--configfile bench/tube_rig_before.yaml]
 """

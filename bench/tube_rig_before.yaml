@@ -1,4 +1,4 @@
-# The vertical-tube rig before issue 16: a free 100 x 100 mm deflector centred on the tube axis
+# The vertical-tube rig before the deflector was placed by the thesis's evidence: a free 100 x 100 mm deflector centred on the tube axis
 # at the sieve's mid-height (its lower edge 50 mm down the 45 deg slope from there).
 geometry:
   tube_rig:

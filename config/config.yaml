@@ -101,15 +101,15 @@ preliminary:
   stroke_amplitude_mm: 28.3                              # Section 2.2.1: 20 mm + 20 mm at 45 deg
   simulated_time_s: 0.5                                  # Section 2.2.1
   insertion_velocity_m_s: [0.0, 0.0, -1.2]               # ours: from preliminary_insertion_sweep
-  neighbor_skin_mm: 2.0                                  # liggghts-facts: 2 mm was fastest
+  neighbor_skin_mm: 2.0                                  # our choice: the fastest of 1, 2, 4, 6 mm (liggghts-facts)
   contact_interval_s: 2.5e-4                             # our choice: particles near the sieve sampled
-  frame: box                                             # issue 14: box (inertial force) | lab (moving meshes)
+  frame: box                                             # our choice: box (inertial force) | lab (moving meshes)
   allow_invalid_cases: false                             # oversize below / lost particles fail
   max_lost_pct: 1.0                                      # our choice: pinched through a wall, counted
   max_oversize_below_pct: 1.0                            # our choice: squeezed through a slot, counted
   render_case: {shape: square, sieve_config: flat, n_particles: 1800, stroke_angle_deg: 45}  # Figure 22
 
-# The sweep that sets preliminary.insertion_velocity_m_s (issue 15): the speed toward the sieve
+# The sweep that sets preliminary.insertion_velocity_m_s: the speed toward the sieve
 # at which the first-stroke share of the screened particles, pooled over this small set, is
 # Section 5's "approximately 20% - 25%". Its own target: `snakemake -j2 insertion_sweep`.
 preliminary_insertion_sweep:
@@ -144,7 +144,7 @@ calibration:
   restitution_range: [0.1, 0.9]                          # Section 2.4.1.6
   friction_range: [0.1, 0.9]                             # Section 2.4.1.6
   adaptive_keep: 1                                       # our choice: best pairs refined per round
-  confirm: {pairs: 2, replicates: 3}                     # issue 16: the best 2 rerun, 3 seeds pooled
+  confirm: {pairs: 2, replicates: 3}                     # our choice: the best 2 rerun, 3 seeds pooled
 
 # The zero-g space case (Section 2.5).
 space:

@@ -27,3 +27,14 @@ def test_ci_runs_setup_then_exactly_the_readme_test_command(repo):
         'export SIEVEDEM_SMOKE_RUN="$(mktemp -d)/wf"',
         '.ci/slurm_smoke.sh "$SIEVEDEM_SMOKE_RUN"',
     ]
+
+
+def test_readme_is_a_front_page(repo):
+    """At most 150 lines, and nothing on it that dates: no commit hash (but in an archive's
+    file name), no issue number, no clock time."""
+    text = (repo / "README.md").read_text()
+    assert len(text.splitlines()) <= 150
+    prose = re.sub(r"sievedem-\w+-[0-9a-f]{7}-\d{8}", "", text)
+    assert not re.search(r"\bcommits? [0-9a-f]{7}\b|\b[0-9a-f]{7}\)", prose)
+    assert not re.search(r"\bissues? \d+|#\d+\b", prose)
+    assert not re.search(r"\b\d{1,2}:\d{2}\b", prose)

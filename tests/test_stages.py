@@ -1,9 +1,13 @@
 """Each stage's case declared once (sievedem.stages)."""
 
+import os
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 from snakemake.io import Namedlist
 
@@ -68,3 +72,38 @@ def test_a_case_job_starts_without_heavy_imports(repo, stage):
     }
     assert "sievedem" in imported
     assert not imported & {"xarray", "matplotlib", "trimesh", "pyvista", "scipy", "jsonschema"}
+
+
+@pytest.mark.liggghts
+def test_a_rig_is_a_stage_a_template_and_a_rules_file(tmp_path):
+    """The toy rig of tests/toy_rig (one sphere in free fall), added to a copy of the workflow
+    as the README says a rig is added, runs through the one case script and the one cube
+    script: its cube holds what LIGGGHTS simulated, the free fall g t^2 / 2."""
+    import xarray as xr
+
+    from conftest import SNAKEMAKE, copy_workflow
+
+    toy = Path(__file__).parent / "toy_rig"
+    wf = copy_workflow(tmp_path / "wf")
+    shutil.copy(toy / "toy_fall.liggghts", wf / "workflow/templates")
+    shutil.copy(toy / "toy_fall.smk", wf / "workflow/rules")
+    with open(wf / "Snakefile", "a") as snakefile:
+        snakefile.write('\ninclude: "workflow/rules/toy_fall.smk"\n')
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(toy), os.environ.get("PYTHONPATH", "")]),
+    }
+    proc = subprocess.run(
+        [SNAKEMAKE, "-j2", "results/cubes/toy_fall.nc", "--config", "fidelity=smoke"],
+        cwd=wf,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    with xr.open_dataset(wf / "results/cubes/toy_fall.nc") as ds:
+        assert ds.drop_height_mm.values.tolist() == [100, 200]
+        assert ds.fall_mm.attrs["units"] == "mm"
+        t = ds.fall_time_s.values
+        np.testing.assert_allclose(ds.fall_mm.values, 1000 * 9.81 * t**2 / 2, rtol=1e-3)

@@ -53,8 +53,8 @@ def read_dump_frames(path):
         i += 9 + n
     if not rows:
         return pd.DataFrame(columns=[*columns, "step"])
-    # numpy's C text parser: half the time of float() on every word (an iron-ore track, 28 MB:
-    # 0.4 s, was 0.8)
+    # numpy's C text parser: half the time of float() on every word (an iron-ore track, 28 MB,
+    # in 0.4 s)
     values = np.fromstring(" ".join(rows), sep=" ")
     if values.size != len(rows) * len(columns):
         raise ValueError(f"{path}: a row of the dump is not {len(columns)} numbers")
