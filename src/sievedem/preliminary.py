@@ -267,12 +267,7 @@ def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
     if "insertion_speed_m_s" in wildcards:  # the insertion sweep's cases
         prelim = with_insertion_speed(prelim, wildcards["insertion_speed_m_s"])
     params = case_params(prelim, config["materials"], box, preset, wildcards)
-    invalid_ok = prelim["allow_invalid_cases"]
-    return params | {
-        "_allow_invalid": invalid_ok,
-        "_check_bodies": not invalid_ok,
-        "_max_lost": None if invalid_ok else params["_max_lost"],
-    }
+    return params | {"_allow_invalid": prelim["allow_invalid_cases"]}
 
 
 def box_offset(params: dict, time_s) -> list:

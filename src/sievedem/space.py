@@ -17,6 +17,7 @@ from sievedem import dumps, particles
 from sievedem.particles import PARTICLE_TYPES
 from sievedem.seeds import SIEVE_BOX_SEED_BASE, replicate_seeds
 from sievedem.stages import Coord, CubeSpec, Stage, Var
+from sievedem.theory import sieve_theory_pct
 
 FINAL, IMPACT = "final.dump", "impact.dump"
 DOMAIN_MARGIN_MM = 5.0  # the domain reaches this far beyond the chamber's walls
@@ -247,12 +248,6 @@ def within_bounding_range(cells):
     return ((ore >= low) & (ore <= high)).astype(np.int8)
 
 
-def theory_pct(cells):
-    from sievedem.tube import theory_pct as eq_2_5
-
-    return eq_2_5(cells)
-
-
 CUBE = CubeSpec(
     title="sievedem zero-g space case (thesis Sections 2.5, 3.4)",
     coords={
@@ -280,7 +275,7 @@ CUBE = CubeSpec(
             column="stray_count",
         ),
         "inserted": Var(DIMS, "1", "bodies inserted", column="n_inserted"),
-        "theory_pct": Var(("sieve",), PCT, "Eq. 2-5 (Section 2.3.5)", compute=theory_pct),
+        "theory_pct": Var(("sieve",), PCT, "Eq. 2-5 (Section 2.3.5)", compute=sieve_theory_pct),
         "thesis_screened_pct": Var(DIMS, PCT, "thesis Table 21", compute=thesis_table21()),
         "thesis_theory_pct": Var(
             ("sieve",),

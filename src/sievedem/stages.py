@@ -138,13 +138,15 @@ def run_case(
     provenance) last. Nothing is written when any step fails.
 
     The run must have inserted `n_particles` bodies (one when params have none) of
-    `_spheres_per_body` spheres (default 1; None for clumps of mixed sizes) unless
-    params["_check_bodies"] is false, and may lose at most params["_max_lost"] spheres (default
-    0; None: any number). `planes`: the rig's judging positions (JSON, from the geometry
-    stage), given to the parser as params["_planes"]."""
+    `_spheres_per_body` spheres (default 1; None for clumps of mixed sizes) and may lose at
+    most params["_max_lost"] spheres (default 0; None: any number), unless
+    params["_allow_invalid"] (the stage's `allow_invalid_cases`) keeps any case. `planes`: the
+    rig's judging positions (JSON, from the geometry stage), given to the parser as
+    params["_planes"]."""
     from sievedem import liggghts
     from sievedem.theory import RAYLEIGH_LIMIT
 
+    checked = not params.get("_allow_invalid", False)
     case_dir = Path(case_dir)
     case = f"{stage.name}/{case_dir.name}"
     script = liggghts.render(Path(template).read_text(), template_params(params), case)
@@ -154,9 +156,9 @@ def run_case(
         script,
         outputs=stage.outputs,
         stdout_log=log,
-        expected_bodies=params.get("n_particles", 1) if params.get("_check_bodies", True) else None,
+        expected_bodies=params.get("n_particles", 1) if checked else None,
         spheres_per_body=params.get("_spheres_per_body", 1),
-        max_lost=params.get("_max_lost", 0),
+        max_lost=params.get("_max_lost", 0) if checked else None,
         extra_files=files,
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,

@@ -119,6 +119,13 @@ def probability_pct(shape: str, particle_mm: float, p: dict) -> float:
     )
 
 
+def sieve_theory_pct(cells) -> list[float]:
+    """A cube `compute`: Eq. 2-5 on each of the cube's sieves for the particle of its rule's
+    `probability` param (the tube and space cubes)."""
+    p = cells.params["probability"]
+    return [probability_pct(sieve, p["particle_mm"], p) for sieve in cells.coords["sieve"]]
+
+
 def probability_table(p: dict) -> pd.DataFrame:
     """Section 2.3.5: the probability of a d_p sphere through each aperture shape (Eq. 2-5)."""
     import pandas as pd

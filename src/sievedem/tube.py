@@ -19,6 +19,7 @@ from sievedem.particles import PARTICLE_TYPES
 from sievedem.rigs import IMPACT_OFFSET_MM
 from sievedem.seeds import TUBE_SEED_BASE, replicate_seeds
 from sievedem.stages import Coord, CubeSpec, Stage, Var
+from sievedem.theory import sieve_theory_pct
 
 TRACK, FLIGHT = "track.dump", "flight.csv"
 RELEASES = ("single", "batch")
@@ -322,17 +323,6 @@ def experiment_percent(cells):
     return percent("experiment_passed_pct", k, n, DIMS[:3], long_name)
 
 
-def theory_pct(cells):
-    """Eq. 2-5 for the particle of `probability` on each sieve (tube and space cubes)."""
-    from sievedem import theory
-
-    probability = cells.params["probability"]
-    return [
-        theory.probability_pct(s, probability["particle_mm"], probability)
-        for s in cells.coords["sieve"]
-    ]
-
-
 def deviation(cells):
     """Eq. 7: |experiment - DEM| / experiment, in percent."""
     import numpy as np
@@ -400,7 +390,7 @@ CUBE = CubeSpec(
             compute=impact("impact_z_m"),
         ),
         "experiment_passed_pct": Var(DIMS[:3], PCT, "experiment", compute=experiment_percent),
-        "theory_pct": Var(("sieve",), PCT, "Eq. 2-5 (Section 2.3.5)", compute=theory_pct),
+        "theory_pct": Var(("sieve",), PCT, "Eq. 2-5 (Section 2.3.5)", compute=sieve_theory_pct),
         "deviation_pct": Var(
             DIMS, PCT, "Eq. 7: |experiment - DEM| / experiment", compute=deviation
         ),
