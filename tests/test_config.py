@@ -341,3 +341,43 @@ def test_whole_number_floats_plan_the_integer_cases(workdir):
     proc = snakemake(workdir, "-n", "results/cubes/preliminary.nc", "--configfile", "floats.yaml")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "_n200_" in proc.stdout and "n200.0" not in proc.stdout
+
+
+def numeric_leaves(value, path=()):
+    """Every number (not a bool) in a config, as (path, value)."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from numeric_leaves(v, (*path, k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            yield from numeric_leaves(v, (*path, i))
+    elif isinstance(value, int | float) and not isinstance(value, bool):
+        yield path, value
+
+
+def dotted(path) -> str:
+    return "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
+
+
+def test_every_number_must_be_finite(repo):
+    """NaN, .inf and -.inf in every numeric key of the validated config (schema defaults
+    included) are each one line naming that key, before any job."""
+    import copy
+    import math
+
+    config = validate_config(merged(repo, {}), repo / SCHEMA)
+    leaves = list(numeric_leaves(config))
+    assert len(leaves) > 200  # every stage's numbers, not a few
+    for path, _ in leaves:
+        for bad in (math.nan, math.inf, -math.inf):
+            broken = copy.deepcopy(config)
+            target = broken
+            for part in path[:-1]:
+                target = target[part]
+            target[path[-1]] = bad
+            with pytest.raises(ConfigError) as err:
+                validate_config(broken, repo / SCHEMA)
+            lines = str(err.value).splitlines()
+            assert lines == [
+                f"config error: {dotted(path)} = {bad} is not allowed: must be a finite number"
+            ], lines

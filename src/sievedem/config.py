@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -137,10 +138,26 @@ def validate_config(config: dict, schema_path: str | Path) -> dict:
     validator = _filling_defaults(validator_for(schema))(schema)
     _whole_number_floats(config, validator)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
-    problems = [format_error(e) for e in errors] or _preset_grid(config) or _range_checks(config)
+    problems = (
+        non_finite(config)  # before the ranges: NaN passes every range check
+        or [format_error(e) for e in errors]
+        or _preset_grid(config)
+        or _range_checks(config)
+    )
     if problems:
         raise ConfigError("\n".join(problems))
     return config
+
+
+def non_finite(value, path=()) -> list[str]:
+    """One line per NaN or infinite number anywhere in `value` (a config, or any part of it)."""
+    if isinstance(value, dict):
+        return [line for k, v in value.items() for line in non_finite(v, (*path, k))]
+    if isinstance(value, list | tuple):
+        return [line for i, v in enumerate(value) for line in non_finite(v, (*path, i))]
+    if isinstance(value, float) and not math.isfinite(value):
+        return [f"config error: {_key(path)} = {value} is not allowed: must be a finite number"]
+    return []
 
 
 def _filling_defaults(validator_class):
