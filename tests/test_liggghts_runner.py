@@ -1,5 +1,7 @@
 """The LIGGGHTS runner: templates, real runs, and every way a run can fail."""
 
+import math
+
 import pytest
 
 from conftest import ONE_MATERIAL
@@ -314,3 +316,18 @@ def test_dump_frames_read_every_frame_and_refuse_a_broken_row(tmp_path):
     path.write_text(dump_frame(50, ["1 0.5 -6.26", "2 -1e-3"]))
     with pytest.raises(ValueError, match="not 3 numbers"):
         dumps.read_dump_frames(path)
+
+
+def test_a_non_finite_value_in_a_dump_is_named_by_column_and_step(tmp_path):
+    frame = "ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff ff ff\n"
+    frame += "0 1\n0 1\n0 1\nITEM: ATOMS id x y z\n1 0.1 0.2 0.3\n2 0.1 {y2} 0.3\n"
+    dump = tmp_path / "final.dump"
+    dump.write_text(frame.format(step=0, y2="0.2") + frame.format(step=500, y2="-nan"))
+    assert liggghts.non_finite_in(dump) == "final.dump: y = -nan at step 500 (line 22)"
+    other = tmp_path / "passed.txt"
+    other.write_text("# t n\n0.1 3\n0.2 inf\n")
+    assert liggghts.non_finite_in(other) == "passed.txt line 3: inf"
+    other.write_text("# information: 0.1 3\n")  # words that contain nan or inf are not numbers
+    assert liggghts.non_finite_in(other) is None
+    with pytest.raises(liggghts.LiggghtsError, match="case c: non-finite state: thermo KinEng"):
+        liggghts.check_finite("c", [{"Step": 10.0, "KinEng": math.nan}], [])

@@ -11,6 +11,7 @@ import xarray as xr
 import yaml
 
 from sievedem import preliminary, stages
+from sievedem.liggghts import LiggghtsError
 from sievedem.preliminary import InvalidCase
 
 
@@ -225,9 +226,10 @@ def test_an_oversize_particle_below_the_sieve_invalidates_the_case(config):
     preliminary.check("preliminary/x", s, allow_invalid=False, max_oversize_below=1)  # squeezed
 
 
-def real_case(repo, config, tmp_path, geometry_files, preset="smoke", **kw):
+def real_case(repo, config, tmp_path, geometry_files, preset="smoke", extra=None, **kw):
+    """One real case; `extra` overrides template parameters (past the config's validation)."""
     wc = wildcards(**kw)
-    p = params(config, preset, **{k: v for k, v in kw.items()})
+    p = params(config, preset, **{k: v for k, v in kw.items()}) | (extra or {})
     meshes = geometry_files(wc["shape"], wc["sieve_config"])
     name = preliminary.STAGE.case_name(**wc)
     out = tmp_path / f"{name}.csv"
@@ -291,6 +293,24 @@ def test_a_real_case_parses_and_adds_up(repo, config, tmp_path, geometry_files):
     assert 0 <= row["first_contact_passed_count"] <= row["passed_count"]
     assert list(tmp_path.glob(f"*/{preliminary.PASSED}"))  # the case folder is there, but
     assert not list(tmp_path.glob(f"*/{preliminary.CONTACT}"))  # its contact dump was deleted
+
+
+@pytest.mark.liggghts
+def test_a_nan_insertion_velocity_fails_the_case_by_name(repo, config, tmp_path, geometry_files):
+    """Past the config's validation, a NaN velocity makes every position NaN while LIGGGHTS
+    runs on and exits 0; the case fails, naming the quantity and the step, and stores nothing."""
+    with pytest.raises(
+        LiggghtsError, match=r"preliminary/rectangular_flat_n200_a90_r0: non-finite"
+    ) as err:
+        real_case(
+            repo,
+            config,
+            tmp_path,
+            geometry_files,
+            extra={"insertion_velocity_m_s": [0, 0, math.nan]},
+        )
+    assert re.search(r"(thermo \w+|: \w+) = -?nan at step \d+", str(err.value)), str(err.value)
+    assert not list(tmp_path.glob("*.csv")) and not list(tmp_path.glob("*/*.dump"))
 
 
 @pytest.mark.liggghts

@@ -8,6 +8,7 @@ So an interrupted or failed run never leaves a file that Snakemake would accept 
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import re
 import resource
@@ -161,6 +162,7 @@ def run_case(
     )
     if rayleigh_limit is not None:
         check_timestep(case, rows, rayleigh_limit)
+    check_finite(case, rows, [work / name for name in outputs])
     _keep(case, work, case_dir, outputs)
     return RunResult(
         case=case,
@@ -316,6 +318,46 @@ def check_timestep(case: str, rows: list[dict[str, float]], limit: float) -> Non
             f"case {case}: the time step is {100 * max(fractions):.0f}% of the Rayleigh time "
             f"(LIGGGHTS check/timestep/gran), above the {100 * limit:.0f}% limit"
         )
+
+
+# a NaN or an infinity as C's printf writes it ("nan", "-nan", "inf", "-inf")
+NON_FINITE = re.compile(r"(?<![\w.])[-+]?(?:nan|inf(?:inity)?)(?![\w.])", re.IGNORECASE)
+
+
+def check_finite(case: str, rows: list[dict[str, float]], files: Iterable[Path]) -> None:
+    """A state gone non-finite (NaN or infinite positions, velocities, energies: a diverged or
+    ill-posed run that LIGGGHTS carries on with) fails the case, naming the first such value."""
+    for row in rows:
+        for column, value in row.items():
+            if not math.isfinite(value):
+                raise LiggghtsError(
+                    f"case {case}: non-finite state: thermo {column} = {value} at step "
+                    f"{row.get('Step', float('nan')):.0f}"
+                )
+    for path in files:
+        where = non_finite_in(path) if path.is_file() else None  # a missing one fails later
+        if where:
+            raise LiggghtsError(f"case {case}: non-finite state: {where}")
+
+
+def non_finite_in(path: Path) -> str | None:
+    """Where the first NaN or infinity of a LIGGGHTS output file is: in a dump its column and
+    time step, elsewhere its line; None when every number is finite."""
+    text = Path(path).read_text(errors="replace")
+    found = NON_FINITE.search(text)
+    if found is None:
+        return None
+    start = text.rfind("\n", 0, found.start()) + 1
+    line_no = text.count("\n", 0, start) + 1
+    header = text.rfind("ITEM: ATOMS", 0, start)
+    step_at = text.rfind("ITEM: TIMESTEP\n", 0, start)
+    if header < 0 or step_at < 0:
+        return f"{path.name} line {line_no}: {found.group()}"
+    columns = text[header : text.find("\n", header)].split()[2:]
+    index = len(text[start : found.start()].split())
+    column = columns[index] if index < len(columns) else f"column {index + 1}"
+    step = text[step_at:].split("\n", 2)[1].strip()
+    return f"{path.name}: {column} = {found.group()} at step {step} (line {line_no})"
 
 
 def inputs_sha256(script: str, files: Mapping[str, str | Path]) -> str:
