@@ -3,6 +3,7 @@
 import json
 import math
 import re
+import shutil
 
 import numpy as np
 import pandas as pd
@@ -424,3 +425,27 @@ def test_cube_dims_units_and_provenance(repo, config, tmp_path):
         # 1 of the 2 passed of each replicate passed at its first contact
         assert np.allclose(back.first_contact_share_pct.values, 50.0)
     assert np.isfinite(ds.passed_pct.values).all()
+
+
+@pytest.mark.liggghts
+def test_a_hand_edited_case_table_or_script_is_refused_by_name(
+    repo, config, tmp_path, geometry_files
+):
+    """The cube builder checks each case against itself: a passed_count edited from its run's
+    value (the per-stroke counts still say otherwise), or an edited input script, is refused."""
+    from sievedem.cube import CaseTableError, check_case
+
+    row, _ = real_case(repo, config, tmp_path, geometry_files, n="200")
+    name = preliminary.STAGE.case_name(**wildcards(n="200"))
+    table = tmp_path / name / "case.csv"
+    shutil.copy(tmp_path / f"{name}.csv", table)
+    check_case(preliminary.STAGE, table)  # as the run wrote it
+    edited = pd.read_csv(table).assign(passed_count=row["passed_count"] + 39)
+    edited.to_csv(table, index=False)
+    with pytest.raises(CaseTableError, match=f"case preliminary/{name}: passed_count = "):
+        check_case(preliminary.STAGE, table)
+    shutil.copy(tmp_path / f"{name}.csv", table)
+    script = tmp_path / name / "in.liggghts"
+    script.write_text(script.read_text().replace("run ", "run  "))
+    with pytest.raises(CaseTableError, match="script_sha256 .* not the SHA-256 of its in.liggghts"):
+        check_case(preliminary.STAGE, table)

@@ -148,13 +148,18 @@ class Cells:
 
 def read_stage_cases(stage: Stage, inputs: Mapping) -> tuple[pd.DataFrame, dict]:
     """A cube rule's case tables in one (`cases`, or `cases_<set>` with the set's name in the
-    stage's set dim), and each declared side table read from beside them."""
+    stage's set dim), and each declared side table read from beside them; each case checked
+    against itself first (`check_case`)."""
     spec = stage.cube
     groups = {
         name.removeprefix("cases").lstrip("_"): list(paths)
         for name, paths in inputs.items()
         if name == "cases" or name.startswith("cases_")
     }
+
+    for paths in groups.values():
+        for path in paths:
+            check_case(stage, path)
 
     def read(file: str | None) -> pd.DataFrame:
         parts = []
@@ -165,6 +170,38 @@ def read_stage_cases(stage: Stage, inputs: Mapping) -> tuple[pd.DataFrame, dict]
         return pd.concat(parts, ignore_index=True)
 
     return read(None), {name: read(name) for name in stage.side_tables}
+
+
+class CaseTableError(ValueError):
+    """A case table disagrees with itself or with its case folder's input script."""
+
+
+def check_case(stage: Stage, table_path) -> None:
+    """A case table's row agrees with the stage's `checks` and its `script_sha256` with the
+    `in.liggghts` beside it (when the folder holds one: an archive's case tables do not)."""
+    import hashlib
+    import math
+
+    from sievedem.liggghts import INPUT_NAME
+
+    path = Path(table_path)
+    case = f"{stage.name}/{path.parent.name}"
+    row = pd.read_csv(path).iloc[0].to_dict()
+    script = path.with_name(INPUT_NAME)
+    if "script_sha256" in row and script.is_file():
+        if hashlib.sha256(script.read_bytes()).hexdigest() != row["script_sha256"]:
+            raise CaseTableError(
+                f"case {case}: script_sha256 in {path.name} is not the SHA-256 of its "
+                f"{INPUT_NAME}: the table or the script was edited after the run"
+            )
+    for check in stage.checks:
+        expected = check.expected(row)
+        # tables are written to 6 significant digits (io.write_table)
+        if not math.isclose(float(row[check.column]), float(expected), rel_tol=1e-5, abs_tol=1e-9):
+            raise CaseTableError(
+                f"case {case}: {check.column} = {row[check.column]} in {path.name}, but "
+                f"{check.says} gives {expected}: the table was edited or is broken"
+            )
 
 
 def build(spec: CubeSpec, cells: Cells, section: dict, fidelity: str) -> xr.Dataset:

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sievedem import theory
-from sievedem.stages import Coord, CubeSpec, Stage, Var
+from sievedem.stages import Check, Coord, CubeSpec, Stage, Var
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
     import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
@@ -113,6 +113,13 @@ STAGE = Stage(
     kept=(TRACE,),
     table="rebound.csv",
     cube=CUBE,
+    checks=(
+        Check(
+            "restitution_measured",
+            "Eq. 8 on the heights",
+            lambda r: theory.restitution_from_heights(r["drop_height_mm"], r["rebound_height_mm"]),
+        ),
+    ),
 )
 
 

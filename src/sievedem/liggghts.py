@@ -67,6 +67,7 @@ class RunResult:
     liggghts_version: str
     input_sha256: str
     atoms_lost: int = 0  # particles (spheres) that left the domain, when deletion was allowed
+    script_sha256: str = ""  # the rendered script alone: a case folder's in.liggghts checks it
 
     @property
     def steps_per_s(self) -> float:
@@ -80,6 +81,7 @@ class RunResult:
             "steps_per_s": self.steps_per_s,
             "steps": self.steps,
             "input_sha256": self.input_sha256,
+            "script_sha256": self.script_sha256,
             "liggghts_version": self.liggghts_version,
         }
 
@@ -174,6 +176,7 @@ def run_case(
         liggghts_version=_version(stdout),
         input_sha256=inputs_sha256(script, files),
         atoms_lost=lost,
+        script_sha256=hashlib.sha256(script.encode()).hexdigest(),
     )
 
 

@@ -16,7 +16,7 @@ import numpy as np
 from sievedem import dumps
 from sievedem.naming import wildcard
 from sievedem.seeds import SIEVE_BOX_SEED_BASE, replicate_seeds
-from sievedem.stages import Coord, CubeSpec, Stage, Var
+from sievedem.stages import Coord, CubeSpec, Stage, Var, share_check, sum_check
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
     import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
@@ -539,6 +539,12 @@ def cube_coords(prelim: dict, preset: dict) -> dict:
     }
 
 
+CHECKS = (
+    sum_check("passed_count", "passed_count_by_stroke"),
+    sum_check("n_inserted", "fed_count_by_size"),
+    share_check("passed_pct", "passed_count", "undersize_fed"),
+    share_check("retained_pct", "retained_count", "undersize_fed"),
+)
 STAGE = Stage(
     name="preliminary",
     label="{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}",
@@ -549,6 +555,7 @@ STAGE = Stage(
     outputs=(PASSED, FINAL, CONTACT),
     kept=(PASSED, FINAL),  # Figure 22's snapshot reads the final dump
     cube=CUBE,
+    checks=CHECKS,
 )
 INSERTION_STAGE = Stage(  # the sweep that chose preliminary.insertion_velocity_m_s
     name="preliminary_insertion",
@@ -560,4 +567,5 @@ INSERTION_STAGE = Stage(  # the sweep that chose preliminary.insertion_velocity_
     meshes=STAGE.meshes,
     outputs=STAGE.outputs,
     kept=STAGE.kept,
+    checks=CHECKS,
 )

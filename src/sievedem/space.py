@@ -16,7 +16,7 @@ from pathlib import Path
 from sievedem import dumps, particles
 from sievedem.particles import PARTICLE_TYPES
 from sievedem.seeds import SIEVE_BOX_SEED_BASE, replicate_seeds
-from sievedem.stages import Coord, CubeSpec, Stage, Var
+from sievedem.stages import Check, Coord, CubeSpec, Stage, Var, share_check
 from sievedem.theory import sieve_theory_pct
 
 FINAL, IMPACT = "final.dump", "impact.dump"
@@ -327,6 +327,14 @@ STAGE = Stage(
     outputs=(FINAL, IMPACT),
     kept=(FINAL, IMPACT),  # Figures 52/53 render the impact
     cube=CUBE,
+    checks=(
+        Check(
+            "n_inserted",
+            "counted + screened_count + stray_count",
+            lambda row: row["counted"] + row["screened_count"] + row["stray_count"],
+        ),
+        share_check("screened_pct", "screened_count", "n_inserted"),
+    ),
 )
 
 

@@ -68,6 +68,26 @@ class CubeSpec:
 
 
 @dataclass(frozen=True)
+class Check:
+    """A count a case row must agree with: `column` equals `expected(row)` (what `says` it is),
+    checked when the cube is built, so a hand-edited case table is refused by name."""
+
+    column: str
+    says: str
+    expected: Callable[[Mapping], Any]
+
+
+def sum_check(column: str, of_list: str) -> Check:
+    """`column` is the sum of the JSON list in `of_list`."""
+    return Check(column, f"the sum of {of_list}", lambda row: sum(json.loads(row[of_list])))
+
+
+def share_check(column: str, count: str, of: str) -> Check:
+    """`column` is the percent 100 count / of."""
+    return Check(column, f"100 {count} / {of}", lambda row: 100.0 * row[count] / row[of])
+
+
+@dataclass(frozen=True)
 class Stage:
     name: str  # results/sims/<name>/, results/logs/<name>/, results/benchmarks/<name>/
     label: str  # a case folder's name, its wildcards in braces in order
@@ -80,6 +100,7 @@ class Stage:
     side_tables: tuple[str, ...] = ()  # tables `parse` writes beside the case table
     table: str = "case.csv"  # the case's one-row table in its folder
     cube: CubeSpec | None = None
+    checks: tuple[Check, ...] = ()  # what a case row must agree with, beyond its script
 
     @property
     def wildcards(self) -> tuple[str, ...]:

@@ -18,7 +18,7 @@ from sievedem import dumps, particles
 from sievedem.particles import PARTICLE_TYPES
 from sievedem.rigs import IMPACT_OFFSET_MM
 from sievedem.seeds import TUBE_SEED_BASE, replicate_seeds
-from sievedem.stages import Coord, CubeSpec, Stage, Var
+from sievedem.stages import Check, Coord, CubeSpec, Stage, Var, share_check
 from sievedem.theory import sieve_theory_pct
 
 TRACK, FLIGHT = "track.dump", "flight.csv"
@@ -431,6 +431,11 @@ def cube_coords(section: dict) -> dict:
     }
 
 
+def counted(row) -> int:
+    """The passed count that `tube.counting` names (a `Check`'s expected value)."""
+    return row["passed_end_count"] if row["counting"] == "end" else row["passed_first_count"]
+
+
 STAGE = Stage(
     name="tube",
     label="{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}",
@@ -441,6 +446,10 @@ STAGE = Stage(
     outputs=(TRACK,),  # large: what it says lives on in the case and flight tables
     side_tables=(FLIGHT,),
     cube=CUBE,
+    checks=(
+        Check("passed_count", "tube.counting's count", counted),
+        share_check("passed_pct", "passed_count", "n_released"),
+    ),
 )
 
 
