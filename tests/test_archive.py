@@ -6,6 +6,7 @@ import sys
 import tarfile
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from sievedem import archive, cube
@@ -130,3 +131,102 @@ def test_rerun_compares_counts_and_says_when_the_input_changed():
     same, report = rerun.compare(old, changed, "tube/x", "/tmp/x")
     assert not same and "DIFFERS" in report and "the input changed" in report
     assert rerun.case_table("drop_test", "yellow_pellet").endswith("/rebound.csv")
+
+
+def tampered(tmp_path, name, extra, listed=True, config=None):
+    """A good archive with `extra` members added: (TarInfo, bytes) pairs; with `listed`, the
+    manifest lists them too (so that only the member itself can be what is refused)."""
+    good = make(tmp_path, f"{name}_good", [1.0, 2.0])
+    with tarfile.open(good, "r:gz") as tar:
+        members = {m.name: (m, tar.extractfile(m).read()) for m in tar.getmembers()}
+    if config is not None:
+        info = tarfile.TarInfo(archive.CONFIG)
+        info.size = len(config)
+        members[archive.CONFIG] = (info, config)
+    lines = members[archive.MANIFEST][1].decode().splitlines()
+    if config is not None:
+        lines = [ln for ln in lines if not ln.endswith(f"  {archive.CONFIG}")]
+        lines.append(f"{archive.sha256(config)}  {archive.CONFIG}")
+    if listed:
+        lines += [f"{archive.sha256(data)}  {info.name}" for info, data in extra]
+    manifest = ("\n".join(lines) + "\n").encode()
+    info = tarfile.TarInfo(archive.MANIFEST)
+    info.size = len(manifest)
+    members[archive.MANIFEST] = (info, manifest)
+    path = tmp_path / f"{name}.tar.gz"
+    with tarfile.open(path, "w:gz") as tar:
+        for info, data in [*members.values(), *extra]:
+            tar.addfile(info, io.BytesIO(data) if info.isfile() else None)
+    return path
+
+
+def member(name, data=b"x", kind=tarfile.REGTYPE, link=""):
+    info = tarfile.TarInfo(name)
+    info.type, info.linkname = kind, link
+    info.size = len(data) if kind == tarfile.REGTYPE else 0
+    return info, data
+
+
+LAUGHS = b"a: &a [x, x, x, x, x, x, x, x, x]\n" + b"".join(
+    f"{c}: &{c} [{', '.join(['*' + p] * 9)}]\n".encode()
+    for p, c in zip("abcdefgh", "bcdefghi", strict=True)
+)
+
+UNSAFE = [
+    ([member("../../escape.txt")], "'../../escape.txt' refused: a name with '..'"),
+    ([member("/etc/evil.txt")], "'/etc/evil.txt' refused: an absolute name"),
+    ([member("results/cubes/../../x.nc")], "refused: a name with '..'"),
+    ([member("results/link.nc", b"", tarfile.SYMTYPE, "/etc/passwd")], "a link (to '/etc/passwd')"),
+    ([member("results/hard.csv", b"", tarfile.LNKTYPE, "../../x")], "refused: a link"),
+    ([member("results/dev", b"", tarfile.CHRTYPE)], "not a plain file"),
+]
+
+
+def test_an_unsafe_member_is_refused_by_every_command(tmp_path):
+    for i, (extra, why) in enumerate(UNSAFE):
+        path = tampered(tmp_path, f"unsafe{i}", extra)
+        for args in (["verify", str(path)], ["diff", str(path), str(path)]):
+            proc = cli(*args)
+            assert proc.returncode == 1, (why, args, proc.stdout)
+            assert why in proc.stderr and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+        assert not (tmp_path / "escape.txt").exists()
+
+
+def test_a_member_not_in_the_manifest_and_a_config_of_aliases_are_refused(tmp_path):
+    unlisted = tampered(tmp_path, "unlisted", [member("results/tables/extra.csv")], listed=False)
+    proc = cli("verify", str(unlisted))
+    assert proc.returncode == 1
+    assert "'results/tables/extra.csv' refused: not listed in MANIFEST.sha256" in proc.stderr
+    laughs = tampered(tmp_path, "laughs", [], config=LAUGHS)
+    for args in (["verify", str(laughs)], ["diff", str(laughs), str(laughs)]):
+        proc = cli(*args)
+        assert proc.returncode == 1 and "config.yaml uses YAML aliases" in proc.stderr, proc
+
+
+def test_a_member_above_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    path = tampered(tmp_path, "big", [member("results/tables/big.csv", b"x" * 20000)])
+    monkeypatch.setattr(archive, "MAX_MEMBER_BYTES", 10000)
+    with pytest.raises(
+        archive.ArchiveError, match="big.csv. refused: 20000 bytes, above"
+    ):
+        archive.verify(path)
+
+
+@pytest.mark.workflow
+def test_from_archive_refuses_an_unsafe_archive_and_escapes_cube_names(workdir, repo, tmp_path):
+    import yaml
+
+    from conftest import snakemake
+
+    config = yaml.safe_load((repo / "config/config.yaml").read_text())
+    unsafe = tampered(tmp_path, "unsafe", [member("../../escape.txt")])
+    proc = snakemake(workdir, "-n", "--config", f"from_archive={unsafe}")
+    assert proc.returncode == 1
+    assert "'../../escape.txt' refused: a name with '..'" in proc.stderr, proc.stderr[-2000:]
+    root = tmp_path / "odd"
+    (root / "results/cubes").mkdir(parents=True)
+    cube.write(xr.Dataset({"x": ("i", [1.0])}), root / "results/cubes/(evil.nc")
+    odd = tmp_path / "odd.tar.gz"
+    archive.create(odd, ["results/cubes/(evil.nc"], config, root=root)
+    proc = snakemake(workdir, "-n", "--config", f"from_archive={odd}")
+    assert proc.returncode == 0, proc.stderr[-2000:]

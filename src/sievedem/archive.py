@@ -19,6 +19,9 @@ MANIFEST = "MANIFEST.sha256"
 PIP_FREEZE = "environment/pip-freeze.txt"  # setup.sh installs the same from constraints.txt
 DEB_PACKAGES = "environment/debian-packages.txt"
 CONFIG = "config.yaml"
+# refused before it is read: an archive of the whole thesis study is 6 MB, its largest cube 2 MB
+MAX_MEMBER_BYTES = 256 * 2**20
+MAX_CONFIG_BYTES = 2**20
 
 
 def sha256(data: bytes) -> str:
@@ -83,12 +86,35 @@ def read_members(path) -> dict[str, bytes]:
         raise ArchiveError(path, "a directory, not a .tar.gz file")
     try:
         with tarfile.open(p, "r:gz") as tar:
-            return {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
+            members = tar.getmembers()
+            for member in members:
+                why = unsafe(member)
+                if why:
+                    raise ArchiveError(path, f"member {member.name!r} refused: {why}")
+            return {m.name: tar.extractfile(m).read() for m in members if m.isfile()}
     except (tarfile.ReadError, gzip.BadGzipFile) as exc:
         why = "not a gzip file" if _not_gzip(p) else f"not a tar archive: {exc}"
         raise ArchiveError(path, why) from exc
     except (EOFError, zlib.error, tarfile.TarError, OSError) as exc:
         raise ArchiveError(path, f"truncated or damaged: {type(exc).__name__}") from exc
+
+
+def unsafe(member: tarfile.TarInfo) -> str | None:
+    """Why a member may not be read (None: it may): a name that is absolute or climbs out
+    (`..`), a link, a device or anything but a plain file or folder, or a size above
+    MAX_MEMBER_BYTES. Members are only ever read into memory, never extracted."""
+    parts = member.name.replace("\\", "/").split("/")
+    if member.name.startswith(("/", "\\")) or (parts and parts[0].endswith(":")):
+        return "an absolute name"
+    if ".." in parts:
+        return "a name with '..'"
+    if member.issym() or member.islnk():
+        return f"a link (to {member.linkname!r})"
+    if not (member.isfile() or member.isdir()):
+        return "not a plain file (a device or a pipe)"
+    if member.size > MAX_MEMBER_BYTES:
+        return f"{member.size} bytes, above the {MAX_MEMBER_BYTES} a member may have"
+    return None
 
 
 def _not_gzip(path: Path) -> bool:
@@ -97,12 +123,41 @@ def _not_gzip(path: Path) -> bool:
 
 
 def sievedem_members(path) -> dict[str, bytes]:
-    """`read_members`, refusing an archive without its config or manifest (not ours)."""
+    """`read_members`, refusing an archive without its config or manifest (not ours), or with
+    a file its manifest does not list."""
     members = read_members(path)
     missing = [name for name in (CONFIG, MANIFEST) if name not in members]
     if missing:
         raise ArchiveError(path, f"no {' or '.join(missing)} in it")
+    unlisted = sorted(set(members) - set(manifest(members)) - {MANIFEST})
+    if unlisted:
+        raise ArchiveError(path, f"member {unlisted[0]!r} refused: not listed in {MANIFEST}")
     return members
+
+
+def manifest(members: dict[str, bytes]) -> dict[str, str]:
+    """The manifest's checksums by member name."""
+    listed = {}
+    for line in members[MANIFEST].decode(errors="replace").splitlines():
+        digest, _, name = line.partition("  ")
+        listed[name] = digest
+    return listed
+
+
+def load_config(path, data: bytes) -> dict:
+    """An archived config, read by a loader that refuses YAML aliases (a few nested aliases
+    expand to gigabytes) and any config above MAX_CONFIG_BYTES."""
+    if len(data) > MAX_CONFIG_BYTES:
+        raise ArchiveError(path, f"{CONFIG} is {len(data)} bytes, above {MAX_CONFIG_BYTES}")
+    try:
+        if any(isinstance(e, yaml.AliasEvent) for e in yaml.parse(data, Loader=yaml.SafeLoader)):
+            raise ArchiveError(path, f"{CONFIG} uses YAML aliases, which no config of ours has")
+        config = yaml.safe_load(data)
+    except yaml.YAMLError as exc:
+        raise ArchiveError(path, f"{CONFIG} is not valid YAML: {exc}".replace("\n", " ")) from exc
+    if not isinstance(config, dict):
+        raise ArchiveError(path, f"{CONFIG} is not a mapping of keys")
+    return config
 
 
 def verify(path) -> list[str]:
@@ -111,10 +166,9 @@ def verify(path) -> list[str]:
     import xarray as xr
 
     members = sievedem_members(path)
-    listed = {}
-    for line in members.pop(MANIFEST).decode().splitlines():
-        digest, _, name = line.partition("  ")
-        listed[name] = digest
+    listed = manifest(members)
+    members.pop(MANIFEST)
+    load_config(path, members[CONFIG])
     problems = [
         f"{name}: listed in {MANIFEST} but missing" for name in listed if name not in members
     ]
@@ -139,7 +193,7 @@ def verify(path) -> list[str]:
 
 def config_of(path) -> dict:
     """The exact config an archive was made with."""
-    return yaml.safe_load(sievedem_members(path)[CONFIG])
+    return load_config(path, sievedem_members(path)[CONFIG])
 
 
 def extract(path, name: str, dest) -> None:
@@ -153,7 +207,10 @@ def extract(path, name: str, dest) -> None:
 
 
 def cube_names(path) -> list[str]:
-    return sorted(n for n in sievedem_members(path) if n.endswith(".nc"))
+    """The archive's cubes (results/cubes/<name>.nc)."""
+    return sorted(
+        n for n in sievedem_members(path) if n.startswith("results/cubes/") and n.endswith(".nc")
+    )
 
 
 def diff(a, b) -> list[str]:
@@ -163,7 +220,7 @@ def diff(a, b) -> list[str]:
 
     ma, mb = sievedem_members(a), sievedem_members(b)
     lines = []
-    config_a, config_b = yaml.safe_load(ma[CONFIG]), yaml.safe_load(mb[CONFIG])
+    config_a, config_b = load_config(a, ma[CONFIG]), load_config(b, mb[CONFIG])
     lines += [f"{CONFIG}: {key} differs" for key in _differing_keys(config_a, config_b)]
     cubes_a = {n for n in ma if n.endswith(".nc")}
     cubes_b = {n for n in mb if n.endswith(".nc")}

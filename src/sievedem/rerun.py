@@ -58,7 +58,7 @@ def rerun(archive_path, stage_case: str, workdir=None) -> tuple[bool, str]:
         raise ValueError(f"{archive_path}: no case {stage_case}" + (hint if cases else ""))
     work = Path(workdir) if workdir else Path(tempfile.mkdtemp(prefix="sievedem-rerun-")) / "wf"
     copy_workflow(work)
-    config = yaml.safe_load(members[archive.CONFIG])
+    config = archive.load_config(archive_path, members[archive.CONFIG])
     (work / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "-j1", target],

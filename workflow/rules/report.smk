@@ -2,6 +2,7 @@
 # (sievedem.summary, sievedem.archive).
 import datetime
 import os
+import re
 
 from sievedem import archive
 
@@ -46,7 +47,9 @@ if FROM_ARCHIVE:
         log:
             "results/logs/report/unpack_{cube}.log",
         wildcard_constraints:
-            cube="|".join(n[len("results/cubes/") : -3] for n in archive.cube_names(FROM_ARCHIVE)),
+            cube="|".join(
+                re.escape(n[len("results/cubes/") : -3]) for n in archive.cube_names(FROM_ARCHIVE)
+            ),
         params:
             action="unpack",
         script:
