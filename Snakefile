@@ -4,11 +4,12 @@ import sys
 
 from snakemake.utils import min_version
 
-from sievedem import archive, scheduler
+from sievedem import archive, quoting, scheduler
 from sievedem.config import ConfigError, validate_config
 
 min_version("9.0")
 scheduler.coalesce_wakeups()  # one timed wake-up at a time (sievedem/scheduler.py)
+quoting.quote_script_interpreter()  # a folder whose path has a space (sievedem/quoting.py)
 
 
 configfile: "config/config.yaml"

@@ -206,9 +206,7 @@ def test_a_member_not_in_the_manifest_and_a_config_of_aliases_are_refused(tmp_pa
 def test_a_member_above_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch):
     path = tampered(tmp_path, "big", [member("results/tables/big.csv", b"x" * 20000)])
     monkeypatch.setattr(archive, "MAX_MEMBER_BYTES", 10000)
-    with pytest.raises(
-        archive.ArchiveError, match="big.csv. refused: 20000 bytes, above"
-    ):
+    with pytest.raises(archive.ArchiveError, match="big.csv. refused: 20000 bytes, above"):
         archive.verify(path)
 
 
