@@ -5,11 +5,15 @@ import sys
 from snakemake.utils import min_version
 
 from sievedem import archive, quoting, scheduler
-from sievedem.config import ConfigError, validate_config
+from sievedem.config import ConfigError, file_problem, validate_config
 
 min_version("9.0")
 scheduler.coalesce_wakeups()  # one timed wake-up at a time (sievedem/scheduler.py)
 quoting.quote_script_interpreter()  # a folder whose path has a space (sievedem/quoting.py)
+
+problem = file_problem("config/config.yaml")  # named with its line, before Snakemake reads it
+if problem:
+    sys.exit(problem)
 
 
 configfile: "config/config.yaml"
@@ -60,3 +64,12 @@ rule all:
     input:
         ALL_OUTPUTS,
         REPORT_OUTPUTS,
+
+
+onstart:
+    # before any job runs (never for -n): a run with LIGGGHTS cases checks LIGGGHTS starts
+    from sievedem.liggghts import start_problem
+
+    cases = [job for job in workflow.dag.needrun_jobs() if "case_dir" in job.rule.params.keys()]
+    if cases and (problem := start_problem()):
+        sys.exit(problem)

@@ -1,5 +1,6 @@
 """A bad config stops `snakemake -n` before any job, with one line naming key, value and rule."""
 
+import os
 import subprocess
 import sys
 
@@ -381,3 +382,66 @@ def test_every_number_must_be_finite(repo):
             assert lines == [
                 f"config error: {dotted(path)} = {bad} is not allowed: must be a finite number"
             ], lines
+
+
+# a body too large for its rig: (override, text the one error line must contain)
+MISFITS = [
+    (
+        {"preliminary": {"particle_diameters_mm": [2.0, 3.0, 150.0]}},
+        ["preliminary.particle_diameters_mm = [2.0, 3.0, 150.0]", "sieve box's top half"],
+    ),
+    (
+        {"geometry": {"tube_rig": {"tube_diameter_mm": 8.0}}},
+        ["geometry.tube_rig.tube_diameter_mm = 8.0", "iron_ore bodies are up to 10.5 mm"],
+    ),
+    (
+        {"particle_types": {"steel_pellet": {"diameter_mm": 35.0}}},
+        ["geometry.zero_g_chamber.inlet_depth_mm = 30.0", "steel_pellet bodies are up to 35 mm"],
+    ),
+]
+
+
+@pytest.mark.parametrize("override, expected", MISFITS, ids=["box", "tube", "chamber"])
+def test_a_body_too_large_for_its_rig_is_one_line(repo, override, expected):
+    with pytest.raises(ConfigError) as err:
+        validate_config(merged(repo, override), repo / SCHEMA)
+    lines = str(err.value).splitlines()
+    assert len(lines) == 1, lines
+    for text in expected:
+        assert text in lines[0], lines[0]
+
+
+def test_a_config_file_that_does_not_parse_is_named_with_its_line(tmp_path):
+    from sievedem.config import file_problem
+
+    broken = tmp_path / "config.yaml"
+    broken.write_text("preliminary:\n  friction: 0.5\n   restitution: 0.2\n")
+    assert file_problem(broken).startswith(f"config error: {broken} line 3, column 15: ")
+    broken.write_text("preliminary:\n  friction: 0.5\n")
+    assert file_problem(broken) is None
+
+
+@pytest.mark.workflow
+def test_a_broken_config_file_or_liggghts_stops_the_run_in_one_line(workdir):
+    config = workdir / "config/config.yaml"
+    good = config.read_text()
+    config.write_text(good.replace("\n  friction: 0.5", "\n   friction: 0.5", 1))
+    proc = snakemake(workdir, "-n")
+    assert proc.returncode == 1
+    assert "config error: config/config.yaml line " in proc.stderr, proc.stderr[-1000:]
+    config.write_text(good)
+    fake = workdir / "fakebin"
+    fake.mkdir()
+    (fake / "liggghts").write_text("#!/bin/sh\necho nope\n")
+    (fake / "liggghts").chmod(0o755)
+    env_path = f"{fake}:{os.environ['PATH']}"
+    proc = subprocess.run(
+        [SNAKEMAKE, "-j1", "results/cubes/drop_test.nc", "--config", "fidelity=smoke"],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PATH": env_path},
+    )
+    assert proc.returncode == 1
+    assert "does not answer as LIGGGHTS (exit 0): run ./setup.sh" in proc.stderr
+    assert not (workdir / "results/sims").exists()  # no case was started

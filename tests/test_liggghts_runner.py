@@ -331,3 +331,16 @@ def test_a_non_finite_value_in_a_dump_is_named_by_column_and_step(tmp_path):
     assert liggghts.non_finite_in(other) is None
     with pytest.raises(liggghts.LiggghtsError, match="case c: non-finite state: thermo KinEng"):
         liggghts.check_finite("c", [{"Step": 10.0, "KinEng": math.nan}], [])
+
+
+def test_liggghts_that_cannot_start_is_one_line_saying_to_run_setup(tmp_path):
+    assert liggghts.start_problem() is None  # the real one answers
+    assert liggghts.start_problem(str(tmp_path / "none")) == (
+        f"LIGGGHTS ({tmp_path / 'none'}) is not on PATH: run ./setup.sh"
+    )
+    fake = tmp_path / "liggghts"
+    fake.write_text("#!/bin/sh\nexit 3\n")
+    fake.chmod(0o755)
+    assert liggghts.start_problem(str(fake)) == (
+        f"{fake} does not answer as LIGGGHTS (exit 3): run ./setup.sh"
+    )

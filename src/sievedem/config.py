@@ -149,6 +149,21 @@ def validate_config(config: dict, schema_path: str | Path) -> dict:
     return config
 
 
+def file_problem(path) -> str | None:
+    """One line naming a config file that does not parse, with the line and column of the
+    problem (Snakemake's own message names neither); None when it parses."""
+    try:
+        yaml.load(Path(path).read_text(), Loader=_YAML_LOADER)
+    except FileNotFoundError:
+        return f"config error: {path}: no such file"
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        return f"config error: {path}{where}: not valid YAML ({what})"
+    return None
+
+
 def non_finite(value, path=()) -> list[str]:
     """One line per NaN or infinite number anywhere in `value` (a config, or any part of it)."""
     if isinstance(value, dict):

@@ -243,6 +243,48 @@ def tube_rig_problems(config: dict) -> list[str]:
     return []
 
 
+def fit_problems(config: dict) -> list[str]:
+    """Every particle and clump fits the rig it is simulated in: the sieve box's feed (its top
+    half), the tube's section (the release face) and the zero-g chamber's side-entry duct."""
+    from sievedem import space
+
+    geo, found = config["geometry"], []
+    box_mm = geo["sieve_box"]["size_mm"]
+    room = min(box_mm[0], box_mm[1], box_mm[2] / 2)
+    largest = max(config["preliminary"]["particle_diameters_mm"])
+    if largest >= room:
+        found.append(
+            _error(
+                "preliminary.particle_diameters_mm",
+                config["preliminary"]["particle_diameters_mm"],
+                f"a {largest:g} mm sphere does not fit the sieve box's top half "
+                f"(geometry.sieve_box.size_mm {box_mm}: {room:g} mm)",
+            )
+        )
+    bodies = space.largest_body_mm(config)
+    rigs = (
+        ("tube", "geometry.tube_rig.tube_diameter_mm", geo["tube_rig"]["tube_diameter_mm"]),
+        (
+            "space",
+            "geometry.zero_g_chamber.inlet_depth_mm",
+            min(geo["zero_g_chamber"]["inlet_depth_mm"], geo["zero_g_chamber"]["cross_section_mm"]),
+        ),
+    )
+    for rig, rig_key, size in rigs:
+        for pt, body in bodies.items():
+            if body >= size:
+                key = "geometry.iron_ore.scales" if pt == "iron_ore" else f"particle_types.{pt}"
+                found.append(
+                    _error(
+                        rig_key,
+                        size,
+                        f"the {rig} rig's {pt} bodies are up to {body:.3g} mm across ({key}): "
+                        "every body must fit",
+                    )
+                )
+    return found
+
+
 def problems(config: dict) -> list[str]:
     """Every cross-key problem of a schema-valid config, one line each (a check that needs
     what an earlier one refused is skipped)."""
@@ -250,5 +292,5 @@ def problems(config: dict) -> list[str]:
     if not found:
         found += render_case_problems(config)
     found += [*cut_size_problems(config), *chamber_problems(config), *tube_rig_problems(config)]
-    found += timestep_problems(config)
+    found += [*timestep_problems(config), *fit_problems(config)]
     return found or space_timeline_problems(config)

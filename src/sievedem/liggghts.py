@@ -396,6 +396,24 @@ SINGLETON_MPI_ENV = {
 }
 
 
+def start_problem(executable: str = "liggghts", timeout_s: float = 30) -> str | None:
+    """Why LIGGGHTS cannot be started (not found, or not answering as LIGGGHTS), in one line
+    that says what to do; None when it starts."""
+    path = shutil.which(executable)
+    if path is None:
+        return f"LIGGGHTS ({executable}) is not on PATH: run ./setup.sh"
+    try:
+        proc = subprocess.run(
+            [path, "-h"], input="", capture_output=True, text=True, errors="replace",
+            env=_serial_env(), timeout=timeout_s,
+        )  # fmt: skip
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return f"LIGGGHTS ({path}) does not start ({type(exc).__name__}): run ./setup.sh"
+    if "LIGGGHTS (Version" not in proc.stdout + proc.stderr:
+        return f"{path} does not answer as LIGGGHTS (exit {proc.returncode}): run ./setup.sh"
+    return None
+
+
 def _serial_env() -> dict:
     """The environment without SLURM's and PMI's variables: Debian's LIGGGHTS is linked with
     OpenMPI, which inside a SLURM job step tries to join it and fails ("OPAL ERROR:
