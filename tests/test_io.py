@@ -50,3 +50,19 @@ def test_a_script_job_runs_the_action_its_rule_names(tmp_path):
 
     io.script_action(j, [first, second])
     assert ran == ["second"]
+
+
+def test_an_interrupted_write_leaves_nothing_taken_for_the_file(tmp_path):
+    from sievedem.io import atomic_path
+
+    path = tmp_path / "sievedem-smoke-abc1234-20261218.tar.gz"
+    with pytest.raises(KeyboardInterrupt), atomic_path(path) as tmp:
+        tmp.write_bytes(b"half")
+        raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+    killed = tmp_path / f".{path.name}.tmp-99999999"  # what a SIGKILL leaves: no such process
+    killed.write_bytes(b"half")
+    assert not list(tmp_path.glob("*.tar.gz"))  # never taken for an archive
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(b"whole")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [path.name]

@@ -63,14 +63,24 @@ def test_an_archived_case_reruns_to_the_same_counts(archived, tmp_path):
     assert any(n.startswith("results/sims/tube/") for n in names)  # every stage's cases
     command = Path(sys.executable).with_name("sievedem")
     run = [str(command), "rerun", str(archived), f"preliminary/{case}"]
-    proc = subprocess.run(
-        [*run, "--workdir", str(tmp_path / "again")], capture_output=True, text=True
-    )
+    proc = subprocess.run(run, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "identical: same input, same counts" in proc.stdout
     assert re.search(r"passed_count\s+(\d+)\s+\1\s", proc.stdout), proc.stdout
+    assert re.search(r"\[\s*\d+ s\] (local)?rule preliminary_case", proc.stderr), proc.stderr
+    scratch = re.search(r"rerun in (\S+) \(removed; --keep keeps it\)", proc.stdout).group(1)
+    assert not Path(scratch).parent.exists()  # the scratch copy is gone
+    kept = subprocess.run([*run, "--keep"], capture_output=True, text=True)
+    folder = Path(re.search(r"rerun in (\S+)\n", kept.stdout).group(1))
+    assert kept.returncode == 0 and (folder / rerun_table(case)).is_file(), kept.stdout
     missing = subprocess.run([*run[:3], "preliminary/no_such_case"], capture_output=True, text=True)
     assert missing.returncode == 1 and "no case preliminary/no_such_case" in missing.stderr
+
+
+def rerun_table(case: str) -> str:
+    from sievedem import rerun
+
+    return rerun.case_table("preliminary", case)
 
 
 def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tmp_path):

@@ -24,13 +24,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     again.add_argument("archive")
     again.add_argument("case", help="STAGE/CASE, e.g. preliminary/square_flat_n200_a45_r0")
-    again.add_argument("--workdir", help="scratch folder (default: a new temporary one)")
+    again.add_argument("--workdir", help="run in this folder, kept (default: a temporary one)")
+    again.add_argument("--keep", action="store_true", help="keep the temporary folder")
     args = parser.parse_args(argv)
     try:
         if args.command == "rerun":
             from sievedem import rerun
 
-            identical, report = rerun.rerun(args.archive, args.case, args.workdir)
+            identical, report = rerun.rerun(args.archive, args.case, args.workdir, args.keep)
             print(report)
             return 0 if identical else 1
         return _run(args)

@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import yaml
@@ -44,9 +45,11 @@ def case_table(stage: str, case: str) -> str:
     return f"results/sims/{stage}/{case}/{registry.stage(stage).table}"
 
 
-def rerun(archive_path, stage_case: str, workdir=None) -> tuple[bool, str]:
+def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tuple[bool, str]:
     """Rerun one archived case; (identical, report). ArchiveError or ValueError if the archive
-    or the case cannot be used; RuntimeError (with Snakemake's last lines) if the run fails."""
+    or the case cannot be used; RuntimeError (with Snakemake's last lines) if the run fails.
+    The scratch copy of the workflow is removed afterwards unless `keep` (a `workdir` given is
+    the caller's and stays)."""
     import pandas as pd
 
     stage, _, case = stage_case.strip("/").partition("/")
@@ -56,22 +59,46 @@ def rerun(archive_path, stage_case: str, workdir=None) -> tuple[bool, str]:
         cases = sorted(n.split("/")[3] for n in members if n.startswith(f"results/sims/{stage}/"))
         hint = f" (its {stage} cases: {', '.join(cases[:5])}{' ...' if len(cases) > 5 else ''})"
         raise ValueError(f"{archive_path}: no case {stage_case}" + (hint if cases else ""))
-    work = Path(workdir) if workdir else Path(tempfile.mkdtemp(prefix="sievedem-rerun-")) / "wf"
-    copy_workflow(work)
-    config = archive.load_config(archive_path, members[archive.CONFIG])
-    (work / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
-    proc = subprocess.run(
+    scratch = None if workdir else Path(tempfile.mkdtemp(prefix="sievedem-rerun-"))
+    work = Path(workdir) if workdir else scratch / "wf"
+    try:
+        copy_workflow(work)
+        config = archive.load_config(archive_path, members[archive.CONFIG])
+        (work / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+        run_snakemake(work, target, stage_case)
+        old = pd.read_csv(io.BytesIO(members[target])).iloc[0]
+        new = pd.read_csv(work / target).iloc[0]
+    finally:
+        if scratch is not None and not keep:
+            shutil.rmtree(scratch, ignore_errors=True)
+    where = work if keep or workdir else f"{work} (removed; --keep keeps it)"
+    return compare(old, new, stage_case, where)
+
+
+# Snakemake's lines that say how the case is getting on
+PROGRESS = ("rule ", "localrule ", "Finished job", "steps (", "Error", "Nothing to be done")
+
+
+def run_snakemake(work: Path, target: str, stage_case: str) -> None:
+    """Snakemake for `target` in `work`, its progress lines echoed to stderr as they come;
+    RuntimeError with its last lines if it fails."""
+    start = time.monotonic()
+    lines: list[str] = []
+    with subprocess.Popen(
         [sys.executable, "-m", "snakemake", "-j1", target],
         cwd=work,
-        capture_output=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
         text=True,
-    )
+        errors="replace",
+    ) as proc:
+        for line in proc.stdout:
+            lines.append(line.rstrip())
+            if line.startswith(PROGRESS):
+                print(f"[{time.monotonic() - start:5.0f} s] {line.rstrip()}", file=sys.stderr)
     if proc.returncode:
-        tail = "\n".join((proc.stdout + proc.stderr).splitlines()[-15:])
+        tail = "\n".join(lines[-15:])
         raise RuntimeError(f"rerun of {stage_case} failed in {work}:\n{tail}")
-    old = pd.read_csv(io.BytesIO(members[target])).iloc[0]
-    new = pd.read_csv(work / target).iloc[0]
-    return compare(old, new, stage_case, work)
 
 
 def compare(old, new, stage_case: str, work) -> tuple[bool, str]:
