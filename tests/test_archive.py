@@ -130,7 +130,11 @@ def test_rerun_compares_counts_and_says_when_the_input_changed():
     changed = pd.Series({"passed_count": 13, "input_sha256": "cd", "wall_time_s": 3.0})
     same, report = rerun.compare(old, changed, "tube/x", "/tmp/x")
     assert not same and "DIFFERS" in report and "the input changed" in report
-    assert rerun.case_table("drop_test", "yellow_pellet").endswith("/rebound.csv")
+    members = {"results/sims/drop_test/yellow_pellet_h0123456789ab/rebound.csv": b""}
+    found = rerun.archived_table(members, "drop_test", "yellow_pellet")  # the label alone
+    assert found == next(iter(members))
+    assert rerun.archived_table(members, "drop_test", "yellow_pellet_h0123456789ab") == found
+    assert rerun.archived_table(members, "drop_test", "white_pellet") is None
 
 
 def tampered(tmp_path, name, extra, listed=True, config=None):

@@ -72,15 +72,9 @@ def test_an_archived_case_reruns_to_the_same_counts(archived, tmp_path):
     assert not Path(scratch).parent.exists()  # the scratch copy is gone
     kept = subprocess.run([*run, "--keep"], capture_output=True, text=True)
     folder = Path(re.search(r"rerun in (\S+)\n", kept.stdout).group(1))
-    assert kept.returncode == 0 and (folder / rerun_table(case)).is_file(), kept.stdout
+    assert kept.returncode == 0 and list(folder.glob(f"results/sims/preliminary/{case}/case.csv"))
     missing = subprocess.run([*run[:3], "preliminary/no_such_case"], capture_output=True, text=True)
     assert missing.returncode == 1 and "no case preliminary/no_such_case" in missing.stderr
-
-
-def rerun_table(case: str) -> str:
-    from sievedem import rerun
-
-    return rerun.case_table("preliminary", case)
 
 
 def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tmp_path):

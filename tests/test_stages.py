@@ -21,8 +21,11 @@ def test_every_case_path_comes_from_the_declaration():
         friction="0.7", replicate="1",
     )  # fmt: skip
     assert s.wildcards == tuple(wc)
-    assert s.case_dir.format(**wc) == "results/sims/tube/iron_ore_oval_batch_e0.2_mu0.7_r1"
-    assert s.log.format(**wc) == "results/logs/tube/iron_ore_oval_batch_e0.2_mu0.7_r1.log"
+    wc["case_hash"] = "0123456789ab"  # the hash of its input (sievedem.plan)
+    folder = "iron_ore_oval_batch_e0.2_mu0.7_r1_h0123456789ab"
+    assert s.case_dir.format(**wc) == f"results/sims/tube/{folder}"
+    assert s.log.format(**wc) == f"results/logs/tube/{folder}.log"
+    assert s.case_name(**wc) == "iron_ore_oval_batch_e0.2_mu0.7_r1"
     assert s.benchmark.startswith("results/benchmarks/tube/")
     assert set(s.kept) <= set(s.outputs) and s.template_path == "workflow/templates/tube.liggghts"
 

@@ -190,7 +190,7 @@ def test_a_changed_restitution_reruns_only_its_drop(smoke_run):
     )
     proc = snakemake(smoke_run, "-n", "--config", "fidelity=smoke", "--configfile", "change.yaml")
     out = proc.stdout
-    assert "output: results/sims/drop_test/white_pellet/rebound.csv" in out
+    assert re.search(r"output: results/sims/drop_test/white_pellet_h[0-9a-f]{12}/rebound.csv", out)
     assert re.search(r"^drop_test_case\s+1$", out, re.M), out  # one drop, not three
     assert "rule theory_probabilities" not in out
     assert "rule rayleigh_timesteps" not in out  # it reads diameters, not restitution
@@ -364,9 +364,12 @@ def test_each_stage_names_its_cases_and_paths_once():
         "stroke_angle_deg",
         "replicate",
     )
-    assert stage.case_path(**wc) == "results/sims/preliminary/oval_flat_n200_a45_r0/case.csv"
-    assert stage.log.format(**wc) == "results/logs/preliminary/oval_flat_n200_a45_r0.log"
-    assert drop_test.STAGE.case_file() == "results/sims/drop_test/{particle_type}/rebound.csv"
+    wc["case_hash"] = "0123456789ab"  # the hash of its input (sievedem.plan)
+    folder = "oval_flat_n200_a45_r0_h0123456789ab"
+    assert stage.case_path(**wc) == f"results/sims/preliminary/{folder}/case.csv"
+    assert stage.log.format(**wc) == f"results/logs/preliminary/{folder}.log"
+    drop = "results/sims/drop_test/{particle_type}_h{case_hash}/rebound.csv"
+    assert drop_test.STAGE.case_file() == drop
     assert registry.stage("preliminary") is stage
     # no rules file spells a case folder itself: every one comes from its Stage
     for smk in (REPO / "workflow/rules").glob("*.smk"):

@@ -38,11 +38,21 @@ def copy_workflow(dest: Path, repo: Path = REPO) -> Path:
     return dest
 
 
-def case_table(stage: str, case: str) -> str:
-    """Where a case's one-row table lives in a run (and in its archive)."""
+def archived_table(members: dict, stage: str, case: str) -> str | None:
+    """The archive member that is a case's one-row table: `case` is its folder's name, or its
+    label alone (the folder's input hash left out); None if the archive has no such case."""
     from sievedem import registry
 
-    return f"results/sims/{stage}/{case}/{registry.stage(stage).table}"
+    table = registry.stage(stage).table
+    exact = f"results/sims/{stage}/{case}/{table}"
+    if exact in members:
+        return exact
+    found = [
+        n
+        for n in members
+        if n.startswith(f"results/sims/{stage}/{case}_h") and n.endswith(f"/{table}")
+    ]
+    return found[0] if len(found) == 1 else None
 
 
 def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tuple[bool, str]:
@@ -52,27 +62,45 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
     the caller's and stays)."""
     import pandas as pd
 
+    from sievedem import registry
+    from sievedem.naming import wildcard
+    from sievedem.plan import Plan
+
     stage, _, case = stage_case.strip("/").partition("/")
-    target = case_table(stage, case)
     members = archive.sievedem_members(archive_path)
-    if target not in members:
+    archived = archived_table(members, stage, case)
+    if archived is None:
         cases = sorted(n.split("/")[3] for n in members if n.startswith(f"results/sims/{stage}/"))
         hint = f" (its {stage} cases: {', '.join(cases[:5])}{' ...' if len(cases) > 5 else ''})"
         raise ValueError(f"{archive_path}: no case {stage_case}" + (hint if cases else ""))
+    old = pd.read_csv(io.BytesIO(members[archived])).iloc[0]
     scratch = None if workdir else Path(tempfile.mkdtemp(prefix="sievedem-rerun-"))
     work = Path(workdir) if workdir else scratch / "wf"
     try:
         copy_workflow(work)
         config = archive.load_config(archive_path, members[archive.CONFIG])
         (work / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+        # where today's code puts this case: its folder is named by today's input hash
+        stage_of = registry.stage(stage)
+        validated = validated_config(work, config)
+        wildcards = {k: wildcard(old[k].item()) for k in stage_of.wildcards}
+        target = Plan(validated, work).path(stage_of, wildcards)
         run_snakemake(work, target, stage_case)
-        old = pd.read_csv(io.BytesIO(members[target])).iloc[0]
         new = pd.read_csv(work / target).iloc[0]
     finally:
         if scratch is not None and not keep:
             shutil.rmtree(scratch, ignore_errors=True)
     where = work if keep or workdir else f"{work} (removed; --keep keeps it)"
     return compare(old, new, stage_case, where)
+
+
+def validated_config(work: Path, config: dict) -> dict:
+    """`config` validated (defaults filled) as the workflow in `work` validates it."""
+    import copy
+
+    from sievedem.config import validate_config
+
+    return validate_config(copy.deepcopy(config), work / "workflow/schemas/config.schema.yaml")
 
 
 # Snakemake's lines that say how the case is getting on

@@ -104,30 +104,37 @@ class Stage:
 
     @property
     def wildcards(self) -> tuple[str, ...]:
+        """The label's wildcards, in order (a case folder adds its `case_hash`)."""
         return tuple(f for _, f, _, _ in string.Formatter().parse(self.label) if f)
 
     def case_name(self, **wildcards) -> str:
         return self.label.format(**{k: wildcards[k] for k in self.wildcards})
 
     @property
+    def folder(self) -> str:
+        """A case folder's name: its label and the hash of its input (`sievedem.plan`)."""
+        return f"{self.label}_h{{case_hash}}"
+
+    @property
     def case_dir(self) -> str:
-        return f"results/sims/{self.name}/{self.label}"
+        return f"results/sims/{self.name}/{self.folder}"
 
     def case_file(self, file: str | None = None) -> str:
         """A file of a case folder, as a pattern of the stage's wildcards."""
         return f"{self.case_dir}/{file or self.table}"
 
     def case_path(self, file: str | None = None, **wildcards) -> str:
-        """A file of one case folder."""
-        return self.case_file(file).format(**{k: wildcards[k] for k in self.wildcards})
+        """A file of one case folder (`wildcards` with its `case_hash`)."""
+        keys = (*self.wildcards, "case_hash")
+        return self.case_file(file).format(**{k: wildcards[k] for k in keys})
 
     @property
     def log(self) -> str:
-        return f"results/logs/{self.name}/{self.label}.log"
+        return f"results/logs/{self.name}/{self.folder}.log"
 
     @property
     def benchmark(self) -> str:
-        return f"results/benchmarks/{self.name}/{self.label}.tsv"
+        return f"results/benchmarks/{self.name}/{self.folder}.tsv"
 
     @property
     def template_path(self) -> str:

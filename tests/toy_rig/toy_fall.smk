@@ -27,7 +27,7 @@ rule toy_cube:
     """results/cubes/toy_fall.nc: the distance fallen per release height."""
     localrule: True
     input:
-        cases=[TOY.case_path(drop_height_mm=h) for h in HEIGHTS_MM],
+        cases=[case_path(TOY, {"drop_height_mm": h}) for h in HEIGHTS_MM],
     output:
         "results/cubes/toy_fall.nc",
     log:

@@ -5,6 +5,7 @@
 from sievedem import calibration, drop_test, iron_ore, preliminary, space, theory, thesis, tube
 from sievedem.config import preset
 from sievedem.naming import canonical
+from sievedem.plan import HASH_LENGTH, Plan
 
 PRESET = preset(config)
 FIDELITY = PRESET["fidelity"]
@@ -56,9 +57,22 @@ def short_commit():
     return "nogit" if state == "unknown" else state[:7]
 
 
+# every case folder is named by its label and the hash of its input (sievedem.plan)
+PLAN = Plan(config, workflow.basedir)
+
+
+wildcard_constraints:
+    case_hash=f"[0-9a-f]{{{HASH_LENGTH}}}",
+
+
+def case_path(stage, wildcards, file=None, cfg=None):
+    """A file of the case folder of `wildcards` under `cfg` (the baseline's config)."""
+    return PLAN.path(stage, wildcards, file, cfg)
+
+
 def case_params_of(stage):
-    """A case rule's `case` param: the stage's template parameters for the case's wildcards."""
-    return lambda wc: canonical(stage.case_params(config, PRESET, dict(wc)))
+    """A case rule's `case` param: the parameters of the case its folder's name hashes."""
+    return lambda wc: PLAN.params(stage, dict(wc))
 
 
 def case_dir_of(stage):
@@ -83,15 +97,16 @@ CAL_DIR = "results/calibration/{method}/{particle_type}"
 
 
 def preliminary_cases():
-    return [preliminary.STAGE.case_path(**c) for c in PRELIM_CASES]
+    return [case_path(preliminary.STAGE, c) for c in PRELIM_CASES]
 
 
 def tube_cases(pairs, releases, replicates=None):
     """Case tables for {particle_type: (restitution, friction)} on every sieve and replicate
     (the preset's replicates unless `replicates` says otherwise)."""
     return [
-        tube.STAGE.case_path(
-            particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=i
+        case_path(
+            tube.STAGE,
+            dict(particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=i),
         )
         for pt, (e, mu) in pairs.items()
         for s in TUBE_SIEVES
@@ -162,7 +177,7 @@ def space_wildcards(particle_type, sieve, replicate=0):
 
 def space_cases():
     return [
-        space.STAGE.case_path(**space_wildcards(pt, s, i))
+        case_path(space.STAGE, space_wildcards(pt, s, i))
         for pt in space.PARTICLE_TYPES
         for s in config["space"]["sieves"]
         for i in range(PRESET["replicates"])
@@ -171,7 +186,8 @@ def space_cases():
 
 def drop_test_cases():
     return [
-        drop_test.STAGE.case_path(particle_type=pt) for pt in config["drop_test"]["particle_types"]
+        case_path(drop_test.STAGE, {"particle_type": pt})
+        for pt in config["drop_test"]["particle_types"]
     ]
 
 

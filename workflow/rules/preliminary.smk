@@ -79,7 +79,7 @@ rule preliminary_insertion_sweep:
     localrule: True
     input:
         cases=[
-            preliminary.INSERTION_STAGE.case_path(**c)
+            case_path(preliminary.INSERTION_STAGE, c)
             for c in preliminary.insertion_sweep_grid(SWEEP, PRESET["replicates"])
         ],
     output:
@@ -127,7 +127,7 @@ rule preliminary_snapshot:
     """The particles of Figure 22's case at its end, as a small cube."""
     localrule: True
     input:
-        final_dump=unless_archived(preliminary.STAGE.case_path("final.dump", **RENDER_CASE)),
+        final_dump=unless_archived(case_path(preliminary.STAGE, RENDER_CASE, "final.dump")),
     output:
         "results/cubes/preliminary_snapshot.nc",
     log:

@@ -65,9 +65,7 @@ rule space_snapshot:
     localrule: True
     input:
         impact_dump=unless_archived(
-            lambda wc: space.STAGE.case_path(
-                "impact.dump", **space_wildcards("iron_ore", wc.sieve)
-            )
+            lambda wc: case_path(space.STAGE, space_wildcards("iron_ore", wc.sieve), "impact.dump")
         ),
     output:
         "results/cubes/space_snapshot_{sieve}.nc",
