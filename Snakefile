@@ -55,6 +55,7 @@ ALL_OUTPUTS = [
 
 
 include: "workflow/rules/report.smk"
+include: "workflow/rules/studies.smk"
 
 
 rule all:

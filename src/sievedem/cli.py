@@ -1,5 +1,5 @@
-"""`sievedem archive verify PATH`, `sievedem archive diff A B` and
-`sievedem rerun ARCHIVE STAGE/CASE`."""
+"""`sievedem archive verify PATH`, `sievedem archive diff A B`,
+`sievedem rerun ARCHIVE STAGE/CASE` and `sievedem plan STUDY`."""
 
 from __future__ import annotations
 
@@ -26,8 +26,13 @@ def main(argv: list[str] | None = None) -> int:
     again.add_argument("case", help="STAGE/CASE, e.g. preliminary/square_flat_n200_a45_r0")
     again.add_argument("--workdir", help="run in this folder, kept (default: a temporary one)")
     again.add_argument("--keep", action="store_true", help="keep the temporary folder")
+    priced = sub.add_parser("plan", help="the cases a study adds and their predicted cost")
+    priced.add_argument("study", help="a study file, e.g. config/studies/dip_30_60.yaml")
     args = parser.parse_args(argv)
     try:
+        if args.command == "plan":
+            print(plan_study(args.study))
+            return 0
         if args.command == "rerun":
             from sievedem import rerun
 
@@ -38,6 +43,36 @@ def main(argv: list[str] | None = None) -> int:
     except (archive.ArchiveError, ValueError, RuntimeError) as error:
         print(error, file=sys.stderr)
         return 1
+
+
+def plan_study(path: str, root: str = ".") -> str:
+    """What `sievedem plan STUDY` prints: the cases the study adds to the baseline (the
+    workflow in `root`), per stage, with their predicted CPU-h and wall minutes at -j2."""
+    from pathlib import Path
+
+    import pandas as pd
+    import yaml
+
+    from sievedem import cost, studies, thesis
+    from sievedem.config import validate_config
+
+    root = Path(root)
+    schema = root / "workflow/schemas/config.schema.yaml"
+    baseline = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()), schema)
+    study = studies.load_file(path)
+    variants = [v.config for v in studies.variants(study, baseline, schema)]
+    table10 = thesis.table10_parameters(root / "resources/thesis/table10_best_parameters.csv")
+    stages = study.stages or tuple(studies.QUANTITIES)
+    added = cost.added(variants, baseline, table10, stages, root)
+    added["predicted_cpu_s"] = cost.price(added, pd.read_csv(root / "resources/cost_model.csv"))
+    table = cost.stage_table(added, None, cores=2)
+    head = (
+        f"study {study.name} ({len(variants)} variant(s), fidelity {baseline['fidelity']}): "
+        f"{len(added)} case(s) not in the baseline, predicted by the cost model "
+        "(resources/cost_model.csv) at -j2"
+    )
+    columns = ["stage", "jobs", "predicted_cpu_h", "predicted_wall_min"]
+    return head + "\n" + table[columns].to_string(index=False, float_format="%.3f")
 
 
 def _run(args) -> int:

@@ -175,12 +175,13 @@ def _row(stage: str, p: pd.DataFrame, m: pd.DataFrame | None, cores: int) -> dic
 # --- the plan of a config -----------------------------------------------------------------------
 
 
-def plan(config: dict, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
-    """Every LIGGGHTS case a config asks for, with its family, steps and bodies. The adaptive
-    calibration's rounds depend on its results: it is planned at its most (every neighbour new),
-    and the runs at the calibrated pairs as many as at Table 10's."""
+def plan(config: dict, table10: dict[str, tuple[str, str]], root=".") -> pd.DataFrame:
+    """Every LIGGGHTS case a config asks for, with its family, steps, bodies and folder. The
+    adaptive calibration's rounds depend on its results: it is planned at its most (every
+    neighbour new), and the runs at the calibrated pairs as many as at Table 10's."""
     from sievedem import drop_test, preliminary, space, tube
     from sievedem.config import preset as preset_of
+    from sievedem.plan import case_wildcards
 
     preset = preset_of(config)
     cases = [
@@ -204,9 +205,19 @@ def plan(config: dict, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
                 "family": family(name, fam),
                 "steps": int(steps),
                 "bodies": int(p.get("n_particles", 1)),
+                "case": stage.folder.format(**case_wildcards(stage, config, wc, root)),
             }
         )
     return pd.DataFrame(rows)
+
+
+def added(variants: list[dict], baseline: dict, table10: dict, stages, root=".") -> pd.DataFrame:
+    """The cases of `stages` that the configs `variants` ask for and `baseline` does not: what
+    a study adds (once each, however many of its variants share it)."""
+    known = set(plan(baseline, table10, root).case)
+    found = pd.concat([plan(v, table10, root) for v in variants], ignore_index=True)
+    found = found[found.stage.isin(stages) & ~found.case.isin(known)]
+    return found.drop_duplicates("case").reset_index(drop=True)
 
 
 def tube_plan(config: dict, preset: dict, table10: dict) -> list[tuple[str, dict]]:

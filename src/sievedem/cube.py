@@ -56,8 +56,8 @@ def grid(table: pd.DataFrame, coords: Mapping[str, list], column: str, pool: str
 
 
 def percent(name: str, k, n, dims, long_name: str) -> dict[str, xr.Variable]:
-    """`name` (100 k / n) and its 95% Wilson interval (`name`_ci_low, `name`_ci_high), from
-    counts k of n on `dims`; NaN where n is missing or 0."""
+    """`name` (100 k / n), its 95% Wilson interval (`name`_ci_low, `name`_ci_high) and its
+    counts (`name`_k, `name`_n), from counts k of n on `dims`; NaN where n is missing or 0."""
     from sievedem.stats import wilson_interval
 
     k, n = np.asarray(k, float), np.asarray(n, float)
@@ -73,6 +73,9 @@ def percent(name: str, k, n, dims, long_name: str) -> dict[str, xr.Variable]:
         name: variable(value, dims, "percent", long_name),
         f"{name}_ci_low": variable(low, dims, "percent", f"{name}, 95% Wilson low"),
         f"{name}_ci_high": variable(high, dims, "percent", f"{name}, 95% Wilson high"),
+        # the counts themselves, so that a study compares cells as counts (sievedem.studies)
+        f"{name}_k": variable(k, dims, "1", f"{name}: the count k of 100 k / n"),
+        f"{name}_n": variable(n, dims, "1", f"{name}: the count n of 100 k / n"),
     }
 
 

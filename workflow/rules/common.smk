@@ -2,7 +2,8 @@
 # reference data, shared paths, the case rules' params, and the lists of every stage's cases
 # (some wait on checkpoints: the calibration's rounds and its best pairs). A stage's rules file
 # uses only names from here and its own.
-from sievedem import calibration, drop_test, iron_ore, preliminary, space, theory, thesis, tube
+from sievedem import calibration, drop_test, iron_ore, preliminary, space, studies, theory, thesis
+from sievedem import tube
 from sievedem.config import preset
 from sievedem.naming import canonical
 from sievedem.plan import HASH_LENGTH, Plan
@@ -57,8 +58,9 @@ def short_commit():
     return "nogit" if state == "unknown" else state[:7]
 
 
-# every case folder is named by its label and the hash of its input (sievedem.plan)
-PLAN = Plan(config, workflow.basedir)
+# every case folder is named by its label and the hash of its input (sievedem.plan); a case
+# rule finds its parameters from its folder's name: the baseline's, else a study's
+PLAN = Plan(config, workflow.basedir, lambda: studies.all_variants(config, workflow.basedir))
 
 
 wildcard_constraints:
@@ -83,7 +85,6 @@ def case_dir_of(stage):
 # --- every stage's cases ----------------------------------------------------------------------
 
 TABLE10 = thesis.table10_parameters(thesis_data("table10_best_parameters"))
-PRELIM_CASES = preliminary.case_grid(config["preliminary"], PRESET["replicates"])
 TUBE_SIEVES = config["tube"]["sieves"]
 CAL = config["calibration"]
 CAL_AXES = {
@@ -96,8 +97,9 @@ CAL_ROUNDS = {m: calibration.n_rounds(m, *CAL_AXES.values(), CAL["confirm"]) for
 CAL_DIR = "results/calibration/{method}/{particle_type}"
 
 
-def preliminary_cases():
-    return [case_path(preliminary.STAGE, c) for c in PRELIM_CASES]
+def preliminary_cases(cfg=config):
+    grid = preliminary.case_grid(cfg["preliminary"], preset(cfg)["replicates"])
+    return [case_path(preliminary.STAGE, c, cfg=cfg) for c in grid]
 
 
 def tube_cases(pairs, releases, replicates=None):
@@ -155,17 +157,18 @@ def calibrated_cases():
     ]
 
 
-def space_pairs():
-    """Restitution and friction per particle type, as `space.parameters` says."""
+def space_pairs(cfg=config):
+    """Restitution and friction per particle type, as `space.parameters` says (calibrated:
+    the baseline's calibration)."""
     calibrated = None
-    if config["space"]["parameters"] == "calibrated":
+    if cfg["space"]["parameters"] == "calibrated":
         best = checkpoints.calibration_best.get().output[0]
         calibrated = calibration.calibrated_pairs(best, CAL["method"])
-    return space.parameter_pairs(config["space"]["parameters"], TABLE10, calibrated)
+    return space.parameter_pairs(cfg["space"]["parameters"], TABLE10, calibrated)
 
 
-def space_wildcards(particle_type, sieve, replicate=0):
-    restitution, friction = space_pairs()[particle_type]
+def space_wildcards(particle_type, sieve, replicate=0, cfg=config):
+    restitution, friction = space_pairs(cfg)[particle_type]
     return {
         "particle_type": particle_type,
         "sieve": sieve,
@@ -175,12 +178,12 @@ def space_wildcards(particle_type, sieve, replicate=0):
     }
 
 
-def space_cases():
+def space_cases(cfg=config):
     return [
-        case_path(space.STAGE, space_wildcards(pt, s, i))
+        case_path(space.STAGE, space_wildcards(pt, s, i, cfg), cfg=cfg)
         for pt in space.PARTICLE_TYPES
-        for s in config["space"]["sieves"]
-        for i in range(PRESET["replicates"])
+        for s in cfg["space"]["sieves"]
+        for i in range(preset(cfg)["replicates"])
     ]
 
 
@@ -189,6 +192,52 @@ def drop_test_cases():
         case_path(drop_test.STAGE, {"particle_type": pt})
         for pt in config["drop_test"]["particle_types"]
     ]
+
+
+# --- the cubes a study makes too: their inputs and params under a config ---------------------
+
+
+def preliminary_cube_inputs(cfg=config):
+    return {
+        "cases": unless_archived(preliminary_cases(cfg)),
+        "thesis_passed": thesis_data("appendix_e_passed"),
+        "thesis_retained": thesis_data("appendix_e_retained"),
+    }
+
+
+def preliminary_cube_params(cfg=config):
+    prelim = cfg["preliminary"]
+    return {
+        "stage": preliminary.STAGE.name,
+        "coords": preliminary.cube_coords(prelim, preset(cfg)),
+        "section": preliminary.physics(prelim),
+        "fidelity": preset(cfg)["fidelity"],
+    }
+
+
+def space_cube_inputs(cfg=config):
+    return {
+        "cases": unless_archived(space_cases(cfg)),
+        "bounding_csv": "results/tables/bounding_sphere_probabilities.csv",
+        "table21_csv": thesis_data("table21_space"),
+    }
+
+
+def space_cube_params(cfg=config):
+    return {
+        "stage": space.STAGE.name,
+        "coords": space.cube_coords(cfg["space"]),
+        "probability": PROBABILITY,
+        "section": canonical(cfg["space"]),
+        "fidelity": preset(cfg)["fidelity"],
+    }
+
+
+# stage -> (its cube rule's inputs, its params), each a function of a config
+CUBE_RULES = {
+    "preliminary": (preliminary_cube_inputs, preliminary_cube_params),
+    "space": (space_cube_inputs, space_cube_params),
+}
 
 
 def case_tables(wildcards):

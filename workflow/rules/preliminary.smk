@@ -107,18 +107,13 @@ rule preliminary_cube:
     """results/cubes/preliminary.nc: the grid's case tables beside Appendix E."""
     localrule: True
     input:
-        cases=unless_archived(preliminary_cases()),
-        thesis_passed=thesis_data("appendix_e_passed"),
-        thesis_retained=thesis_data("appendix_e_retained"),
+        unpack(lambda wc: preliminary_cube_inputs()),
     output:
         "results/cubes/preliminary.nc",
     log:
         "results/logs/preliminary/cube.log",
     params:
-        stage=preliminary.STAGE.name,
-        coords=preliminary.cube_coords(PRELIM, PRESET),
-        section=preliminary.physics(PRELIM),
-        fidelity=FIDELITY,
+        **preliminary_cube_params(),
     script:
         "../scripts/cube.py"
 

@@ -43,19 +43,13 @@ rule space_cube:
     """results/cubes/space.nc: screened % per particle type and sieve beside Table 21."""
     localrule: True
     input:
-        cases=unless_archived(lambda wc: space_cases()),
-        bounding_csv="results/tables/bounding_sphere_probabilities.csv",
-        table21_csv=thesis_data("table21_space"),
+        unpack(lambda wc: space_cube_inputs()),
     output:
         "results/cubes/space.nc",
     log:
         "results/logs/space/cube.log",
     params:
-        stage=space.STAGE.name,
-        coords=space.cube_coords(config["space"]),
-        probability=PROBABILITY,
-        section=slice_of("space"),
-        fidelity=FIDELITY,
+        **space_cube_params(),
     script:
         "../scripts/cube.py"
 

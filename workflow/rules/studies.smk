@@ -1,0 +1,129 @@
+# Studies (config/studies/<name>.yaml, sievedem.studies): named variants of the study, each
+# written beside the baseline in results/studies/<name>/ and compared with it cell by cell. A
+# study's cases are named by their input, so those it shares with the baseline (or with
+# another study) are the same folders, computed once.
+import functools
+
+from snakemake.exceptions import WorkflowError
+
+STUDY_SCHEMA = f"{workflow.basedir}/workflow/schemas/config.schema.yaml"
+STUDY_FILES = {name: f"config/studies/{name}.yaml" for name in studies.names(workflow.basedir)}
+STUDY_OUTPUTS = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
+
+
+@functools.cache
+def study_variants(name):
+    """The study's configs (one per sweep value), validated as the baseline is."""
+    try:
+        study = studies.load(name, workflow.basedir)
+        return study, studies.variants(study, config, STUDY_SCHEMA)
+    except studies.StudyError as error:
+        raise WorkflowError(str(error))
+
+
+@functools.cache
+def study_stages(name):
+    """The stages the study names, or those whose cases it changes: each gets a study cube."""
+    study, variants = study_variants(name)
+    if study.stages:
+        return list(study.stages)
+    return [
+        stage
+        for stage, (inputs, _) in CUBE_RULES.items()
+        if any(set(inputs(v.config)["cases"]) != set(inputs()["cases"]) for v in variants)
+    ]
+
+
+def study_cube_inputs(name, stage):
+    """Every variant's cases (`variant<i>`) and the tables the stage's cube reads."""
+    _, variants = study_variants(name)
+    inputs = CUBE_RULES[stage][0]
+    found = {k: v for k, v in inputs().items() if k != "cases"}
+    for i, variant in enumerate(variants):
+        found[f"variant{i}"] = inputs(variant.config)["cases"]
+    return found
+
+
+def study_selected():
+    """The studies `--config studies=a,b` names, or all of them."""
+    chosen = config.get("studies")
+    names = [n for n in str(chosen).split(",") if n] if chosen else list(STUDY_FILES)
+    unknown = [n for n in names if n not in STUDY_FILES]
+    if unknown:
+        raise WorkflowError(f"no study {', '.join(unknown)}: the studies are {list(STUDY_FILES)}")
+    return names
+
+
+rule study_cube:
+    """results/studies/<study>/cubes/<stage>.nc: the study's cases, every sweep value."""
+    localrule: True
+    input:
+        unpack(lambda wc: study_cube_inputs(wc.study, wc.stage)),
+        study=lambda wc: STUDY_FILES[wc.study],
+    output:
+        "results/studies/{study}/cubes/{stage}.nc",
+    log:
+        "results/logs/studies/{study}/{stage}_cube.log",
+    wildcard_constraints:
+        stage="|".join(CUBE_RULES),
+    params:
+        action="study_cube",
+        variants=lambda wc: [CUBE_RULES[wc.stage][1](v.config) for v in study_variants(wc.study)[1]],
+    script:
+        "../scripts/study.py"
+
+
+rule study_comparison:
+    """A study against the baseline: comparison.csv, comparison.png and summary.md."""
+    localrule: True
+    input:
+        study=lambda wc: STUDY_FILES[wc.study],
+        cubes=lambda wc: [
+            f"results/studies/{wc.study}/cubes/{s}.nc" for s in study_stages(wc.study)
+        ],
+        baselines=lambda wc: [f"results/cubes/{s}.nc" for s in study_stages(wc.study)],
+    output:
+        table="results/studies/{study}/comparison.csv",
+        figure="results/studies/{study}/comparison.png",
+        summary="results/studies/{study}/summary.md",
+    log:
+        "results/logs/studies/{study}/comparison.log",
+    params:
+        action="study_comparison",
+        stages=lambda wc: study_stages(wc.study),
+        dpi=config["figures"]["dpi"],
+        fidelity=FIDELITY,
+    script:
+        "../scripts/study.py"
+
+
+rule study_added_cost:
+    """results/studies/<study>/study_cost.csv: the cases it added, predicted beside measured."""
+    localrule: True
+    input:
+        study=lambda wc: STUDY_FILES[wc.study],
+        cubes=lambda wc: [
+            f"results/studies/{wc.study}/cubes/{s}.nc" for s in study_stages(wc.study)
+        ],
+        model="resources/cost_model.csv",
+        table10=thesis_data("table10_best_parameters"),
+    output:
+        "results/studies/{study}/study_cost.csv",
+    log:
+        "results/logs/studies/{study}/cost.log",
+    params:
+        action="study_cost",
+        variants=lambda wc: [v.config for v in study_variants(wc.study)[1]],
+        baseline=config,
+        stages=lambda wc: study_stages(wc.study),
+        root=workflow.basedir,
+        fidelity=FIDELITY,
+    script:
+        "../scripts/study.py"
+
+
+rule studies:
+    """Every study in config/studies/ (or those --config studies=a,b names)."""
+    localrule: True
+    input:
+        lambda wc: [f"results/studies/{n}/{f}" for n in study_selected() for f in STUDY_OUTPUTS],

@@ -1,0 +1,70 @@
+"""A study's rules (workflow/rules/studies.smk): its cubes, its comparison with the baseline
+and its cost, each the function the rule's params.action names."""
+
+from sievedem import io
+
+job = snakemake  # noqa: F821  (provided by Snakemake)
+
+
+def study_cube():
+    import xarray as xr
+
+    from sievedem import cube, registry, studies
+
+    stage = registry.stage(job.wildcards.stage)
+    study = studies.load(job.wildcards.study, ".")
+    others = {k: v for k, v in job.input.items() if not k.startswith("variant") and k != "study"}
+    parts = [
+        cube.stage_cube(stage, {"cases": job.input[f"variant{i}"], **others}, params)
+        for i, params in enumerate(job.params.variants)
+    ]
+    ds = parts[0]
+    if study.sweep_key:
+        import pandas as pd
+
+        index = pd.Index(list(study.sweep_values), name=study.sweep_dim)
+        ds = xr.concat(parts, dim=index, join="outer", combine_attrs="override")
+        ds[study.sweep_dim].attrs = {"long_name": f"swept config key {study.sweep_key}"}
+    ds.attrs |= studies.attrs(study)
+    cube.write(ds, job.output[0])
+
+
+def study_comparison():
+    import xarray as xr
+
+    from sievedem import study_compare, studies
+
+    study = studies.load(job.wildcards.study, ".")
+    cubes = {s: xr.load_dataset(p) for s, p in zip(job.params.stages, job.input.cubes, strict=True)}
+    bases = {s: xr.load_dataset(p) for s, p in zip(job.params.stages, job.input.baselines, strict=True)}
+    import pandas as pd
+
+    table = pd.concat(
+        [study_compare.compare(s, cubes[s], bases[s], study) for s in job.params.stages],
+        ignore_index=True,
+    )
+    io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
+    spreads = {s: study_compare.seed_spread(cubes[s], s) for s in job.params.stages}
+    with io.atomic_path(job.output.summary) as tmp:
+        tmp.write_text(study_compare.summary(study, table, spreads) + "\n")
+    with io.atomic_path(job.output.figure) as tmp:
+        study_compare.figure(study, cubes, bases, tmp, job.params.dpi)
+
+
+def study_cost():
+    import pandas as pd
+
+    from sievedem import cost, thesis
+
+    table10 = thesis.table10_parameters(job.input.table10)
+    plan = cost.added(
+        job.params.variants, job.params.baseline, table10, job.params.stages, job.params.root
+    )
+    plan["predicted_cpu_s"] = cost.price(plan, pd.read_csv(job.input.model))
+    measured = cost.measured_cases("results", table10)
+    measured = measured[measured.case.isin(set(plan.case))] if len(measured) else None
+    table = cost.stage_table(plan, measured, cores=2)
+    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
+
+
+io.script_action(job, [study_cube, study_comparison, study_cost])
