@@ -30,14 +30,15 @@ def study_cube():
 
 
 def study_comparison():
+    import pandas as pd
     import xarray as xr
 
-    from sievedem import study_compare, studies
+    from sievedem import studies, study_compare
 
     study = studies.load(job.wildcards.study, ".")
-    cubes = {s: xr.load_dataset(p) for s, p in zip(job.params.stages, job.input.cubes, strict=True)}
-    bases = {s: xr.load_dataset(p) for s, p in zip(job.params.stages, job.input.baselines, strict=True)}
-    import pandas as pd
+    stages = job.params.stages
+    cubes = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.cubes, strict=True)}
+    bases = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.baselines, strict=True)}
 
     table = pd.concat(
         [study_compare.compare(s, cubes[s], bases[s], study) for s in job.params.stages],
