@@ -151,6 +151,7 @@ space:
   particle_count: 100                                    # Section 2.5.2
   insertion_speed_m_s: 0.15                              # Section 2.5.2 (z)
   sieve_speed_m_s: 1.0                                   # Section 2.5.2 (x)
+  gravity_m_s2: 0.0                                      # Section 2.5: zero gravity (along -z)
   parameters: thesis                                     # thesis (Table 10) | calibrated
   sieves: [square, rectangular, circular, oval]          # Section 2.5.3, Table 12
   timestep_s: 1.95e-5                                    # Table 11 (as the tube case)

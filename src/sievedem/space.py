@@ -98,6 +98,7 @@ def case_params(
         "insertion_speed_m_s": float(space["insertion_speed_m_s"]),
         "extrude_m": (chamber["inlet_depth_mm"] - FACE_BELOW_INLET_MM) * 1e-3,
         "sieve_speed_m_s": float(space["sieve_speed_m_s"]),
+        "gravity_m_s2": float(space["gravity_m_s2"]),
         "dump_columns": f"{templates['_body_columns']} x y z radius",
         "fill_steps": fill,
         "impact_steps": impact - fill,

@@ -403,6 +403,7 @@ properties:
     properties:
       # optional, so that archives made before it was added still remake (from_archive)
       allow_invalid_cases: {type: boolean, default: false}
+      gravity_m_s2: {type: number, minimum: 0, default: 0.0}
       particle_count: {$ref: "#/definitions/particle_count"}
       insertion_speed_m_s: {$ref: "#/definitions/positive"}
       sieve_speed_m_s: {$ref: "#/definitions/positive"}
