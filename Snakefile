@@ -11,12 +11,16 @@ min_version("9.0")
 scheduler.coalesce_wakeups()  # one timed wake-up at a time (sievedem/scheduler.py)
 quoting.quote_script_interpreter()  # a folder whose path has a space (sievedem/quoting.py)
 
-problem = file_problem("config/config.yaml")  # named with its line, before Snakemake reads it
+# the workflow's own config (of this folder, also when it is used as a module), named with its
+# line if it does not parse, before Snakemake reads it
+ROOT = str(workflow.current_basedir)  # this workflow's folder (a module's, when used as one)
+CONFIG_FILE = os.path.relpath(os.path.join(ROOT, "config/config.yaml"))
+problem = file_problem(CONFIG_FILE)
 if problem:
     sys.exit(problem)
 
 
-configfile: "config/config.yaml"
+configfile: CONFIG_FILE
 
 
 if config.get("from_archive"):  # remake every figure and table from an archive's cubes

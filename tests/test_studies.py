@@ -123,3 +123,26 @@ def re_jobs(text):
     import re
 
     return re.findall(r"^(\w+)\s+(\d+)$", text.split("Job stats:")[1].split("\n\n")[0], re.M)
+
+
+@pytest.mark.workflow
+@pytest.mark.liggghts
+def test_the_workflow_runs_as_a_module_of_another(repo, tmp_path):
+    """Another workflow, in its own folder with its own config, uses every rule of this one
+    (`module ...: snakefile: ...; use rule * from ...`) and makes smoke targets there."""
+    import pandas as pd
+
+    config = yaml.safe_load((repo / "config/config.yaml").read_text()) | {"fidelity": "smoke"}
+    (tmp_path / "theirs.yaml").write_text(yaml.safe_dump(config))
+    (tmp_path / "Snakefile").write_text(
+        'configfile: "theirs.yaml"\n\n\nmodule sievedem:\n    snakefile:\n'
+        f'        "{repo / "Snakefile"}"\n    config:\n        config\n\n\n'
+        "use rule * from sievedem\n"
+    )
+    targets = ["results/cubes/drop_test.nc", "results/tables/theory_probabilities.csv"]
+    proc = snakemake(tmp_path, "-j2", *targets)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    table = pd.read_csv(tmp_path / targets[1])
+    assert (table.fidelity == "smoke").all()  # their config, not this workflow's
+    with xr.open_dataset(tmp_path / targets[0]) as ds:
+        assert (ds.restitution_measured > 0).all()

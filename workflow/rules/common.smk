@@ -2,6 +2,8 @@
 # reference data, shared paths, the case rules' params, and the lists of every stage's cases
 # (some wait on checkpoints: the calibration's rounds and its best pairs). A stage's rules file
 # uses only names from here and its own.
+import os
+
 from sievedem import calibration, drop_test, iron_ore, preliminary, space, studies, theory, thesis
 from sievedem import tube
 from sievedem.config import preset
@@ -30,9 +32,15 @@ def unless_archived(inputs):
     return [] if FROM_ARCHIVE else inputs
 
 
+def in_workflow(path):
+    """A file of this workflow's own folder (`ROOT`, also when it is used as a module), as a
+    path from the working folder."""
+    return os.path.relpath(os.path.join(ROOT, path))
+
+
 def thesis_data(name):
     """A transcribed thesis table (resources/thesis/, see its README)."""
-    return f"resources/thesis/{name}.csv"
+    return in_workflow(f"resources/thesis/{name}.csv")
 
 
 def reported(path, caption, category):
@@ -60,7 +68,7 @@ def short_commit():
 
 # every case folder is named by its label and the hash of its input (sievedem.plan); a case
 # rule finds its parameters from its folder's name: the baseline's, else a study's
-PLAN = Plan(config, workflow.basedir, lambda: studies.all_variants(config, workflow.basedir))
+PLAN = Plan(config, ROOT, lambda: studies.all_variants(config, ROOT))
 
 
 wildcard_constraints:

@@ -5,7 +5,7 @@ DROP_TEST_TABLE = "results/tables/virtual_drop_test.csv"
 rule drop_test_case:
     """One pellet dropped onto a steel plane in LIGGGHTS: its rebound's one-row table."""
     input:
-        template=drop_test.STAGE.template_path,
+        template=in_workflow(drop_test.STAGE.template_path),
     output:
         drop_test.STAGE.case_file(),
     log:

@@ -27,7 +27,7 @@ SWEEP_OUTPUTS = {
 rule preliminary_case:
     """One case of the grid: a LIGGGHTS sieve-box run and its one-row table."""
     input:
-        template=preliminary.STAGE.template_path,
+        template=in_workflow(preliminary.STAGE.template_path),
         box=f"{GEO}/preliminary/box.stl",
         sieve=f"{GEO}/preliminary/sieve_{{shape}}_{{sieve_config}}.stl",
         counting_plane=f"{GEO}/preliminary/counting_plane_{{sieve_config}}.stl",

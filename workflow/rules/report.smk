@@ -125,7 +125,7 @@ else:
         localrule: True
         input:
             cubes=ARCHIVED_CUBES,
-            model="resources/cost_model.csv",
+            model=in_workflow("resources/cost_model.csv"),
             table10=thesis_data("table10_best_parameters"),
         output:
             reported("results/tables/study_cost.csv", "study_cost", "7 Summary"),

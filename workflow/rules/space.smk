@@ -10,7 +10,7 @@ SPACE_OUTPUTS = [
 rule space_case:
     """One zero-g case: the plate sweeps a stream of bodies; its one-row table."""
     input:
-        template=space.STAGE.template_path,
+        template=in_workflow(space.STAGE.template_path),
         chamber=f"{GEO}/space/chamber.stl",
         insertion_face=f"{GEO}/space/insertion_face.stl",
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",

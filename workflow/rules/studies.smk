@@ -6,8 +6,8 @@ import functools
 
 from snakemake.exceptions import WorkflowError
 
-STUDY_SCHEMA = f"{workflow.basedir}/workflow/schemas/config.schema.yaml"
-STUDY_FILES = {name: f"config/studies/{name}.yaml" for name in studies.names(workflow.basedir)}
+STUDY_SCHEMA = in_workflow("workflow/schemas/config.schema.yaml")
+STUDY_FILES = {n: in_workflow(f"config/studies/{n}.yaml") for n in studies.names(ROOT)}
 STUDY_OUTPUTS = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
 
 
@@ -15,7 +15,7 @@ STUDY_OUTPUTS = ("comparison.csv", "comparison.png", "summary.md", "study_cost.c
 def study_variants(name):
     """The study's configs (one per sweep value), validated as the baseline is."""
     try:
-        study = studies.load(name, workflow.basedir)
+        study = studies.load(name, ROOT)
         return study, studies.variants(study, config, STUDY_SCHEMA)
     except studies.StudyError as error:
         raise WorkflowError(str(error))
@@ -105,7 +105,7 @@ rule study_added_cost:
         cubes=lambda wc: [
             f"results/studies/{wc.study}/cubes/{s}.nc" for s in study_stages(wc.study)
         ],
-        model="resources/cost_model.csv",
+        model=in_workflow("resources/cost_model.csv"),
         table10=thesis_data("table10_best_parameters"),
     output:
         "results/studies/{study}/study_cost.csv",
@@ -116,7 +116,7 @@ rule study_added_cost:
         variants=lambda wc: [v.config for v in study_variants(wc.study)[1]],
         baseline=config,
         stages=lambda wc: study_stages(wc.study),
-        root=workflow.basedir,
+        root=ROOT,
         fidelity=FIDELITY,
     script:
         "../scripts/study.py"

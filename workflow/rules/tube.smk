@@ -18,7 +18,7 @@ TUBE_OUTPUTS = [
 rule tube_case:
     """One vertical-tube case: its one-row table and each body's flight and impact point."""
     input:
-        template=tube.STAGE.template_path,
+        template=in_workflow(tube.STAGE.template_path),
         box=f"{GEO}/experiment/box.stl",
         deflector=f"{GEO}/experiment/deflector.stl",
         release_face=f"{GEO}/experiment/release_face.stl",

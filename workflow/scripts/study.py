@@ -12,7 +12,7 @@ def study_cube():
     from sievedem import cube, registry, studies
 
     stage = registry.stage(job.wildcards.stage)
-    study = studies.load(job.wildcards.study, ".")
+    study = studies.load_file(job.input.study)
     others = {k: v for k, v in job.input.items() if not k.startswith("variant") and k != "study"}
     parts = [
         cube.stage_cube(stage, {"cases": job.input[f"variant{i}"], **others}, params)
@@ -35,7 +35,7 @@ def study_comparison():
 
     from sievedem import studies, study_compare
 
-    study = studies.load(job.wildcards.study, ".")
+    study = studies.load_file(job.input.study)
     stages = job.params.stages
     cubes = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.cubes, strict=True)}
     bases = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.baselines, strict=True)}
