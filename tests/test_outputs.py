@@ -84,12 +84,14 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     local.parent.mkdir(parents=True)
     local.write_bytes(archived.read_bytes())
     archived = local.relative_to(elsewhere)
-    plan = snakemake(elsewhere, "-n", "--config", f"from_archive={archived}")
+    plan = snakemake(elsewhere, "-n", "all", "studies", "--config", f"from_archive={archived}")
     assert plan.returncode == 0, plan.stdout + plan.stderr
     jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", plan.stdout, re.M))
     assert "unpack_cube" in jobs and "space_figure" in jobs
     assert not set(jobs) & set(SIMULATION_RULES), jobs
-    run = snakemake(elsewhere, "-j2", "all", "docs", "--config", f"from_archive={archived}")
+    run = snakemake(
+        elsewhere, "-j2", "all", "docs", "studies", "--config", f"from_archive={archived}"
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     for figure in ("fig23_square.png", "tube_impact_points.png", "space_efficiency.png"):
         assert (elsewhere / "docs/figures" / figure).stat().st_size > 10_000, figure  # the README's
@@ -105,6 +107,11 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
         "reproduction_summary",
     ):
         name = f"results/tables/{table}.csv"
+        assert (elsewhere / name).read_bytes() == original[name], name
+    studies = {n.split("/")[2] for n in original if n.startswith("results/studies/")}
+    assert {"zero_gravity_box", "dip_30_60"} <= studies  # the shipped studies are archived
+    for study in studies:  # and their comparisons remade from their cubes
+        name = f"results/studies/{study}/comparison.csv"
         assert (elsewhere / name).read_bytes() == original[name], name
 
 

@@ -206,6 +206,13 @@ def extract(path, name: str, dest) -> None:
         Path(tmp).write_bytes(data)
 
 
+def study_names(path) -> list[str]:
+    """The studies an archive holds (results/studies/<name>/...)."""
+    return sorted(
+        {n.split("/")[2] for n in sievedem_members(path) if n.startswith("results/studies/")}
+    )
+
+
 def cube_names(path) -> list[str]:
     """The archive's cubes (results/cubes/<name>.nc)."""
     return sorted(

@@ -241,7 +241,8 @@ def space_cube_params(cfg=config):
     }
 
 
-# stage -> (its cube rule's inputs, its params), each a function of a config
+# stage -> its case tables, and (its cube rule's inputs, its params), functions of a config
+STAGE_CASES = {"preliminary": preliminary_cases, "space": space_cases}
 CUBE_RULES = {
     "preliminary": (preliminary_cube_inputs, preliminary_cube_params),
     "space": (space_cube_inputs, space_cube_params),

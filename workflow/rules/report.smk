@@ -156,6 +156,7 @@ if not FROM_ARCHIVE:
             ALL_OUTPUTS,
             REPORT_OUTPUTS,
             case_tables,
+            lambda wc: study_archive_files(),
         output:
             ARCHIVE,
         log:

@@ -29,8 +29,8 @@ def study_stages(name):
         return list(study.stages)
     return [
         stage
-        for stage, (inputs, _) in CUBE_RULES.items()
-        if any(set(inputs(v.config)["cases"]) != set(inputs()["cases"]) for v in variants)
+        for stage, cases in STAGE_CASES.items()
+        if any(set(cases(v.config)) != set(cases()) for v in variants)
     ]
 
 
@@ -52,6 +52,41 @@ def study_selected():
     if unknown:
         raise WorkflowError(f"no study {', '.join(unknown)}: the studies are {list(STUDY_FILES)}")
     return names
+
+
+def study_archive_files():
+    """What an archive keeps of every study: its file, outputs, cubes and case tables."""
+    files = []
+    for name, path in STUDY_FILES.items():
+        _, variants = study_variants(name)
+        files += [path, *(f"results/studies/{name}/{f}" for f in STUDY_OUTPUTS)]
+        for stage in study_stages(name):
+            files.append(f"results/studies/{name}/cubes/{stage}.nc")
+            files += [c for v in variants for c in STAGE_CASES[stage](v.config)]
+    return sorted(set(files))
+
+
+if FROM_ARCHIVE:
+
+    rule unpack_study_file:
+        """A study's cube or cost table from the archive named by from_archive."""
+        localrule: True
+        input:
+            FROM_ARCHIVE,
+        output:
+            "results/studies/{study}/{file}",
+        log:
+            "results/logs/studies/{study}/unpack_{file}.log",
+        wildcard_constraints:
+            study="|".join(re.escape(n) for n in archive.study_names(FROM_ARCHIVE)),
+            file=r"cubes/\w+\.nc|study_cost\.csv",
+        params:
+            action="unpack",
+        script:
+            "../scripts/report.py"
+
+    ruleorder: unpack_study_file > study_cube
+    ruleorder: unpack_study_file > study_added_cost
 
 
 rule study_cube:
@@ -83,8 +118,18 @@ rule study_comparison:
         ],
         baselines=lambda wc: [f"results/cubes/{s}.nc" for s in study_stages(wc.study)],
     output:
-        table="results/studies/{study}/comparison.csv",
-        figure="results/studies/{study}/comparison.png",
+        table=report(
+            "results/studies/{study}/comparison.csv",
+            caption="../report/study_comparison.rst",
+            category="8 Studies",
+            subcategory="{study}",
+        ),
+        figure=report(
+            "results/studies/{study}/comparison.png",
+            caption="../report/study_comparison.rst",
+            category="8 Studies",
+            subcategory="{study}",
+        ),
         summary="results/studies/{study}/summary.md",
     log:
         "results/logs/studies/{study}/comparison.log",

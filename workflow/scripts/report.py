@@ -24,7 +24,8 @@ def summary():
 def make_archive():
     from sievedem import archive
 
-    files = [f for f in job.input if f.startswith("results/") and not f.endswith(".stl")]
+    kept = ("results/", "config/studies/")
+    files = [f for f in job.input if f.startswith(kept) and not f.endswith(".stl")]
     config = {k: v for k, v in job.config.items() if k != "from_archive"}
     archive.create(job.output[0], files, config)
     io.stage_logger("archive", job.log[0]).info(
@@ -35,7 +36,7 @@ def make_archive():
 def unpack():
     from sievedem import archive
 
-    archive.extract(job.input[0], f"results/cubes/{job.wildcards.cube}.nc", job.output[0])
+    archive.extract(job.input[0], job.output[0], job.output[0])  # the member of the same name
 
 
 def study_cost():
