@@ -4,6 +4,7 @@ import subprocess
 
 import numpy as np
 import pandas as pd
+import pytest
 import xarray as xr
 
 from conftest import REPO, stale_cubes
@@ -71,3 +72,20 @@ def test_a_smoke_folder_with_cubes_of_other_code_is_refused(tmp_path):
         )
         ds.to_netcdf(cubes / name)
     assert stale_cubes(tmp_path) == {"old.nc": "0" * 40}
+
+
+@pytest.mark.workflow
+@pytest.mark.liggghts
+def test_what_the_calibration_chose_or_was_selected_on_is_fitted(smoke_run):
+    """The calibrated pairs and the tube at them (Tables 10, 18 and 22) are never evidence."""
+    import pandas as pd
+
+    summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
+    calibrated = summary[(summary.parameter_set == "calibrated") | (summary.table == "Table 10")]
+    assert len(calibrated) and (calibrated.kind == "fitted").all(), calibrated
+    at_table10 = summary[summary.table.isin(["Table 18", "Table 22"])]
+    at_table10 = at_table10[at_table10.parameter_set == "thesis"]
+    assert len(at_table10) and (at_table10.kind == "simulated").all()
+    digest = (smoke_run / "results/report/summary.md").read_text()
+    evidence = digest.split("## Checks of our inputs")[0]
+    assert "| calibrated |" not in evidence  # the headline holds no fitted row

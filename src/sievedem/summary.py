@@ -15,8 +15,9 @@ import pandas as pd
 KINDS = {
     "simulated": "a LIGGGHTS result",
     "computed": "an equation (Eq. 1-10) applied to the thesis's inputs",
-    "fitted": "a quantity our own choices (aperture pitches, the reference plate) were tuned to "
-    "meet",
+    "fitted": "a quantity our own choices were tuned to meet (aperture pitches, the reference "
+    "plate) or that our calibration chose or was selected on (the calibrated pairs, and the "
+    "tube's DEM at them: their seeds are the ones the search ranked the pairs by)",
     "by_construction": "set from the thesis's value itself (our clumps' bounding spheres)",
     "transcription": "our arithmetic on the thesis's own raw data (Tables 14-17)",
 }
@@ -77,23 +78,32 @@ SOURCES = [
         "retained_pct_ci_low",
         "retained_pct_ci_high",
     ),
-    Source(
-        "table18_tube_dem",
-        "Table 18",
-        ("particle_type", "sieve"),
-        "thesis_dem_pct",
-        "dem_passed_pct",
-        "simulated",
-        "dem_passed_pct_ci_low",
-        "dem_passed_pct_ci_high",
+    # the tube at Table 10's pairs is simulated; at the pairs our calibration selected, fitted
+    *(
+        Source(
+            "table18_tube_dem",
+            "Table 18",
+            ("particle_type", "sieve"),
+            "thesis_dem_pct",
+            "dem_passed_pct",
+            kind,
+            "dem_passed_pct_ci_low",
+            "dem_passed_pct_ci_high",
+            where=f"parameter_set == '{pairs}'",
+        )
+        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"))
     ),
-    Source(
-        "table22_experiment_vs_dem",
-        "Table 22",
-        ("particle_type", "sieve"),
-        "thesis_difference_pp",
-        "difference_pp",
-        "simulated",
+    *(
+        Source(
+            "table22_experiment_vs_dem",
+            "Table 22",
+            ("particle_type", "sieve"),
+            "thesis_difference_pp",
+            "difference_pp",
+            kind,
+            where=f"parameter_set == '{pairs}'",
+        )
+        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"))
     ),
     *(
         Source(
@@ -102,7 +112,7 @@ SOURCES = [
             ("particle_type", "method"),
             f"thesis_{p}",
             p,
-            "simulated",
+            "fitted",
         )
         for p in ("restitution", "friction")
     ),
@@ -261,7 +271,8 @@ def markdown(summary: pd.DataFrame, fidelity: str) -> str:
         "",
         *_statistics_table(
             checks,
-            "## Checks of our inputs (not evidence of reproduction: they hold by our choices)",
+            "## Checks of our inputs and fits (not evidence: they hold by our choices, or were "
+            "selected on)",
         ),
         "Differences are ours minus the thesis's, in the quantity's own unit (percentage points "
         "for percentages, mm for Table 19, seconds for Eq. 10, the coefficient itself for "
