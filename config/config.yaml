@@ -140,11 +140,13 @@ tube:
 # Calibration of restitution and friction against the tube experiment's batch drops
 # (Section 2.4.1.6, Appendix D).
 calibration:
-  method: adaptive                                       # issue: grid (reference) | adaptive
+  method: adaptive                                       # our choice: grid (reference) | adaptive
   restitution_range: [0.1, 0.9]                          # Section 2.4.1.6
   friction_range: [0.1, 0.9]                             # Section 2.4.1.6
   adaptive_keep: 1                                       # our choice: best pairs refined per round
   confirm: {pairs: 2, replicates: 3}                     # our choice: the best 2 rerun, 3 seeds pooled
+  heldout_seeds: 3                                       # our choice: fresh seeds at the selected pairs
+  region: {seeds: 1, extra_seeds: 2, uncertain_p: [0.01, 0.2]}  # our choice (config/README.md)
 
 # The zero-g space case (Section 2.5).
 space:

@@ -52,6 +52,8 @@ class Source:
     where: str | None = None  # a pandas query selecting the rows of this kind
 
 
+# the selected pairs on fresh seeds, held out of the search and the selection: evidence
+HELDOUT = ("simulated", "heldout")
 APPENDIX_E_KEY = ("shape", "sieve_config", "n_particles", "stroke_angle_deg")
 SOURCES = [
     Source(
@@ -91,7 +93,7 @@ SOURCES = [
             "dem_passed_pct_ci_high",
             where=f"parameter_set == '{pairs}'",
         )
-        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"))
+        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"), HELDOUT)
     ),
     *(
         Source(
@@ -103,7 +105,7 @@ SOURCES = [
             kind,
             where=f"parameter_set == '{pairs}'",
         )
-        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"))
+        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"), HELDOUT)
     ),
     *(
         Source(

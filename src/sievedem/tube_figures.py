@@ -17,50 +17,67 @@ TYPE_COLOURS = {
 }
 
 
-def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path) -> None:
-    """Per sieve, the simulated efficiency over restitution x friction (grey: not run), the
-    experiment's value marked on each colour bar and `method`'s best pair starred; a last panel
-    shows the objective (Eq. 7 max)."""
+def calibration_figure(
+    ds: xr.Dataset, particle_type: str, method: str, path, table10=None, region=None
+) -> None:
+    """Per sieve, the simulated efficiency over restitution x friction on one colour scale
+    (grey: not run), the experiment's value marked on the colour bar, `method`'s best pair
+    starred, Table 10's pair (`table10`, (e, mu)) as a white square and, from the region table
+    (`region`), each tested pair (filled: consistent with the experiment) and the region's edge
+    (p = 0.05); a last panel shows the objective (Eq. 7 max)."""
     sel = ds.sel(particle_type=particle_type)
     sieves = list(ds.sieve.values)
-    e, mu = ds.restitution.values, ds.friction.values
-    fig, axes = plt.subplots(1, len(sieves) + 1, figsize=(3.6 * (len(sieves) + 1), 3.6))
+    fig, axes = plt.subplots(1, len(sieves) + 1, figsize=(3.8 * (len(sieves) + 1), 3.8))
     best = sel.sel(search_method=method)
     star = (float(best.best_friction), float(best.best_restitution))
-    extent = _extent(mu, e)
-    cmap = plt.get_cmap("viridis").copy()
-    cmap.set_bad("0.85")
-    panels = [(s, sel.dem_passed_pct.sel(sieve=s).values) for s in sieves]
-    panels.append(("objective", sel.max_deviation_pct.values))
-    for ax, (name, grid) in zip(axes, panels, strict=True):
-        target = None if name == "objective" else float(sel.experiment_passed_pct.sel(sieve=name))
-        top = np.nanmax([np.nanmax(grid), target or 0.0, 1.0])  # the experiment stays on the bar
-        image = ax.imshow(
-            np.ma.masked_invalid(grid),
-            origin="lower",
-            extent=extent,
-            aspect="auto",
-            cmap=cmap if target is not None else "magma_r",
-            vmin=0.0 if target is not None else None,
-            vmax=top if target is not None else None,
-        )
+    extent = _extent(ds.friction.values, ds.restitution.values)
+    targets = [float(sel.experiment_passed_pct.sel(sieve=s)) for s in sieves]
+    grids = [sel.dem_passed_pct.sel(sieve=s).values for s in sieves]
+    top = float(np.nanmax([*(np.nanmax(g) if np.isfinite(g).any() else 0 for g in grids),
+                           *targets, 1.0]))  # fmt: skip
+    panels = [(s, g, t) for s, g, t in zip(sieves, grids, targets, strict=True)]
+    panels.append(("objective", sel.max_deviation_pct.values, None))
+    for ax, (name, grid, target) in zip(axes, panels, strict=True):
+        cmap = plt.get_cmap("viridis" if target is not None else "magma_r").copy()
+        cmap.set_bad("0.8")  # not run: the grey the title names
+        ax.set_facecolor("0.8")
+        limits = {"vmin": 0.0, "vmax": top} if target is not None else {}
+        image = ax.imshow(np.ma.masked_invalid(grid), origin="lower", extent=extent,
+                          aspect="auto", cmap=cmap, **limits)  # fmt: skip
         bar = fig.colorbar(image, ax=ax, fraction=0.046, pad=0.04)
         if target is None:
             ax.set_title("max deviation (Eq. 7), %")
         else:
             bar.ax.axhline(target, color="red", lw=3)
             ax.set_title(f"{name}: DEM passed % (exp. {target:.1f})")
-        ax.plot(*star, marker="*", color="red", ms=14, mec="white")
+        _mark_region(ax, region)
+        ax.plot(*star, marker="*", color="red", ms=14, mec="white", ls="none")
+        if table10 is not None:
+            ax.plot(table10[1], table10[0], marker="s", ms=9, mfc="none", mec="white", mew=2)
         ax.set_xlabel("friction")
         ax.set_ylabel("restitution")
     fig.suptitle(
         f"Calibration of {particle_type.replace('_', ' ')} ({method}): best e = {star[1]:g}, "
-        f"mu = {star[0]:g}, max deviation {float(best.best_max_deviation_pct):.1f}% "
-        f"(red line: experiment; grey: not run)",
+        f"mu = {star[0]:g} (red star, fitted), max deviation "
+        f"{float(best.best_max_deviation_pct):.1f}%; white square: Table 10; circles: pairs "
+        "tested for the region (filled: consistent, p > 0.05; line: its edge); grey: not run",
         fontsize=10,
     )
     fig.tight_layout()
     save(fig, path)
+
+
+def _mark_region(ax, region) -> None:
+    """The region's tested pairs (filled: consistent) and its edge, p = 0.05."""
+    if region is None or region.empty:
+        return
+    ok = region.consistent.astype(bool)
+    ax.scatter(region.friction[ok], region.restitution[ok], s=22, c="white", edgecolors="black")
+    ax.scatter(region.friction[~ok], region.restitution[~ok], s=22, facecolors="none",
+               edgecolors="white")  # fmt: skip
+    if len(region) >= 3 and ok.any() and (~ok).any():
+        ax.tricontour(region.friction, region.restitution, region.p_value, levels=[0.05],
+                      colors="white", linewidths=1.5)  # fmt: skip
 
 
 def _extent(x, y):
@@ -109,6 +126,14 @@ def _weighted_median(values, weights) -> float:
     return float(values[np.searchsorted(cumulative, cumulative[-1] / 2)])
 
 
+# a parameter set's label and colour: what its numbers are (a fit is not evidence)
+SET_STYLE = {
+    "thesis": ("ours at Table 10's pairs", "tab:orange"),
+    "calibrated": ("ours at the selected pairs (fitted)", "tab:olive"),
+    "heldout": ("ours at the selected pairs, fresh seeds", "tab:green"),
+}
+
+
 def comparison_figure(ds: xr.Dataset, path) -> None:
     """Theory, experiment (95% intervals) and DEM per sieve, one panel per particle type and
     release."""
@@ -145,22 +170,26 @@ def comparison_figure(ds: xr.Dataset, path) -> None:
                     dem - sel.dem_passed_pct_ci_low.sel(parameter_set=name),
                     sel.dem_passed_pct_ci_high.sel(parameter_set=name) - dem,
                 ]
+                label, colour = SET_STYLE.get(name, (f"ours ({name})", "tab:gray"))
                 ax.bar(
                     x - 0.4 + (2.5 + k) * width,
                     dem,
                     width,
                     yerr=err,
                     capsize=2,
-                    color=("tab:orange", "tab:green")[k % 2],
-                    label=f"DEM ({name})",
+                    color=colour,
+                    label=label,
                 )
-            ax.set_xticks(x, sieves, fontsize=8)
-            ax.set_title(f"{pt.replace('_', ' ')}, {release}", fontsize=9)
+            if release == "batch" and "thesis_dem_pct" in sel:  # Table 18: the thesis's DEM
+                ax.plot(x, sel.thesis_dem_pct, "D", color="black", ms=5, label="thesis's DEM")
+            ax.set_xticks(x, sieves, fontsize=9)
+            ax.set_title(f"{pt.replace('_', ' ')}, {release}", fontsize=10)
             if col == 0:
                 ax.set_ylabel("passed (%)")
-    axes[0, 0].legend(fontsize=7)
-    fig.suptitle("Vertical tube: theory, experiment (95% Wilson) and DEM per sieve", fontsize=10)
-    fig.tight_layout()
+    handles, labels = axes[-1, 0].get_legend_handles_labels()  # the batch row has them all
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 4), fontsize=9)
+    fig.suptitle("Vertical tube: theory, experiment (95% Wilson) and DEM per sieve", fontsize=11)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     save(fig, path)
 
 

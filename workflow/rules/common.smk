@@ -5,7 +5,8 @@
 import os
 
 from sievedem import calibration, drop_test, iron_ore, preliminary, space, studies, theory, thesis
-from sievedem import tube
+from sievedem import calibration_check, tube
+from sievedem.calibration_check import HELDOUT_REPLICATE_BASE
 from sievedem.config import preset
 from sievedem.naming import canonical
 from sievedem.plan import HASH_LENGTH, Plan
@@ -110,9 +111,9 @@ def preliminary_cases(cfg=config):
     return [case_path(preliminary.STAGE, c, cfg=cfg) for c in grid]
 
 
-def tube_cases(pairs, releases, replicates=None):
+def tube_cases(pairs, releases, replicates=None, first=0):
     """Case tables for {particle_type: (restitution, friction)} on every sieve and replicate
-    (the preset's replicates unless `replicates` says otherwise)."""
+    (the preset's replicates unless `replicates` says otherwise, numbered from `first`)."""
     return [
         case_path(
             tube.STAGE,
@@ -121,7 +122,7 @@ def tube_cases(pairs, releases, replicates=None):
         for pt, (e, mu) in pairs.items()
         for s in TUBE_SIEVES
         for r in releases
-        for i in range(replicates or PRESET["replicates"])
+        for i in range(first, first + (replicates or PRESET["replicates"]))
     ]
 
 
@@ -163,6 +164,43 @@ def calibrated_cases():
         for pt, pair in pairs.items()
         for path in tube_cases({pt: pair}, ["batch"], replicates=seeds[pt])
     ]
+
+
+def heldout_cases():
+    """Both releases at each selected pair on fresh seeds (never the search's or the
+    selection's): the held-out check of the calibration."""
+    best = checkpoints.calibration_best.get().output[0]
+    pairs = calibration.calibrated_pairs(best, CAL["method"])
+    return tube_cases(pairs, tube.RELEASES, CAL["heldout_seeds"], HELDOUT_REPLICATE_BASE)
+
+
+def region_cases(particle_type, pairs, seeds, first=0):
+    """The batch cases of `pairs` ((restitution, friction) floats) for the region."""
+    return [
+        path
+        for e, mu in pairs
+        for path in tube_cases(
+            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))},
+            ["batch"],
+            seeds,
+            first,
+        )
+    ]
+
+
+def region_first_cases(particle_type):
+    """The region's first round: the checkerboard of the grid and Table 10's pair."""
+    table10 = [tuple(float(v) for v in TABLE10[particle_type])]
+    pairs = calibration_check.region_pairs(*CAL_AXES.values(), also=table10)
+    return region_cases(particle_type, pairs, CAL["region"]["seeds"])
+
+
+def region_extra_cases(particle_type):
+    """The region's second round: more seeds at the pairs whose first verdict was uncertain."""
+    first = checkpoints.calibration_region_first.get(particle_type=particle_type).output[0]
+    pairs = calibration_check.uncertain_pairs(first, *CAL["region"]["uncertain_p"])
+    region = CAL["region"]
+    return region_cases(particle_type, pairs, region["extra_seeds"], region["seeds"])
 
 
 def space_pairs(cfg=config):

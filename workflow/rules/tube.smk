@@ -8,6 +8,8 @@ TUBE_OUTPUTS = [
     "results/tables/table22_experiment_vs_dem.csv",
     "results/cubes/calibration.nc",
     "results/tables/calibration_best.csv",
+    "results/tables/calibration_heldout.csv",
+    "results/tables/calibration_region.csv",
     *(f"results/figures/calibration_{pt}.png" for pt in CAL_TYPES),
     "results/figures/deflection_angles.png",
     "results/figures/tube_comparison.png",
@@ -149,10 +151,12 @@ checkpoint calibration_best:
 
 
 rule calibration_figure:
-    """A particle type's calibration heatmaps, from the cube."""
+    """A particle type's calibration heatmaps, from the cube, with Table 10 and the region."""
     localrule: True
     input:
-        "results/cubes/calibration.nc",
+        cube="results/cubes/calibration.nc",
+        region="results/tables/calibration_region.csv",
+        table10=thesis_data("table10_best_parameters"),
     output:
         reported(
             "results/figures/calibration_{particle_type}.png",
@@ -176,6 +180,7 @@ rule tube_cube:
     input:
         cases_thesis=unless_archived(tube_cases(TABLE10, tube.RELEASES)),
         cases_calibrated=unless_archived(lambda wc: calibrated_cases()),
+        cases_heldout=unless_archived(lambda wc: heldout_cases()),
         table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
         table18=thesis_data("table18_dem_tube"),
@@ -191,6 +196,75 @@ rule tube_cube:
         fidelity=FIDELITY,
     script:
         "../scripts/cube.py"
+
+
+rule calibration_heldout:
+    """results/tables/calibration_heldout.csv: the selected pairs on fresh seeds."""
+    localrule: True
+    input:
+        "results/cubes/tube.nc",
+    output:
+        reported(
+            "results/tables/calibration_heldout.csv",
+            "calibration_heldout",
+            "5 Vertical tube and calibration",
+        ),
+    log:
+        "results/logs/calibration/heldout.log",
+    params:
+        action="calibration_heldout",
+        seeds=CAL["heldout_seeds"],
+        fidelity=FIDELITY,
+    script:
+        "../scripts/tube.py"
+
+
+checkpoint calibration_region_first:
+    """The region's first round: every pair's verdict on its first seeds."""
+    localrule: True
+    input:
+        cases=lambda wc: region_first_cases(wc.particle_type),
+        table13=thesis_data("table13_single_drop"),
+        drops=thesis_data("table14_17_batch_drops"),
+    output:
+        "results/calibration/region/{particle_type}_first.csv",
+    log:
+        "results/logs/calibration/region_{particle_type}_first.log",
+    wildcard_constraints:
+        particle_type="|".join(tube.PARTICLE_TYPES),
+    params:
+        action="calibration_region",
+        tube=slice_of("tube"),
+        sieves=TUBE_SIEVES,
+        fidelity=FIDELITY,
+    script:
+        "../scripts/tube.py"
+
+
+rule calibration_region:
+    """results/tables/calibration_region.csv: the pairs the experiment allows, per type."""
+    localrule: True
+    input:
+        cases=lambda wc: [
+            c for pt in CAL_TYPES for c in region_first_cases(pt) + region_extra_cases(pt)
+        ],
+        table13=thesis_data("table13_single_drop"),
+        drops=thesis_data("table14_17_batch_drops"),
+    output:
+        reported(
+            "results/tables/calibration_region.csv",
+            "calibration_region",
+            "5 Vertical tube and calibration",
+        ),
+    log:
+        "results/logs/calibration/region.log",
+    params:
+        action="calibration_region",
+        tube=slice_of("tube"),
+        sieves=TUBE_SIEVES,
+        fidelity=FIDELITY,
+    script:
+        "../scripts/tube.py"
 
 
 rule tube_tables:

@@ -393,6 +393,20 @@ properties:
         properties:
           pairs: {type: integer, minimum: 0}
           replicates: {type: integer, minimum: 1}
+      heldout_seeds: {type: integer, minimum: 1, default: 3}
+      region:
+        type: object
+        additionalProperties: false
+        default: {seeds: 1, extra_seeds: 2, uncertain_p: [0.01, 0.2]}
+        required: [seeds, extra_seeds, uncertain_p]
+        properties:
+          seeds: {type: integer, minimum: 1}
+          extra_seeds: {type: integer, minimum: 0}
+          uncertain_p:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {$ref: "#/definitions/unit_interval"}
 
   space:
     type: object

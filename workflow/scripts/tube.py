@@ -62,14 +62,42 @@ def calibration_best():
 def calibration_figure():
     import json
 
+    import pandas as pd
     import xarray as xr
 
     from sievedem import plotting, tube_figures
 
     plotting.configure(job.params.figures)
-    with xr.open_dataset(job.input[0]) as ds:
+    pt = job.wildcards.particle_type
+    region = pd.read_csv(job.input.region)
+    region = region[region.particle_type == pt] if len(region) else region
+    table10 = tuple(float(v) for v in thesis.table10_parameters(job.input.table10)[pt])
+    with xr.open_dataset(job.input.cube) as ds:
         method = json.loads(ds.attrs["config_json"])["method"]
-        tube_figures.calibration_figure(ds, job.wildcards.particle_type, method, job.output[0])
+        tube_figures.calibration_figure(ds, pt, method, job.output[0], table10, region)
+
+
+def calibration_heldout():
+    import xarray as xr
+
+    from sievedem import calibration_check
+
+    with xr.open_dataset(job.input[0]) as ds:
+        table = calibration_check.heldout_table(ds, job.params.seeds)
+    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
+
+
+def calibration_region():
+    import pandas as pd
+
+    from sievedem import calibration_check
+
+    runs = pd.concat([pd.read_csv(p) for p in job.input.cases], ignore_index=True)
+    if "lost_spheres" not in runs:
+        runs["lost_spheres"] = 0
+    counts = thesis.experiment_counts(job.input.table13, job.input.drops, job.params.tube)
+    table = calibration_check.region_table(runs, counts, job.params.sieves)
+    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
 
 
 def tables():
@@ -102,6 +130,8 @@ io.script_action(
         calibration_cube,
         calibration_best,
         calibration_figure,
+        calibration_heldout,
+        calibration_region,
         tables,
         figures,
     ],
