@@ -83,7 +83,7 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
         # where today's code puts this case: its folder is named by today's input hash
         stage_of = registry.stage(stage)
         validated = validated_config(work, config)
-        wildcards = {k: wildcard(old[k].item()) for k in stage_of.wildcards}
+        wildcards = {k: wildcard(_scalar(old[k])) for k in stage_of.wildcards}
         target = Plan(validated, work).path(stage_of, wildcards)
         run_snakemake(work, target, stage_case)
         new = pd.read_csv(work / target).iloc[0]
@@ -92,6 +92,11 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
             shutil.rmtree(scratch, ignore_errors=True)
     where = work if keep or workdir else f"{work} (removed; --keep keeps it)"
     return compare(old, new, stage_case, where)
+
+
+def _scalar(value):
+    """A table cell as Python (numpy scalars have .item())."""
+    return value.item() if hasattr(value, "item") else value
 
 
 def validated_config(work: Path, config: dict) -> dict:
