@@ -43,6 +43,9 @@ def test_a_fresh_archive_verifies_and_holds_its_config(tmp_path):
     members = archive.read_members(path)  # what ran it: the packages setup.sh pins
     assert b"snakemake==" in members[archive.PIP_FREEZE]
     assert members[archive.DEB_PACKAGES].startswith(b"liggghts=3.8.0")
+    assert (
+        members[archive.PLATFORM].startswith(b"python 3.") and b"\nos " in members[archive.PLATFORM]
+    )
 
 
 def test_a_changed_byte_is_reported_by_file_name(tmp_path):

@@ -18,6 +18,7 @@ from sievedem.io import atomic_path
 MANIFEST = "MANIFEST.sha256"
 PIP_FREEZE = "environment/pip-freeze.txt"  # setup.sh installs the same from constraints.txt
 DEB_PACKAGES = "environment/debian-packages.txt"
+PLATFORM = "environment/platform.txt"  # the Python version and the operating system
 CONFIG = "config.yaml"
 # refused before it is read: an archive of the whole thesis study is 6 MB, its largest cube 2 MB
 MAX_MEMBER_BYTES = 256 * 2**20
@@ -34,8 +35,9 @@ def archive_name(fidelity: str, commit: str, date: str) -> str:
 
 
 def environment() -> dict[str, bytes]:
-    """What ran the study: the exact Python packages (`pip freeze`) and the Debian packages of
-    LIGGGHTS (`dpkg-query`), as archive members."""
+    """What ran the study: the exact Python packages (`pip freeze`), the Debian packages of
+    LIGGGHTS (`dpkg-query`), and the Python version and the operating system, as members."""
+    import platform
     import subprocess
     import sys
 
@@ -50,7 +52,24 @@ def environment() -> dict[str, bytes]:
         DEB_PACKAGES: output(
             ["dpkg-query", "-W", "-f", "${Package}=${Version}\n", "liggghts", "liggghts-doc"]
         ),
+        PLATFORM: (
+            f"python {platform.python_version()} ({sys.executable})\n"
+            f"platform {platform.platform()}\n{_os_release()}"
+        ).encode(),
     }
+
+
+def _os_release() -> str:
+    """The distribution's name and version (/etc/os-release), or a note that there is none."""
+    try:
+        fields = dict(
+            line.split("=", 1)
+            for line in Path("/etc/os-release").read_text().splitlines()
+            if "=" in line
+        )
+    except OSError:
+        return "os unknown\n"
+    return f"os {fields.get('PRETTY_NAME', '?').strip(chr(34))}\n"
 
 
 def create(path, files, config: dict, root=".") -> None:
