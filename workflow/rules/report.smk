@@ -137,7 +137,7 @@ else:
                 {
                     k: v
                     for k, v in config.items()
-                    if k not in ("figures", "theory", "case_runtime_min", "from_archive")
+                    if k not in ("figures", "theory", "case_runtime_min", "from_archive", "studies")
                 }
             ),
         script:

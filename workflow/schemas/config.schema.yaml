@@ -142,6 +142,9 @@ properties:
   from_archive:
     description: remake figures, tables and the report from this archive's cubes
     type: string
+  studies:
+    description: the studies the target `studies` makes (names in config/studies/, comma-separated)
+    type: string
   fidelity:
     description: cost preset
     type: string
