@@ -1,6 +1,7 @@
 """The LIGGGHTS runner: templates, real runs, and every way a run can fail."""
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -271,7 +272,10 @@ def test_the_input_checksum_covers_every_file_the_script_reads(tmp_path):
 
 def test_a_case_runs_as_an_isolated_mpi_singleton(tmp_path, monkeypatch):
     """OpenMPI's default singleton start spawns an `orted` daemon beside every case (0.3 s of
-    its start); the runner's environment starts none, and a user's own OMPI_MCA_* still win."""
+    its start); the runner's environment starts none, and a user's own OMPI_MCA_* still win.
+    Every run keeps OpenMPI's session folder in a temporary folder of its own, removed after
+    it: every singleton uses the same jf.0/1 under the shared /tmp/ompi.<host>.<uid>, where one
+    ending removed it while another was starting in it."""
     import contextlib
     import threading
     import time
@@ -288,12 +292,17 @@ def test_a_case_runs_as_an_isolated_mpi_singleton(tmp_path, monkeypatch):
         kwargs=dict(outputs=["final.dump"], stdout_log=tmp_path / "run.log", expected_bodies=2),
     )
     run.start()
+    sessions = set()
     while run.is_alive():
         for child in psutil.Process().children(recursive=True):
-            with contextlib.suppress(psutil.NoSuchProcess):  # it may end while we look
-                seen.add(child.name())
+            with contextlib.suppress(psutil.NoSuchProcess, psutil.AccessDenied):
+                seen.add(child.name())  # it may end while we look
+                if child.name() == "liggghts":
+                    sessions.add(child.environ().get("OMPI_MCA_orte_tmpdir_base"))
         time.sleep(0.05)
     assert "liggghts" in seen and "orted" not in seen
+    (session,) = sessions
+    assert session and "sievedem-mpi-" in session and not Path(session).exists()
 
 
 def dump_frame(step, rows):

@@ -14,6 +14,7 @@ import re
 import resource
 import shutil
 import subprocess
+import tempfile
 import time
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -211,15 +212,16 @@ def _launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, f
     start, cpu_start = time.perf_counter(), children_cpu_s()
     try:
         # errors="replace": this build prints stray non-UTF-8 bytes after some errors
-        proc = subprocess.run(
-            cmd,
-            cwd=work,
-            capture_output=True,
-            text=True,
-            errors="replace",
-            env=_serial_env(),
-            timeout=timeout_s,
-        )
+        with tempfile.TemporaryDirectory(prefix="sievedem-mpi-") as session:
+            proc = subprocess.run(
+                cmd,
+                cwd=work,
+                capture_output=True,
+                text=True,
+                errors="replace",
+                env=_serial_env(session),
+                timeout=timeout_s,
+            )
     except FileNotFoundError as exc:
         raise LiggghtsError(f"case {case}: cannot start LIGGGHTS ({exc}); run ./setup.sh") from exc
     except subprocess.TimeoutExpired as exc:
@@ -414,9 +416,14 @@ def start_problem(executable: str = "liggghts", timeout_s: float = 30) -> str | 
     return None
 
 
-def _serial_env() -> dict:
+def _serial_env(session: str | None = None) -> dict:
     """The environment without SLURM's and PMI's variables: Debian's LIGGGHTS is linked with
     OpenMPI, which inside a SLURM job step tries to join it and fails ("OPAL ERROR:
-    Unreachable"); without them it runs as the serial singleton every case is."""
+    Unreachable"); without them it runs as the serial singleton every case is. With `session`,
+    OpenMPI keeps its session folder there, one of its own per run: in the shared
+    /tmp/ompi.<host>.<uid>, a singleton that ended removed the folder another was starting in
+    ("A call to mkdir was unable to create the desired directory", seen with three workflows
+    at once)."""
     env = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "PMI_", "PMIX_"))}
-    return {**SINGLETON_MPI_ENV, **env}
+    own = {"OMPI_MCA_orte_tmpdir_base": session} if session else {}
+    return {**SINGLETON_MPI_ENV, **own, **env}
