@@ -188,7 +188,8 @@ def test_every_summary_row_says_what_kind_of_number_it_is(smoke_run):
     assert set(summary.kind[summary.table.str.startswith("Appendix E")]) == {"simulated"}
     assert {"Section 2.3.5 (Eq. 2-5)", "Eq. 10"} <= set(summary.table[summary.kind == "computed"])
     for table in ("Table 18", "Table 22"):  # each parameter set its own rows
-        assert set(summary.parameter_set[summary.table == table]) == {"thesis", "calibrated"}
+        sets = set(summary.parameter_set[summary.table == table])
+        assert sets == {"thesis", "calibrated", "heldout"}
     digest = (smoke_run / "results/report/summary.md").read_text()
     evidence, checks = digest.split("## Checks of our inputs")
     assert "| Appendix E (passed) |" in evidence and "| Table 19 |" in checks

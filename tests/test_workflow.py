@@ -255,8 +255,8 @@ def test_tube_cube_and_tables(smoke_run):
         )
         assert ds.experiment_passed_pct.notnull().all() and ds.theory_pct.notnull().all()
     t22 = table(smoke_run, "table22_experiment_vs_dem.csv")
-    assert len(t22) == 16 * 2 and {"deviation_pct", "thesis_dem_pct"} <= set(t22)
-    assert set(t22.parameter_set) == {"thesis", "calibrated"}
+    assert len(t22) == 16 * 3 and {"deviation_pct", "thesis_dem_pct"} <= set(t22)
+    assert set(t22.parameter_set) == {"thesis", "calibrated", "heldout"}
 
 
 def test_calibration_searches_and_best_pairs(smoke_run):

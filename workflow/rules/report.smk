@@ -55,6 +55,21 @@ if FROM_ARCHIVE:
         script:
             "../scripts/report.py"
 
+    rule unpack_table:
+        """A table made from case tables, not from a cube, taken from the archive."""
+        localrule: True
+        input:
+            FROM_ARCHIVE,
+        output:
+            "results/tables/calibration_region.csv",
+        log:
+            "results/logs/report/unpack_calibration_region.log",
+        params:
+            action="unpack",
+        script:
+            "../scripts/report.py"
+
+    ruleorder: unpack_table > calibration_region
     ruleorder: unpack_cube > drop_test_cube
     ruleorder: unpack_cube > preliminary_cube
     ruleorder: unpack_cube > preliminary_snapshot
@@ -137,7 +152,8 @@ else:
                 {
                     k: v
                     for k, v in config.items()
-                    if k not in ("figures", "theory", "case_runtime_min", "from_archive", "studies")
+                    if k
+                    not in ("figures", "theory", "case_runtime_min", "from_archive", "studies")
                 }
             ),
         script:

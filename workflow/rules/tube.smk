@@ -245,9 +245,11 @@ rule calibration_region:
     """results/tables/calibration_region.csv: the pairs the experiment allows, per type."""
     localrule: True
     input:
-        cases=lambda wc: [
-            c for pt in CAL_TYPES for c in region_first_cases(pt) + region_extra_cases(pt)
-        ],
+        cases=unless_archived(
+            lambda wc: [
+                c for pt in CAL_TYPES for c in region_first_cases(pt) + region_extra_cases(pt)
+            ]
+        ),
         table13=thesis_data("table13_single_drop"),
         drops=thesis_data("table14_17_batch_drops"),
     output:
