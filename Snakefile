@@ -40,6 +40,13 @@ except ConfigError as error:
 
 
 include: "workflow/rules/common.smk"
+
+
+# every case folder's input hash (sievedem.plan)
+wildcard_constraints:
+    case_hash=f"[0-9a-f]{{{HASH_LENGTH}}}",
+
+
 include: "workflow/rules/theory.smk"
 include: "workflow/rules/geometry.smk"
 include: "workflow/rules/preliminary.smk"

@@ -2,6 +2,7 @@
 # reference data, shared paths, the case rules' params, and the lists of every stage's cases
 # (some wait on checkpoints: the calibration's rounds and its best pairs). A stage's rules file
 # uses only names from here and its own.
+import functools
 import os
 
 from sievedem import calibration, drop_test, iron_ore, preliminary, space, studies, theory, thesis
@@ -68,12 +69,8 @@ def short_commit():
 
 
 # every case folder is named by its label and the hash of its input (sievedem.plan); a case
-# rule finds its parameters from its folder's name: the baseline's, else a study's
+# rule finds its parameters from its folder's name (the baseline's, else a study's)
 PLAN = Plan(config, ROOT, lambda: studies.all_variants(config, ROOT))
-
-
-wildcard_constraints:
-    case_hash=f"[0-9a-f]{{{HASH_LENGTH}}}",
 
 
 def case_path(stage, wildcards, file=None, cfg=None):
@@ -295,3 +292,65 @@ def case_tables(wildcards):
         for pt in CAL_TYPES:
             tables += calibration_cases(method, pt, CAL_ROUNDS[method])
     return sorted(set(tables))
+
+
+# --- studies (config/studies/, workflow/rules/studies.smk) -------------------------------------
+
+STUDY_SCHEMA = in_workflow("workflow/schemas/config.schema.yaml")
+STUDY_FILES = {n: in_workflow(f"config/studies/{n}.yaml") for n in studies.names(ROOT)}
+STUDY_OUTPUTS = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
+
+
+@functools.cache
+def study_variants(name):
+    """The study's configs (one per sweep value), validated as the baseline is."""
+    try:
+        study = studies.load(name, ROOT)
+        return study, studies.variants(study, config, STUDY_SCHEMA)
+    except studies.StudyError as error:
+        raise WorkflowError(str(error))
+
+
+@functools.cache
+def study_stages(name):
+    """The stages the study names, or those whose cases it changes: each gets a study cube."""
+    study, variants = study_variants(name)
+    if study.stages:
+        return list(study.stages)
+    return [
+        stage
+        for stage, cases in STAGE_CASES.items()
+        if any(set(cases(v.config)) != set(cases()) for v in variants)
+    ]
+
+
+def study_cube_inputs(name, stage):
+    """Every variant's cases (`variant<i>`) and the tables the stage's cube reads."""
+    _, variants = study_variants(name)
+    inputs = CUBE_RULES[stage][0]
+    found = {k: v for k, v in inputs().items() if k != "cases"}
+    for i, variant in enumerate(variants):
+        found[f"variant{i}"] = inputs(variant.config)["cases"]
+    return found
+
+
+def study_selected():
+    """The studies `--config studies=a,b` names, or all of them."""
+    chosen = config.get("studies")
+    names = [n for n in str(chosen).split(",") if n] if chosen else list(STUDY_FILES)
+    unknown = [n for n in names if n not in STUDY_FILES]
+    if unknown:
+        raise WorkflowError(f"no study {', '.join(unknown)}: the studies are {list(STUDY_FILES)}")
+    return names
+
+
+def study_archive_files():
+    """What an archive keeps of every study: its file, outputs, cubes and case tables."""
+    files = []
+    for name, path in STUDY_FILES.items():
+        _, variants = study_variants(name)
+        files += [path, *(f"results/studies/{name}/{f}" for f in STUDY_OUTPUTS)]
+        for stage in study_stages(name):
+            files.append(f"results/studies/{name}/cubes/{stage}.nc")
+            files += [c for v in variants for c in STAGE_CASES[stage](v.config)]
+    return sorted(set(files))
