@@ -52,8 +52,9 @@ class Source:
     where: str | None = None  # a pandas query selecting the rows of this kind
 
 
-# the selected pairs on fresh seeds, held out of the search and the selection: evidence
-HELDOUT = ("simulated", "heldout")
+# (kind, parameter set): at Table 10's pairs; at the selected ones on the seeds they were
+# selected on; at the selected ones on fresh seeds, held out of the search and the selection
+PARAMETER_SETS = (("simulated", "thesis"), ("fitted", "calibrated"), ("simulated", "heldout"))
 APPENDIX_E_KEY = ("shape", "sieve_config", "n_particles", "stroke_angle_deg")
 SOURCES = [
     Source(
@@ -82,30 +83,30 @@ SOURCES = [
     ),
     # the tube at Table 10's pairs is simulated; at the pairs our calibration selected, fitted
     *(
-        Source(
-            "table18_tube_dem",
-            "Table 18",
-            ("particle_type", "sieve"),
-            "thesis_dem_pct",
-            "dem_passed_pct",
-            kind,
-            "dem_passed_pct_ci_low",
-            "dem_passed_pct_ci_high",
-            where=f"parameter_set == '{pairs}'",
-        )
-        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"), HELDOUT)
-    ),
-    *(
-        Source(
-            "table22_experiment_vs_dem",
-            "Table 22",
-            ("particle_type", "sieve"),
-            "thesis_difference_pp",
-            "difference_pp",
-            kind,
-            where=f"parameter_set == '{pairs}'",
-        )
-        for kind, pairs in (("simulated", "thesis"), ("fitted", "calibrated"), HELDOUT)
+        Source(*columns, kind, *interval, where=f"parameter_set == '{pairs}'")
+        for columns, interval in (
+            (
+                (
+                    "table18_tube_dem",
+                    "Table 18",
+                    ("particle_type", "sieve"),
+                    "thesis_dem_pct",
+                    "dem_passed_pct",
+                ),
+                ("dem_passed_pct_ci_low", "dem_passed_pct_ci_high"),
+            ),
+            (
+                (
+                    "table22_experiment_vs_dem",
+                    "Table 22",
+                    ("particle_type", "sieve"),
+                    "thesis_difference_pp",
+                    "difference_pp",
+                ),
+                (None, None),
+            ),
+        )  # fmt: skip
+        for kind, pairs in PARAMETER_SETS
     ),
     *(
         Source(
