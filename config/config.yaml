@@ -104,6 +104,11 @@ preliminary:
   neighbor_skin_mm: 2.0                                  # our choice: the fastest of 1, 2, 4, 6 mm (liggghts-facts)
   contact_interval_s: 2.5e-4                             # our choice: particles near the sieve sampled
   frame: box                                             # our choice: box (inertial force) | lab (moving meshes)
+  # Readings of the thesis's words, each tested by a study (docs/why-we-differ.md):
+  insertion_window_s: 0.0                                # Section 2.2: 0 all at once | > 0 a stream over s
+  counting_plane_frame: box                              # Section 2.2: box (moves with it) | lab (height fixed)
+  stroke_axis_amplitude_mm: null                         # Section 2.2.1: null (28.3 along the stroke) | 20 per axis
+  retained_count: plane                                  # Section 2.2: plane | below_sieve (the "manual count")
   allow_invalid_cases: false                             # oversize below / lost particles fail
   max_lost_pct: 1.0                                      # our choice: pinched through a wall, counted
   max_oversize_below_pct: 1.0                            # our choice: squeezed through a slot, counted

@@ -353,3 +353,15 @@ def test_liggghts_that_cannot_start_is_one_line_saying_to_run_setup(tmp_path):
     assert liggghts.start_problem(str(fake)) == (
         f"{fake} does not answer as LIGGGHTS (exit 3): run ./setup.sh"
     )
+
+
+def test_bodies_inserted_by_several_fixes_are_summed_each_at_its_last_total():
+    log = (
+        "INFO: Particle insertion feed0: inserted 6 particle templates (mass 1e-3) at step 1\n"
+        " - a total of 6 particle templates (mass 1e-3) inserted so far.\n"
+        "INFO: Particle insertion feed1: inserted 5 particle templates (mass 1e-3) at step 9\n"
+        " - a total of 5 particle templates (mass 1e-3) inserted so far.\n"
+        "INFO: Particle insertion feed1: inserted 4 particle templates (mass 1e-3) at step 10\n"
+        " - a total of 9 particle templates (mass 1e-3) inserted so far.\n"
+    )
+    assert liggghts.inserted_bodies(log, [0, 15], None) == 15

@@ -41,9 +41,10 @@ def wildcards(shape="rectangular", sieve_config="flat", n="200", angle="90", rep
     }
 
 
-def params(config, preset_name="thesis", frame="box", **kw):
+def params(config, preset_name="thesis", frame="box", prelim=None, **kw):
+    """One case's template parameters; `prelim` overrides preliminary keys (unvalidated)."""
     preset = dict(config["presets"][preset_name], fidelity=preset_name)
-    prelim = dict(config["preliminary"], frame=frame)
+    prelim = dict(config["preliminary"], frame=frame) | (prelim or {})
     return preliminary.case_params(
         prelim, config["materials"], box(config), preset, wildcards(**kw)
     )
@@ -106,9 +107,9 @@ def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, 
     assert [float(v) for v in direction.groups()] == pytest.approx([0.5**0.5, 0.0, 0.5**0.5])
     assert "fix gravity all gravity" in script
     # the box starts at full speed A w: in its frame the particles start with minus that
-    lab = params(config, angle="45", frame="lab")["insertion_velocity_m_s"]
+    lab = feed_velocity(params(config, angle="45", frame="lab")["feed"])
     speed = 0.0283 / math.sqrt(2) * w
-    assert p["insertion_velocity_m_s"] == pytest.approx(
+    assert feed_velocity(p["feed"]) == pytest.approx(
         [lab[0] - speed, lab[1], lab[2] - speed], abs=1e-4
     )
     assert preliminary.box_offset(p, 0.37) == [0.0, 0.0, 0.0]
@@ -140,7 +141,7 @@ def test_in_the_box_frame_a_free_sphere_moves_as_seen_from_the_stroking_box(tmp_
             "set atom 1 diameter 0.002 density 2500",
             f"velocity all set {v0[0]} {v0[1]} {v0[2]} units box",
             "fix integrate all nve/sphere",
-            preliminary.stroke_motion("box", amplitude, period),
+            preliminary.stroke_motion("box", amplitude, period, lab_plane=False),
             "variable x equal x[1]",
             "variable z equal z[1]",
             "thermo_style custom step atoms v_x v_z",
@@ -155,6 +156,11 @@ def test_in_the_box_frame_a_free_sphere_moves_as_seen_from_the_stroking_box(tmp_
     expected = v_lab * t - amplitude * math.sin(w * t)
     assert [last["x"], last["z"]] == pytest.approx([expected[0], expected[2]], abs=2e-6)
     assert abs(expected[0] - v_lab[0] * t) > 0.01  # the stroke's part is what is checked
+
+
+def feed_velocity(feed: str) -> list[float]:
+    """The velocity of a rendered feed's (first) insertion command."""
+    return [float(v) for v in re.search(r"vel constant (\S+) (\S+) (\S+)", feed).groups()]
 
 
 def test_the_insertion_sweep_pools_the_first_stroke_share_and_marks_the_choice(config, tmp_path):
@@ -227,10 +233,13 @@ def test_an_oversize_particle_below_the_sieve_invalidates_the_case(config):
     preliminary.check("preliminary/x", s, allow_invalid=False, max_oversize_below=1)  # squeezed
 
 
-def real_case(repo, config, tmp_path, geometry_files, preset="smoke", extra=None, **kw):
-    """One real case; `extra` overrides template parameters (past the config's validation)."""
+def real_case(
+    repo, config, tmp_path, geometry_files, preset="smoke", extra=None, prelim=None, **kw
+):
+    """One real case; `extra` overrides template parameters and `prelim` preliminary config keys
+    (both past the config's validation)."""
     wc = wildcards(**kw)
-    p = params(config, preset, **{k: v for k, v in kw.items()}) | (extra or {})
+    p = params(config, preset, prelim=prelim, **kw) | (extra or {})
     meshes = geometry_files(wc["shape"], wc["sieve_config"])
     name = preliminary.STAGE.case_name(**wc)
     out = tmp_path / f"{name}.csv"
@@ -308,7 +317,7 @@ def test_a_nan_insertion_velocity_fails_the_case_by_name(repo, config, tmp_path,
             config,
             tmp_path,
             geometry_files,
-            extra={"insertion_velocity_m_s": [0, 0, math.nan]},
+            prelim={"insertion_velocity_m_s": [0, 0, math.nan]},
         )
     assert re.search(r"(thermo \w+|: \w+) = -?nan at step \d+", str(err.value)), str(err.value)
     assert not list(tmp_path.glob("*.csv")) and not list(tmp_path.glob("*/*.dump"))
@@ -449,3 +458,54 @@ def test_a_hand_edited_case_table_or_script_is_refused_by_name(
     script.write_text(script.read_text().replace("run ", "run  "))
     with pytest.raises(CaseTableError, match="script_sha256 .* not the SHA-256 of its in.liggghts"):
         check_case(preliminary.STAGE, table)
+
+
+@pytest.mark.liggghts
+def test_the_readings_stream_lab_plane_and_manual_count_run_and_add_up(
+    repo, config, tmp_path, geometry_files
+):
+    """The thesis's other readings (docs/why-we-differ.md), in one real case at 90 deg: a
+    streamed insertion puts every particle in, a counting plane fixed in the lab height still
+    counts each particle once, and the manual count (below the sieve's plane) keeps at least
+    what the plane's count keeps: it holds those in the apertures too."""
+    readings = {
+        "insertion_window_s": 0.01,
+        "counting_plane_frame": "lab",
+        "retained_count": "below_sieve",
+    }
+    row, p = real_case(
+        repo, config, tmp_path / "read", geometry_files, preset="demo", n="200", prelim=readings
+    )
+    assert p["feed"].count("insert/rate/region") == preliminary.STREAM_BATCHES
+    assert p["counting_plane_shift_m"] == pytest.approx(-0.0283)  # never above the sieve
+    assert (
+        "fix move_cplane all move/mesh mesh cplane wiggle amplitude 0.0 0.0 -0.0283"
+        in (p["stroke_motion"])
+    )
+    assert row["n_inserted"] == p["n_particles"] == 48 and row["lost_count"] == 0
+    assert 0 < row["passed_count"] <= row["undersize_fed"]
+    assert sum(json.loads(row["passed_count_by_stroke"])) == row["passed_count"]
+    base, _ = real_case(repo, config, tmp_path / "base", geometry_files, preset="demo", n="200")
+    again, _ = real_case(
+        repo,
+        config,
+        tmp_path / "again",
+        geometry_files,
+        preset="demo",
+        n="200",
+        prelim={"retained_count": "below_sieve"},
+    )
+    assert again["passed_count"] == base["passed_count"]  # the count alone changes nothing else
+    assert again["retained_count"] >= base["retained_count"]
+
+
+def test_the_stroke_read_per_axis_is_20_mm_along_each_axis_it_uses(config):
+    """Section 2.2.1's "28.3 mm (20 mm in the x- and y-directions)" read per axis: the larger
+    component is 20 mm, so 20 mm at 0 and 90 deg and 28.3 mm at 45 deg."""
+    per_axis = {"stroke_axis_amplitude_mm": 20.0}
+    lengths = {
+        a: math.hypot(*params(config, angle=a, prelim=per_axis)["_amplitude_m"])
+        for a in ("0", "45", "90")
+    }
+    assert lengths == pytest.approx({"0": 0.020, "45": 0.02828, "90": 0.020}, abs=1e-5)
+    assert math.hypot(*params(config, angle="0")["_amplitude_m"]) == pytest.approx(0.0283)

@@ -104,6 +104,27 @@ def test_a_tiny_space_case_adds_up(cfg, tmp_path, repo, monkeypatch):
     assert row["stray_count"] == 0  # every body either went through or was swept along
     assert row["screened_count"] + row["counted"] == row["n_inserted"]
     assert 0 < row["screened_count"] < row["n_inserted"]  # some pellets pass the slots, not all
+    # the thesis's count (inserted less counted) is ours when no body strays
+    assert row["screened_by_difference_count"] == row["screened_count"]
+    assert 0 <= row["spinning_count"] <= row["n_inserted"]
+    assert 0 <= row["approach_angle_median_deg"] <= 90
+    assert 0 < row["impact_height_median_mm"] < 200
+
+
+def test_a_clumps_spin_is_fitted_from_its_spheres_velocities():
+    """A rigid clump moving at V and turning at w: every sphere moves at V + w x r."""
+    rng = np.random.default_rng(3)
+    r = rng.normal(size=(5, 3)) * 1e-3
+    velocity, spin = np.array([0.2, 0.0, 0.15]), np.array([3.0, -40.0, 12.0])
+    v = velocity + np.cross(spin, r - r.mean(axis=0))
+    clump = pd.DataFrame(np.hstack([r, v]), columns=["x", "y", "z", "vx", "vy", "vz"])
+    clump = clump.assign(mol=7, omegax=0.0, omegay=0.0, omegaz=0.0)  # spheres' own: not used
+    centres, velocities, spins = space.body_motion(clump)
+    assert velocities[0] == pytest.approx(velocity) and spins[0] == pytest.approx(spin)
+    state = space.impact_state(clump, {"sieve_speed_m_s": 1.0, "_planes": {"floor_z_m": -0.1}})
+    assert state["spinning_count"] == 1 and state["spin_median_rad_s"] == pytest.approx(42.0, 0.01)
+    # relative to the plate (1 m/s along x): (-0.8, 0, 0.15), 79.4 deg from the plate's face
+    assert state["approach_angle_median_deg"] == pytest.approx(79.38, abs=0.01)
 
 
 def test_bodies_are_sorted_by_where_they_end():

@@ -50,6 +50,11 @@ def _allowed(error: jsonschema.ValidationError) -> str:
 
 def format_error(error: jsonschema.ValidationError) -> str:
     """One line: the key, the bad value and what is allowed."""
+    if error.validator == "anyOf" and error.context:  # the alternative of the value's own type
+        relevant = [e for e in error.context if e.validator != "type"] or list(error.context)
+        from jsonschema.exceptions import best_match
+
+        return format_error(best_match(relevant))
     path = list(error.absolute_path)
     if error.validator == "additionalProperties":
         known = sorted(error.schema.get("properties", {}))

@@ -283,15 +283,17 @@ def _keep(case, work: Path, case_dir: Path, outputs) -> None:
 
 
 # fix insert/*'s running total, printed after each insertion
-INSERTED_TOTAL = re.compile(r"a total of (\d+) particle templates")
+INSERTED_TOTAL = re.compile(
+    r"Particle insertion (\S+): inserted \d+ .*\n - a total of (\d+) particle templates"
+)
 
 
 def inserted_bodies(log_text: str, atoms: list[int], spheres_per_body: int | None) -> int:
-    """Bodies a run inserted: LIGGGHTS's last running total, or the spheres at the start of a
-    run that inserts none (`create_atoms`)."""
-    totals = INSERTED_TOTAL.findall(log_text)
+    """Bodies a run inserted: the sum over its insertion fixes of each one's last running total,
+    or the spheres at the start of a run that inserts none (`create_atoms`)."""
+    totals = dict(INSERTED_TOTAL.findall(log_text))  # fix ID -> its last total
     if totals:
-        return int(totals[-1])
+        return sum(int(n) for n in totals.values())
     return atoms[0] // (spheres_per_body or 1) if atoms else 0
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from sievedem import dumps
 from sievedem.naming import wildcard
-from sievedem.seeds import SIEVE_BOX_SEED_BASE, replicate_seeds
+from sievedem.seeds import SIEVE_BOX_SEED_BASE, prime_seeds, replicate_seeds
 from sievedem.stages import Coord, CubeSpec, Stage, Var, share_check, sum_check
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
@@ -27,6 +27,8 @@ CONTACT_TOLERANCE_M = 0.001  # a particle within 1 mm of the sieve's top touches
 LEFT_MARGIN_M = 0.002  # its bottom this far above the sieve's top: the interaction is over
 WALL_CLEARANCE_M = 0.005  # the domain reaches this far beyond the box at the stroke's extremes
 FEED_CLEARANCE_M = 0.001  # the feed region's floor: this far above the sieve, plus a radius
+STREAM_BATCHES = 8  # a streamed insertion enters in this many batches over its window
+STREAM_SLAB_DIAMETERS = 3  # the stream's slab under the lid: this many largest diameters deep
 SLAB_MARGIN_M = 0.001  # the contact dump's slab reaches this much above the contact zone...
 SLAB_BELOW_M = 0.002  # ...and this much below the counting plane
 
@@ -75,9 +77,7 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
     `box`: size_mm (the sieve box), counting_z_mm (its counting plane for this sieve
     configuration) and cut_size_mm (the sieve's).
     """
-    angle = math.radians(float(wildcards["stroke_angle_deg"]))
-    amplitude = prelim["stroke_amplitude_mm"] * 1e-3
-    stroke = np.array([math.cos(angle), 0.0, math.sin(angle)]) * amplitude
+    stroke = stroke_vector_m(prelim, float(wildcards["stroke_angle_deg"]))
     half = np.asarray(box["size_mm"]) / 2 * 1e-3
     reach = half + np.abs(stroke) + WALL_CLEARANCE_M
     diameters = np.asarray(prelim["particle_diameters_mm"]) * 1e-3
@@ -85,6 +85,7 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
     period = 1.0 / prelim["frequency_hz"]
     n_steps = int(round(simulated_time(prelim, preset) / prelim["timestep_s"]))
     n_inserted = inserted_count(int(wildcards["n_particles"]), len(diameters), preset)
+    lab_plane = prelim.get("counting_plane_frame", "box") == "lab"
     return {
         "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],
         "skin_m": prelim["neighbor_skin_mm"] * 1e-3,
@@ -94,14 +95,16 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
             for key in ("poisson_ratio", "restitution", "friction", "timestep_s", "gravity_m_s2")
         },
         **feed_params(prelim, diameters, half, seeds),
-        "insertion_velocity_m_s": entry_velocity(prelim, stroke, period),
         "n_particles": n_inserted,
-        "stroke_motion": stroke_motion(prelim["frame"], stroke, period),
+        "feed": feed_commands(prelim, stroke, period, seeds[-1], n_inserted, half, diameters),
+        "counting_plane_shift_m": -abs(float(stroke[2])) if lab_plane else 0.0,
+        "stroke_motion": stroke_motion(prelim["frame"], stroke, period, lab_plane),
         "thermo_every": max(1, n_steps // 100),
         **contact_slab(prelim, box, diameters, stroke),
         "n_steps": n_steps,
         # not in the template: what the parser needs to know
         "_counting_z_m": box["counting_z_mm"] * 1e-3,
+        "_retained_count": prelim.get("retained_count", "plane"),
         "_cut_size_m": box["cut_size_mm"] * 1e-3,
         "_strokes": stroke_count(prelim, preset),
         "_diameters_m": diameters.tolist(),
@@ -137,17 +140,63 @@ def feed_params(prelim: dict, diameters: np.ndarray, half: np.ndarray, seeds: li
             r_max + FEED_CLEARANCE_M,
             half[2] - r_max,
         ],
-        "seed_insertion": seeds[-1],
     }
 
 
-def entry_velocity(prelim: dict, stroke: np.ndarray, period_s: float) -> list[float]:
-    """The particles' velocity as they enter, in the simulation's frame: in the box's frame the
-    box starts at rest, so the lab velocity less the box's at t = 0 (the wiggle A sin(w t)
-    starts at full speed A w)."""
+def stroke_vector_m(prelim: dict, angle_deg: float) -> np.ndarray:
+    """The stroke's amplitude vector A (m) along (cos a, 0, sin a): `stroke_amplitude_mm` long at
+    every angle, or, with `stroke_axis_amplitude_mm`, as long as makes its larger component that
+    (Section 2.2.1's "28.3 mm (20 mm in the x- and y-directions)" read per axis)."""
+    angle = math.radians(angle_deg)
+    direction = np.array([math.cos(angle), 0.0, math.sin(angle)])
+    per_axis = prelim.get("stroke_axis_amplitude_mm")
+    if per_axis is None:
+        return direction * prelim["stroke_amplitude_mm"] * 1e-3
+    return direction * per_axis * 1e-3 / np.abs(direction).max()
+
+
+def feed_commands(
+    prelim: dict, stroke: np.ndarray, period_s: float, seed: int, n: int, half, diameters
+) -> str:
+    """The insertion as LIGGGHTS commands: all `n` at once into the feed region (the top half,
+    `insertion_window_s` 0), or a stream of STREAM_BATCHES batches spread evenly over the window
+    through a slab under the lid, each entering at the insertion velocity less the box's
+    velocity at its moment (in the box's frame)."""
+    window = prelim.get("insertion_window_s", 0.0)
+    if not window:
+        velocity = " ".join(repr(v) for v in entry_velocity(prelim, stroke, period_s, 0.0))
+        return (
+            f"fix feed all insert/pack seed {seed} distributiontemplate pdd vel constant "
+            f"{velocity} insert_every once overlapcheck yes all_in yes region feed "
+            f"particles_in_region {n} ntry_mc 100000"
+        )
+    r_max = diameters.max() / 2
+    top = half[2] - r_max
+    slab = [-half[0] + r_max, half[0] - r_max, -half[1] + r_max, half[1] - r_max]
+    slab += [top - STREAM_SLAB_DIAMETERS * 2 * r_max, top]
+    lines = [f"region stream block {' '.join(repr(float(v)) for v in slab)} units box"]
+    dt = prelim["timestep_s"]
+    seeds = prime_seeds(seed, STREAM_BATCHES)  # above the case's own seeds: distinct
+    shares = np.diff(np.round(np.linspace(0, n, STREAM_BATCHES + 1)).astype(int))
+    for k, count in enumerate(int(c) for c in shares):
+        start_s = window * k / STREAM_BATCHES
+        velocity = " ".join(repr(v) for v in entry_velocity(prelim, stroke, period_s, start_s))
+        lines.append(
+            f"fix feed{k} all insert/rate/region seed {seeds[k]} distributiontemplate pdd "
+            f"nparticles {count} particlerate {count / dt!r} insert_every 1 "
+            f"start {int(round(start_s / dt)) + 1} overlapcheck yes all_in yes "
+            f"vel constant {velocity} region stream"
+        )
+    return "\n".join(lines)
+
+
+def entry_velocity(prelim: dict, stroke: np.ndarray, period_s: float, time_s: float) -> list:
+    """The particles' velocity as they enter at `time_s`, in the simulation's frame: in the box's
+    frame the lab velocity less the box's then (the wiggle A sin(w t) moves at A w cos(w t))."""
     velocity = np.asarray(prelim["insertion_velocity_m_s"], float)
     if prelim["frame"] == "box":
-        velocity = velocity - stroke * (2 * math.pi / period_s)
+        omega = 2 * math.pi / period_s
+        velocity = velocity - stroke * omega * math.cos(omega * time_s)
     return [float(v) for v in velocity]
 
 
@@ -164,32 +213,41 @@ def contact_slab(prelim: dict, box: dict, diameters: np.ndarray, stroke: np.ndar
     }
 
 
-def stroke_motion(frame: str, amplitude_m: np.ndarray, period_s: float) -> str:
+def stroke_motion(frame: str, amplitude_m: np.ndarray, period_s: float, lab_plane: bool) -> str:
     """The stroke x(t) = A sin(w t) along the stroke direction, as LIGGGHTS commands.
 
     `lab`: the box, the sieve and the counting plane move as meshes. `box`: they stay put and
     every particle feels the frame's inertial force -m a(t) = m A w^2 sin(w t); relative
     velocities, and so every contact, are the same, at a fraction of the moving-mesh cost.
+    `lab_plane`: the counting plane's height stays fixed in the lab (it moves only sideways with
+    the box, which for an unbounded plane is the same), so relative to the box it moves by -A_z.
     """
     amplitude_m = [float(v) for v in amplitude_m]  # numpy scalars repr as "np.float64(...)"
-    a = [repr(v) for v in amplitude_m]
-    if frame == "lab":
-        return "\n".join(
-            f"fix move_{mesh} all move/mesh mesh {mesh} wiggle amplitude {' '.join(a)} "
-            f"period {period_s!r}"
-            for mesh in ("box", "sieve", "cplane")
-        )
-    # the inertial acceleration is uniform, as gravity is: a second `fix gravity` evaluates its
-    # equal-style magnitude once a step, where an atom-style `fix addforce` did for every particle
-    omega = 2 * math.pi / period_s
-    stroke_m = math.hypot(*amplitude_m)
-    direction = " ".join(repr(v / stroke_m) for v in amplitude_m)
-    return "\n".join(
-        [
+    plane = {
+        ("lab", False): amplitude_m,
+        ("lab", True): [amplitude_m[0], amplitude_m[1], 0.0],
+        ("box", False): None,
+        ("box", True): [0.0, 0.0, -amplitude_m[2]] if amplitude_m[2] else None,
+    }[frame, lab_plane]
+    moves = {"box": amplitude_m, "sieve": amplitude_m} if frame == "lab" else {}
+    moves |= {"cplane": plane} if plane else {}
+    lines = [
+        f"fix move_{mesh} all move/mesh mesh {mesh} wiggle amplitude "
+        f"{' '.join(repr(v) for v in a)} period {period_s!r}"
+        for mesh, a in moves.items()
+    ]
+    if frame == "box":
+        # the inertial acceleration is uniform, as gravity is: a second `fix gravity` evaluates
+        # its equal-style magnitude once a step, where an atom-style `fix addforce` did for
+        # every particle
+        omega = 2 * math.pi / period_s
+        stroke_m = math.hypot(*amplitude_m)
+        direction = " ".join(repr(v / stroke_m) for v in amplitude_m)
+        lines += [
             f"variable inertia_m_s2 equal {stroke_m * omega**2!r}*sin({omega!r}*time)",
             f"fix inertia all gravity v_inertia_m_s2 vector {direction}",
         ]
-    )
+    return "\n".join(lines)
 
 
 def with_insertion_speed(prelim: dict, speed_m_s: float) -> dict:
@@ -289,7 +347,10 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
         return np.abs(np.asarray(diameter)[:, None] - diameters[None, :]).argmin(axis=1)
 
     undersize = diameters < cut
-    below = final.z.to_numpy() < params["_counting_z_m"] + box_offset(params, end_time)[2]
+    # retained: below the counting plane, or (the thesis's "manual count") below the sieve's
+    # plane (z = 0), particles in apertures and funnels included
+    floor = params["_counting_z_m"] if params["_retained_count"] == "plane" else 0.0
+    below = final.z.to_numpy() < floor + box_offset(params, end_time)[2]
     final_size = size_class(2 * final.radius)
     fed = np.bincount(final_size, minlength=len(diameters))
     passed_size = size_class(passed.diameter_m) if len(passed) else np.zeros(0, int)

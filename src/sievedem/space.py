@@ -11,7 +11,10 @@ impact feeds the Figure 52/53 render.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
+
+import numpy as np
 
 from sievedem import dumps, particles
 from sievedem.particles import PARTICLE_TYPES
@@ -22,6 +25,8 @@ from sievedem.theory import sieve_theory_pct
 FINAL, IMPACT = "final.dump", "impact.dump"
 DOMAIN_MARGIN_MM = 5.0  # the domain reaches this far beyond the chamber's walls
 FACE_BELOW_INLET_MM = 2.0  # the insertion face sits this far below the duct's mouth
+SPIN_MIN_RAD_S = 2 * math.pi  # a body turning at least once a second at impact "spins"
+FAR_WALL_MM = 15.0  # a body this close to the wall opposite the inlet at impact has reached it
 
 
 class SpaceCaseError(ValueError):
@@ -99,7 +104,7 @@ def case_params(
         "extrude_m": (chamber["inlet_depth_mm"] - FACE_BELOW_INLET_MM) * 1e-3,
         "sieve_speed_m_s": float(space["sieve_speed_m_s"]),
         "gravity_m_s2": float(space["gravity_m_s2"]),
-        "dump_columns": f"{templates['_body_columns']} x y z radius",
+        "dump_columns": f"{templates['_body_columns']} x y z radius vx vy vz omegax omegay omegaz",
         "fill_steps": fill,
         "impact_steps": impact - fill,
         "rest_steps": end - impact,
@@ -124,8 +129,56 @@ def sort_bodies(final, params: dict) -> dict:
     }
 
 
+def body_motion(table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each body's centre, velocity and angular velocity from a dump: a sphere's own columns,
+    a clump's by a least-squares rigid-body fit of its spheres' velocities, v_i = V + w x r_i
+    (its spheres' omega columns are not the clump's)."""
+    key = "mol" if "mol" in table else "id"
+    centres, velocities, spins = [], [], []
+    for _, body in table.groupby(key):
+        x = body[["x", "y", "z"]].to_numpy()
+        v = body[["vx", "vy", "vz"]].to_numpy()
+        centre = x.mean(axis=0)
+        if len(body) == 1:
+            velocity, spin = v[0], body[["omegax", "omegay", "omegaz"]].to_numpy()[0]
+        else:
+            r = x - centre
+            cross = np.zeros((len(r), 3, 3))  # w x r = -[r]x w
+            cross[:, 0, 1], cross[:, 0, 2], cross[:, 1, 2] = r[:, 2], -r[:, 1], r[:, 0]
+            cross -= cross.transpose(0, 2, 1)
+            a = np.concatenate([np.tile(np.eye(3), (len(r), 1, 1)), cross], axis=2)
+            solution = np.linalg.lstsq(a.reshape(-1, 6), v.reshape(-1), rcond=None)[0]
+            velocity, spin = solution[:3], solution[3:]
+        centres.append(centre)
+        velocities.append(velocity)
+        spins.append(spin)
+    return np.array(centres), np.array(velocities), np.array(spins)
+
+
+def impact_state(table, params: dict) -> dict:
+    """The stream as the plate reaches the inlet's middle (Section 2.5's "approximately 81.5
+    deg" approach and "the sieves met the particles in the middle"): how many bodies spin and
+    how fast, the angle between each body's velocity relative to the plate and the plate's
+    face, the bodies' height above the floor, and how many reached the far wall."""
+    centres, velocities, spins = body_motion(table)
+    relative = velocities - np.array([params["sieve_speed_m_s"], 0.0, 0.0])
+    approach = np.degrees(np.arctan2(np.abs(relative[:, 0]), np.hypot(*relative[:, 1:].T)))
+    rate = np.linalg.norm(spins, axis=1)
+    floor_z = params["_planes"]["floor_z_m"]
+    height_mm = (centres[:, 2] - floor_z) * 1e3
+    far_wall_mm = -2 * floor_z * 1e3 - FAR_WALL_MM
+    return {
+        "spinning_count": int((rate >= SPIN_MIN_RAD_S).sum()),
+        "spin_median_rad_s": float(np.median(rate)),
+        "approach_angle_median_deg": float(np.median(approach)),
+        "impact_height_median_mm": float(np.median(height_mm)),
+        "far_wall_count": int((height_mm >= far_wall_mm).sum()),
+    }
+
+
 def parse(name: str, folder: Path, params: dict, result) -> dict:
-    """A finished case's one-row result: the bodies sorted, and the screened %."""
+    """A finished case's one-row result: the bodies sorted, the screened % (and the thesis's
+    count, inserted less counted), and the stream's state at impact."""
     counts = sort_bodies(dumps.read_bodies(folder / FINAL), params)
     if counts["stray_count"] and not params["_allow_invalid"]:
         raise SpaceCaseError(
@@ -134,7 +187,12 @@ def parse(name: str, folder: Path, params: dict, result) -> dict:
             "duct: raise space.fill_time_s); set space.allow_invalid_cases: true to keep "
             "such cases"
         )
-    return {**counts, "screened_pct": 100.0 * counts["screened_count"] / counts["n_inserted"]}
+    return {
+        **counts,
+        "screened_pct": 100.0 * counts["screened_count"] / counts["n_inserted"],
+        "screened_by_difference_count": params["n_particles"] - counts["counted"],
+        **impact_state(dumps.read_dump(folder / IMPACT), params),
+    }
 
 
 def largest_body_mm(config: dict) -> dict[str, float]:
@@ -172,8 +230,12 @@ def rule_params(config: dict, preset: dict, wildcards: dict) -> dict:
     )
 
 
-def parameter_pairs(source: str, table10: dict, calibrated: dict | None) -> dict:
-    """{particle_type: (restitution, friction)} for `space.parameters`."""
+def parameter_pairs(source, table10: dict, calibrated: dict | None) -> dict:
+    """{particle_type: (restitution, friction)} for `space.parameters`: thesis (Table 10),
+    calibrated, or a mapping giving some types their own pair (Table 10's for the rest)."""
+    if isinstance(source, dict):
+        given = {pt: (p["restitution"], p["friction"]) for pt, p in source.items()}
+        return dict(table10) | given
     if source == "thesis":
         return dict(table10)
     missing = [pt for pt in PARTICLE_TYPES if pt not in calibrated]
@@ -276,6 +338,45 @@ CUBE = CubeSpec(
             column="stray_count",
         ),
         "inserted": Var(DIMS, "1", "bodies inserted", column="n_inserted"),
+        "screened_by_difference_pct": Var(
+            DIMS,
+            PCT,
+            "the thesis's count (Section 3.4.1): 100 less the bodies counted, of those inserted",
+            column="screened_by_difference_count",
+            of="n_inserted",
+        ),
+        "spinning_pct": Var(
+            DIMS,
+            PCT,
+            f"bodies turning at {SPIN_MIN_RAD_S:.2f} rad/s (1 rev/s) or more as the plate meets "
+            "the stream",
+            column="spinning_count",
+            of="n_inserted",
+        ),
+        "far_wall_pct": Var(
+            DIMS,
+            PCT,
+            f"bodies within {FAR_WALL_MM:g} mm of the wall opposite the inlet as the plate meets "
+            "the stream",
+            column="far_wall_count",
+            of="n_inserted",
+        ),
+        "spin_median_rad_s": Var(
+            RUN, "rad s-1", "median body spin rate at impact", column="spin_median_rad_s"
+        ),
+        "approach_angle_median_deg": Var(
+            RUN,
+            "degree",
+            "median angle between a body's velocity relative to the plate and the plate's face "
+            "at impact (thesis: about 81.5 deg)",
+            column="approach_angle_median_deg",
+        ),
+        "impact_height_median_mm": Var(
+            RUN,
+            "mm",
+            "median body height above the chamber's floor at impact (middle: 100 mm)",
+            column="impact_height_median_mm",
+        ),
         "theory_pct": Var(("sieve",), PCT, "Eq. 2-5 (Section 2.3.5)", compute=sieve_theory_pct),
         "thesis_screened_pct": Var(DIMS, PCT, "thesis Table 21", compute=thesis_table21()),
         "thesis_theory_pct": Var(
@@ -309,8 +410,13 @@ CUBE = CubeSpec(
         ),
         "friction": Var(("particle_type",), "1", "friction used", column="friction", pool="first"),
     },
-    attrs=lambda section: {"parameters": section["parameters"]},
+    attrs=lambda section: {"parameters": _parameters_attr(section["parameters"])},
 )
+
+
+def _parameters_attr(parameters) -> str:
+    """`space.parameters` as a netCDF attribute: its name, or its pairs as JSON."""
+    return parameters if isinstance(parameters, str) else json.dumps(parameters, sort_keys=True)
 
 
 def cube_coords(section: dict) -> dict:

@@ -324,6 +324,29 @@ properties:
         description: box (static meshes, inertial force) or lab (moving meshes)
         type: string
         enum: [box, lab]
+      # readings of the thesis's words (docs/why-we-differ.md); optional, so that archives made
+      # before they were added still remake (from_archive), each defaulting to our first reading
+      insertion_window_s:
+        description: 0 inserts all at once; more streams them in over this time (s)
+        type: number
+        minimum: 0
+        default: 0.0
+      counting_plane_frame:
+        description: the counting plane moves with the box, or its height stays in the lab
+        type: string
+        enum: [box, lab]
+        default: box
+      stroke_axis_amplitude_mm:
+        description: null (stroke_amplitude_mm along the stroke) or the larger axis's amplitude
+        anyOf:
+          - {type: "null"}
+          - {$ref: "#/definitions/positive"}
+        default: null
+      retained_count:
+        description: retained = undersize below the counting plane, or below the sieve's plane
+        type: string
+        enum: [plane, below_sieve]
+        default: plane
       render_case:
         description: the case whose end state Figure 22 shows
         type: object
@@ -425,8 +448,19 @@ properties:
       insertion_speed_m_s: {$ref: "#/definitions/positive"}
       sieve_speed_m_s: {$ref: "#/definitions/positive"}
       parameters:
-        type: string
-        enum: [thesis, calibrated]
+        description: thesis (Table 10), calibrated, or some types' own pairs (Table 10 for the rest)
+        anyOf:
+          - {type: string, enum: [thesis, calibrated]}
+          - type: object
+            minProperties: 1
+            propertyNames: {enum: [yellow_pellet, white_pellet, steel_pellet, iron_ore]}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [restitution, friction]
+              properties:
+                restitution: {$ref: "#/definitions/restitution"}
+                friction: {$ref: "#/definitions/friction"}
       sieves:
         type: array
         minItems: 1
