@@ -157,6 +157,7 @@ calibration:
 space:
   particle_count: 100                                    # Section 2.5.2
   insertion_speed_m_s: 0.15                              # Section 2.5.2 (z)
+  insertion_spin_rad_s: [0.0, 0.0, 0.0]                  # Section 3.4: none (LIGGGHTS "could not")
   sieve_speed_m_s: 1.0                                   # Section 2.5.2 (x)
   gravity_m_s2: 0.0                                      # Section 2.5: zero gravity (along -z)
   parameters: thesis                                     # thesis (Table 10) | calibrated

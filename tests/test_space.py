@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import dumps, geometry, rigs, space, stages
+from sievedem import iron_ore, dumps, geometry, rigs, space, stages
 
 
 @pytest.fixture(scope="module")
@@ -54,8 +54,16 @@ def test_calibrated_parameters_need_every_particle_type():
         space.parameter_pairs("calibrated", table10, {"yellow_pellet": ("0.5", "0.9")})
 
 
-def run_case(cfg, tmp_path, sieve_mesh, name):
-    """One smoke-sized pellet case against `sieve_mesh` (already placed in the chamber)."""
+def test_a_mapping_gives_the_types_it_names_their_own_pair():
+    table10 = {"yellow_pellet": ("0.7", "0.1"), "iron_ore": ("0.2", "0.7")}
+    pairs = space.parameter_pairs(
+        {"iron_ore": {"restitution": 0.9, "friction": 0.8}}, table10, None
+    )
+    assert pairs == {"yellow_pellet": ("0.7", "0.1"), "iron_ore": (0.9, 0.8)}
+
+
+def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet"):
+    """One smoke-sized case against `sieve_mesh` (already placed in the chamber)."""
     geo = cfg["geometry"]
     chamber = rigs.zero_g_chamber(geo["zero_g_chamber"])
     files = {}
@@ -66,11 +74,19 @@ def run_case(cfg, tmp_path, sieve_mesh, name):
     ):
         geometry.save_stl(mesh, tmp_path / f"{part}.stl", part)
         files[f"{part}.stl"] = tmp_path / f"{part}.stl"
+    if particle_type == "iron_ore":
+        ore = geo["iron_ore"]
+        for number, template in enumerate(ore["templates"], start=1):
+            spheres = iron_ore.template_spheres(template, ore["edge_sphere_mm"])
+            for scale in ore["scales"]:
+                name_ = iron_ore.multisphere_name(number, scale)
+                iron_ore.write_multisphere(spheres, scale, tmp_path / name_)
+                files[name_] = tmp_path / name_
     planes = tmp_path / "planes.json"
     planes.write_text(json.dumps(rigs.chamber_planes(geo["zero_g_chamber"])))
     preset = dict(cfg["presets"]["smoke"], fidelity="smoke")
     wc = {
-        "particle_type": "steel_pellet",
+        "particle_type": particle_type,
         "sieve": name,
         "restitution": "0.6",
         "friction": "0.3",
@@ -151,3 +167,29 @@ def test_a_plate_without_apertures_screens_nothing_and_reaches_the_counting_plan
     assert row["screened_count"] == 0 and row["counted"] == row["n_inserted"]
     # the plate swept every body beyond the counting plane (those it struck run ahead of it)
     assert final.x.min() > rigs.chamber_planes(ch)["counting_x_m"]
+
+
+@pytest.mark.liggghts
+def test_liggghts_spins_inserted_pellets_but_not_inserted_clumps(cfg, tmp_path, repo, monkeypatch):
+    """Section 3.4: the thesis found LIGGGHTS could not give multi-sphere bodies an angular
+    velocity. So with Debian's 3.8.0: `fix insert/stream ... omega constant` spins a pellet,
+    but a clump's body starts with zero angular momentum (multisphere.cpp, add_body) and so
+    turns at 0 until something hits it. Asked for 30 rad/s about y, bodies that touched nothing
+    by the plate's impact (still at the insertion velocity) turn at 30 and 0 rad/s."""
+    from sievedem import dumps
+
+    monkeypatch.chdir(repo)
+    geo = cfg["geometry"]
+    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
+    place = geometry.sieve_placement(geo, "space")
+    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    spun = {**cfg, "space": {**cfg["space"], "insertion_spin_rad_s": [0.0, 30.0, 0.0]}}
+    for particle_type, expected in (("steel_pellet", 30.0), ("iron_ore", 0.0)):
+        folder = tmp_path / particle_type
+        folder.mkdir()
+        run_case(spun, folder, mesh, "square", particle_type=particle_type)
+        _, velocity, spin = space.body_motion(dumps.read_dump(folder / "case" / space.IMPACT))
+        untouched = np.all(np.abs(velocity - [0.0, 0.0, 0.15]) < 1e-6, axis=1)
+        assert untouched.sum() >= 2, particle_type
+        rate = np.linalg.norm(spin[untouched], axis=1)
+        assert rate == pytest.approx(expected, abs=1e-6), particle_type

@@ -101,6 +101,7 @@ def case_params(
         "n_particles": n_particles,
         "particle_rate": n_particles / space["insertion_window_s"],
         "insertion_speed_m_s": float(space["insertion_speed_m_s"]),
+        "insertion_spin_rad_s": [float(w) for w in space.get("insertion_spin_rad_s", [0, 0, 0])],
         "extrude_m": (chamber["inlet_depth_mm"] - FACE_BELOW_INLET_MM) * 1e-3,
         "sieve_speed_m_s": float(space["sieve_speed_m_s"]),
         "gravity_m_s2": float(space["gravity_m_s2"]),
@@ -132,7 +133,7 @@ def sort_bodies(final, params: dict) -> dict:
 def body_motion(table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each body's centre, velocity and angular velocity from a dump: a sphere's own columns,
     a clump's by a least-squares rigid-body fit of its spheres' velocities, v_i = V + w x r_i
-    (its spheres' omega columns are not the clump's)."""
+    (which needs no trust in LIGGGHTS's per-sphere omega of a clump; measured, they agree)."""
     key = "mol" if "mol" in table else "id"
     centres, velocities, spins = [], [], []
     for _, body in table.groupby(key):

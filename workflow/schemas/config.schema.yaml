@@ -444,6 +444,13 @@ properties:
       # optional, so that archives made before it was added still remake (from_archive)
       allow_invalid_cases: {type: boolean, default: false}
       gravity_m_s2: {type: number, minimum: 0, default: 0.0}
+      insertion_spin_rad_s:
+        description: every body's angular velocity as it enters (x, y, z; rad/s)
+        type: array
+        minItems: 3
+        maxItems: 3
+        items: {type: number, minimum: -1000, maximum: 1000}
+        default: [0.0, 0.0, 0.0]
       particle_count: {$ref: "#/definitions/particle_count"}
       insertion_speed_m_s: {$ref: "#/definitions/positive"}
       sieve_speed_m_s: {$ref: "#/definitions/positive"}
