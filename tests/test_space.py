@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import iron_ore, dumps, geometry, rigs, space, stages
+from sievedem import dumps, geometry, iron_ore, rigs, space, stages
 
 
 @pytest.fixture(scope="module")
