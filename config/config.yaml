@@ -168,6 +168,13 @@ space:
   neighbor_skin_mm: 6.0                                  # as the tube case (measured: 1.8x less CPU than 2 mm)
   allow_invalid_cases: false                             # keep a case with bodies neither through nor swept
 
+# The chance of each iron-ore clump through one space-case aperture by Monte Carlo on its
+# geometry (Section 5.2, sixth recommendation; no LIGGGHTS): study irregular_probability.
+irregular_probability:
+  samples: 20000                   # our choice: random meetings per clump, sieve and angle
+  approach_angles_deg: [90.0, 81.5]  # normal, and Section 2.5's "approximately 81.5 deg"
+  seed: 20261218                   # our choice: the Monte Carlo's random seed
+
 # The longest one LIGGGHTS case may run, in minutes, before it is killed and fails (its rule's
 # `runtime` resource, which the SLURM profile also requests): about 5x the slowest case of each
 # stage at thesis fidelity in bench/ and results/benchmarks/.

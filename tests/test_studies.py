@@ -31,10 +31,14 @@ GOOD = "description: d\nmotivation: m\nconfig:\n  space: {sieve_speed_m_s: 2.0}\
 @pytest.mark.parametrize(
     "text, expected",
     [
-        (GOOD + "colour: red\n", "unknown key colour: allowed keys are config, description"),
+        (
+            GOOD + "colour: red\n",
+            "unknown key colour: allowed keys are computed_by, config, description",
+        ),
         ("description: d\nconfig: {}\n", "motivation is missing: it is required"),
         (GOOD + "sweep: {key: space.sieve_speed_m_s}\n", "sweep must be {key: a.dotted.key"),
         (GOOD + "stages: [tube]\n", "stages ['tube'] not allowed"),
+        (GOOD + "computed_by: magic\n", "computed_by 'magic' not allowed: one of irregular"),
         ("description: d\n  motivation: m\n", "config/studies/bad.yaml line 2"),
     ],
 )

@@ -16,8 +16,10 @@ import yaml
 from sievedem.config import ConfigError, file_problem, validate_config
 
 STUDY_DIR = "config/studies"
-KEYS = {"description", "motivation", "config", "sweep", "stages"}
+KEYS = {"description", "motivation", "config", "sweep", "stages", "computed_by"}
 REQUIRED = ("description", "motivation", "config")
+# studies computed by one rule of their own, no LIGGGHTS, and the files it writes
+COMPUTED = {"irregular_probability": ("probabilities.csv", "probabilities.png", "summary.md")}
 # the stages a study can compare, and the percentages compared in each (counts k of n)
 QUANTITIES = {"preliminary": ("passed_pct", "retained_pct"), "space": ("screened_pct",)}
 
@@ -36,6 +38,7 @@ class Study:
     sweep_values: tuple = ()
     path: str = ""
     stages: tuple[str, ...] = ()  # the stages it compares (none given: those it changes)
+    computed_by: str | None = None  # a rule of COMPUTED instead of a comparison of cubes
 
     @property
     def sweep_dim(self) -> str | None:
@@ -96,9 +99,16 @@ def load_file(path, where: str | None = None) -> Study:
             f"study error: {where}: stages {unknown_stages} not allowed: "
             f"a study compares {', '.join(QUANTITIES)}"
         )
+    computed_by = data.get("computed_by")
+    if computed_by is not None and computed_by not in COMPUTED:
+        raise StudyError(
+            f"study error: {where}: computed_by {computed_by!r} not allowed: "
+            f"one of {', '.join(COMPUTED)}"
+        )
     return Study(
         name=name,
         stages=stages,
+        computed_by=computed_by,
         description=str(data["description"]).strip(),
         motivation=str(data["motivation"]).strip(),
         overlay=data["config"] or {},
@@ -106,6 +116,11 @@ def load_file(path, where: str | None = None) -> Study:
         sweep_values=tuple(sweep.get("values", ())),
         path=where,
     )
+
+
+def outputs(study: Study, compared: tuple[str, ...]) -> tuple[str, ...]:
+    """The files a study writes in results/studies/<name>/: its rule's, or a comparison's."""
+    return COMPUTED[study.computed_by] if study.computed_by else compared
 
 
 def merged(baseline: dict, overlay: Mapping) -> dict:

@@ -334,6 +334,11 @@ def study_cube_inputs(name, stage):
     return found
 
 
+def study_outputs(name):
+    """The files of one study: a comparison's (STUDY_OUTPUTS) or its own rule's."""
+    return studies.outputs(study_variants(name)[0], STUDY_OUTPUTS)
+
+
 def study_selected():
     """The studies `--config studies=a,b` names, or all of them."""
     chosen = config.get("studies")
@@ -349,7 +354,7 @@ def study_archive_files():
     files = []
     for name, path in STUDY_FILES.items():
         _, variants = study_variants(name)
-        files += [path, *(f"results/studies/{name}/{f}" for f in STUDY_OUTPUTS)]
+        files += [path, *(f"results/studies/{name}/{f}" for f in study_outputs(name))]
         for stage in study_stages(name):
             files.append(f"results/studies/{name}/cubes/{stage}.nc")
             files += [c for v in variants for c in STAGE_CASES[stage](v.config)]

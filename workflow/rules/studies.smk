@@ -107,4 +107,30 @@ rule studies:
     """Every study in config/studies/ (or those --config studies=a,b names)."""
     localrule: True
     input:
-        lambda wc: [f"results/studies/{n}/{f}" for n in study_selected() for f in STUDY_OUTPUTS],
+        lambda wc: [f"results/studies/{n}/{f}" for n in study_selected() for f in study_outputs(n)],
+
+
+rule irregular_probability:
+    """Each iron-ore clump's chance through one space-case aperture by Monte Carlo on its
+    geometry (no LIGGGHTS), beside Eq. 2-5 at its bounding spheres and the DEM space case."""
+    localrule: True
+    input:
+        study=STUDY_FILES.get("irregular_probability", []),
+        space="results/cubes/space.nc",
+    output:
+        table="results/studies/irregular_probability/probabilities.csv",
+        figure="results/studies/irregular_probability/probabilities.png",
+        summary="results/studies/irregular_probability/summary.md",
+    log:
+        "results/logs/studies/irregular_probability/probabilities.log",
+    benchmark:
+        "results/benchmarks/studies/irregular_probability.tsv"
+    params:
+        action="irregular_probability",
+        iron_ore=lambda wc: study_variants("irregular_probability")[1][0].config["geometry"]["iron_ore"],
+        space_sieves=config["geometry"]["space_sieves"],
+        monte_carlo=lambda wc: study_variants("irregular_probability")[1][0].config["irregular_probability"],
+        dpi=config["figures"]["dpi"],
+        fidelity=FIDELITY,
+    script:
+        "../scripts/study.py"

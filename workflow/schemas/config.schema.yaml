@@ -478,6 +478,18 @@ properties:
       fill_time_s: {$ref: "#/definitions/positive"}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
 
+  irregular_probability:
+    type: object
+    additionalProperties: false
+    required: [samples, approach_angles_deg, seed]
+    properties:
+      samples: {type: integer, minimum: 100, maximum: 10000000}
+      approach_angles_deg:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0, maximum: 90}
+      seed: {type: integer, minimum: 0}
+
   case_runtime_min:
     description: minutes one LIGGGHTS case may run before it is killed
     type: object

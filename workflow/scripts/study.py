@@ -68,4 +68,20 @@ def study_cost():
     io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
 
 
-io.script_action(job, [study_cube, study_comparison, study_cost])
+def irregular_probability():
+    import xarray as xr
+
+    from sievedem import irregular_probability as ip
+    from sievedem import studies
+
+    study = studies.load_file(job.input.study)
+    table = ip.probability_table(job.params.iron_ore, job.params.space_sieves, job.params.monte_carlo)
+    mix = ip.with_dem(ip.pooled(table), xr.load_dataset(job.input.space))
+    io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
+    with io.atomic_path(job.output.summary) as tmp:
+        tmp.write_text(ip.summary(study, mix) + "\n")
+    with io.atomic_path(job.output.figure) as tmp:
+        ip.figure(table, mix, tmp, job.params.dpi)
+
+
+io.script_action(job, [study_cube, study_comparison, study_cost, irregular_probability])
