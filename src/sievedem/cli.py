@@ -1,5 +1,5 @@
 """`sievedem archive verify PATH`, `sievedem archive diff A B`,
-`sievedem rerun ARCHIVE STAGE/CASE` and `sievedem plan STUDY`."""
+`sievedem rerun ARCHIVE STAGE/CASE`, `sievedem plan STUDY` and `sievedem show CASE`."""
 
 from __future__ import annotations
 
@@ -28,8 +28,24 @@ def main(argv: list[str] | None = None) -> int:
     again.add_argument("--keep", action="store_true", help="keep the temporary folder")
     priced = sub.add_parser("plan", help="the cases a study adds and their predicted cost")
     priced.add_argument("study", help="a study file, e.g. config/studies/dip_30_60.yaml")
+    shown = sub.add_parser("show", help="one case folder: its numbers, how to run it by hand")
+    shown.add_argument(
+        "case", help="a case folder, or STAGE/LABEL, e.g. space/iron_ore_square_e0.2_mu0.7_r0"
+    )
+    shown.add_argument("--paraview", metavar="DIR", help="run it again in DIR with VTK output")
+    shown.add_argument("--every-s", type=float, default=0.01, help="VTK frame interval (s)")
     args = parser.parse_args(argv)
     try:
+        if args.command == "show":
+            from pathlib import Path
+
+            from sievedem import show
+
+            folder = show.find_case(args.case)
+            print(show.describe(folder))
+            if args.paraview:
+                print(show.paraview(folder, Path(args.paraview), args.every_s))
+            return 0
         if args.command == "plan":
             print(plan_study(args.study))
             return 0

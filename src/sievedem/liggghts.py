@@ -156,7 +156,7 @@ def run_case(
     case_dir = Path(case_dir)
     files = dict(extra_files or {})
     work = _scratch(case, case_dir, script, files)
-    stdout, wall, cpu = _launch(case, work, executable, stdout_log, timeout_s)
+    stdout, wall, cpu = launch(case, work, executable, stdout_log, timeout_s)
     rows = parse_thermo(stdout)
     if not rows:
         raise LiggghtsError(f"case {case}: LIGGGHTS wrote no thermo rows (nothing was run?)")
@@ -166,7 +166,7 @@ def run_case(
     if rayleigh_limit is not None:
         check_timestep(case, rows, rayleigh_limit)
     check_finite(case, rows, [work / name for name in outputs])
-    _keep(case, work, case_dir, outputs)
+    _keep(case, work, case_dir, outputs, files)
     return RunResult(
         case=case,
         wall_time_s=wall,
@@ -203,7 +203,7 @@ def _scratch(case: str, case_dir: Path, script: str, files: Mapping[str, str | P
     return work
 
 
-def _launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, float, float]:
+def launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, float, float]:
     """Run LIGGGHTS in `work`: its output (also written to `stdout_log`), wall and CPU seconds;
     a run that cannot start, times out, is killed or exits non-zero is an error."""
     cmd = [executable, "-in", INPUT_NAME, "-log", LOG_NAME]
@@ -270,12 +270,19 @@ def _count_bodies(case, stdout, rows, expected_bodies, spheres_per_body, max_los
     return atoms, inserted, lost
 
 
-def _keep(case, work: Path, case_dir: Path, outputs) -> None:
+def _keep(case, work: Path, case_dir: Path, outputs, files: Mapping[str, str | Path]) -> None:
     """Move the script, the log and every expected output from the scratch folder into the
-    case folder (each by an atomic rename), then remove the scratch folder."""
+    case folder (each by an atomic rename), and the files it read (meshes, clumps) too, so that
+    `liggghts -in in.liggghts` runs there by hand; then remove the scratch folder."""
     missing = [name for name in outputs if not (work / name).is_file()]
     if missing:
         raise LiggghtsError(f"case {case}: LIGGGHTS wrote no {', '.join(missing)}")
+    for name, source in files.items():  # a hard link where it can: a mesh stored once
+        (case_dir / name).unlink(missing_ok=True)
+        try:
+            os.link(source, case_dir / name)
+        except OSError:
+            os.replace(work / name, case_dir / name)
     for name in [INPUT_NAME, LOG_NAME, *outputs]:
         if (work / name).exists():
             os.replace(work / name, case_dir / name)

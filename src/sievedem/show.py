@@ -1,0 +1,102 @@
+"""`sievedem show CASE`: one case folder as a DEM researcher opens it: what it is, its numbers,
+how to run it by hand, and (`--paraview DIR`) the same run again with VTK output for ParaView,
+outside results/ so that no finished case is touched."""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import shutil
+from pathlib import Path
+
+from sievedem import liggghts
+
+SIMS = "results/sims"
+CASE_TABLE = "case.csv"
+VTK_FOLDER = "post"  # where the ParaView run writes its .vtk files, inside DIR
+MESH_FIX = re.compile(r"^fix\s+(\S+)\s+\S+\s+mesh/surface(?:/planar)?\s", re.M)
+FIRST_RUN = re.compile(r"^run\s", re.M)
+TIMESTEP = re.compile(r"^timestep\s+(\S+)", re.M)
+
+
+class ShowError(ValueError):
+    """A case that cannot be found or shown (named, with what was looked for)."""
+
+
+def find_case(ref: str, root: str | Path = ".") -> Path:
+    """A case folder from a path, or from `STAGE/LABEL` (with or without its `_h<hash>`)."""
+    path = Path(ref)
+    if (path / liggghts.INPUT_NAME).is_file():
+        return path
+    stage, _, label = ref.strip("/").partition("/")
+    sims = Path(root) / SIMS / stage
+    found = sorted(sims.glob(f"{label}_h*")) if "_h" not in label else [sims / label]
+    found = [f for f in found if (f / liggghts.INPUT_NAME).is_file()]
+    if len(found) == 1:
+        return found[0]
+    if not found:
+        raise ShowError(f"no case {ref}: no folder {sims}/{label}_h* with an {liggghts.INPUT_NAME}")
+    names = ", ".join(f.name for f in found)
+    raise ShowError(f"case {ref} is ambiguous: {names} (give the folder with its _h<hash>)")
+
+
+def describe(folder: Path) -> str:
+    """What the case is and how to run it by hand."""
+    lines = [f"case folder: {folder}"]
+    table = folder / CASE_TABLE
+    if table.is_file():
+        with table.open() as handle:
+            row = next(csv.DictReader(line for line in handle if not line.startswith("#")))
+        lines += [f"  {key} = {value}" for key, value in row.items() if not value.startswith("[")]
+    else:
+        lines.append("  (no case.csv: the case has not finished)")
+    script = (folder / liggghts.INPUT_NAME).read_text()
+    needed = sorted(set(re.findall(r"\bfile\s+(\S+)", script)) - {"passed.txt"})
+    missing = [n for n in needed if not (folder / n).is_file()]
+    lines.append("files it reads: " + ", ".join(needed))
+    if missing:
+        lines.append(f"missing here (made before case folders kept them): {', '.join(missing)}")
+    else:
+        lines.append(f"run it by hand: cd {folder} && liggghts -in {liggghts.INPUT_NAME}")
+    lines.append(f"with ParaView output: sievedem show {folder} --paraview DIR")
+    return "\n".join(lines)
+
+
+def with_vtk(script: str, every_steps: int) -> str:
+    """The script with VTK dumps of the particles and of every mesh before its first run (the
+    physics unchanged: dumps only read)."""
+    meshes = " ".join(MESH_FIX.findall(script))
+    dumps = [
+        f"dump sievedem_particles all custom/vtk {every_steps} {VTK_FOLDER}/particles_*.vtk "
+        "id type radius x y z vx vy vz",
+        f"dump sievedem_meshes all mesh/vtk {every_steps} {VTK_FOLDER}/meshes_*.vtk id {meshes}",
+    ]
+    match = FIRST_RUN.search(script)
+    if not match or not meshes:
+        raise ShowError("the input script has no run command or no mesh to dump")
+    return script[: match.start()] + "\n".join(dumps) + "\n" + script[match.start() :]
+
+
+def paraview(folder: Path, out: Path, every_s: float) -> str:
+    """Run the case again in `out` with VTK output every `every_s` simulated seconds."""
+    script = (folder / liggghts.INPUT_NAME).read_text()
+    timestep = float(TIMESTEP.search(script).group(1))
+    every = max(1, math.floor(every_s / timestep))
+    out.mkdir(parents=True, exist_ok=True)
+    (out / VTK_FOLDER).mkdir(exist_ok=True)
+    for name in set(re.findall(r"\bfile\s+(\S+)", script)) - {"passed.txt"}:
+        if not (folder / name).is_file():
+            raise ShowError(f"{folder} has no {name}: rerun the case to make its folder runnable")
+        shutil.copyfile(folder / name, out / name)
+    (out / liggghts.INPUT_NAME).write_text(with_vtk(script, every))
+    _, wall, _ = liggghts.launch(str(folder), out, "liggghts", out / "stdout.txt", None)
+    frames = len(list((out / VTK_FOLDER).glob("particles_[0-9]*.vtk")))
+    post = out / VTK_FOLDER
+    return (
+        f"ran {folder.name} again in {out} ({wall:.0f} s): {frames} frames every {every} steps "
+        f"({every * timestep:g} s)\n"
+        f"open in ParaView: paraview {post}/particles_..vtk {post}/meshes_..vtk (each a time "
+        "series; particles_boundingBox_* is the domain). Show the particles as Glyph: Sphere, "
+        "scaled by radius, scale factor 2."
+    )

@@ -1,0 +1,44 @@
+"""`sievedem show`: a finished case folder runs by hand, and again with ParaView output."""
+
+import subprocess
+
+import numpy as np
+import pytest
+import yaml
+
+from sievedem import cli, geometry, show
+
+
+@pytest.mark.liggghts
+def test_a_case_folder_runs_by_hand_and_again_with_vtk_output(repo, tmp_path, monkeypatch, capsys):
+    from test_space import run_case
+
+    monkeypatch.chdir(repo)
+    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
+    geo = cfg["geometry"]
+    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
+    place = geometry.sieve_placement(geo, "space")
+    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    row, _, _ = run_case(cfg, tmp_path, mesh, "square")
+    folder = tmp_path / "case"
+    (folder / "case.csv").write_text(
+        f"# provenance\nparticle_type,screened_count\nsteel_pellet,{row['screened_count']}\n"
+    )
+    text = show.describe(show.find_case(str(folder)))
+    assert f"run it by hand: cd {folder} && liggghts -in in.liggghts" in text
+    assert f"screened_count = {row['screened_count']}" in text
+    # by hand, in the folder itself: the same final state
+    before = (folder / "final.dump").read_text()
+    subprocess.run(["liggghts", "-in", "in.liggghts"], cwd=folder, check=True, capture_output=True)
+    assert (folder / "final.dump").read_text() == before
+    out = tmp_path / "pv"
+    assert cli.main(["show", str(folder), "--paraview", str(out), "--every-s", "0.5"]) == 0
+    particles = sorted((out / show.VTK_FOLDER).glob("particles_[0-9]*.vtk"))
+    meshes = sorted((out / show.VTK_FOLDER).glob("meshes_*.vtk"))
+    assert len(particles) >= 3 and len(meshes) == len(particles)
+    assert "open in ParaView" in capsys.readouterr().out
+
+
+def test_a_missing_case_is_named(tmp_path):
+    with pytest.raises(show.ShowError, match="no case space/nothing_here"):
+        show.find_case("space/nothing_here", tmp_path)
