@@ -32,7 +32,7 @@ def main(argv: list[str] | None = None) -> int:
     shown.add_argument(
         "case", help="a case folder, or STAGE/LABEL, e.g. space/iron_ore_square_e0.2_mu0.7_r0"
     )
-    shown.add_argument("--paraview", metavar="DIR", help="run it again in DIR with VTK output")
+    shown.add_argument("dir", nargs="?", help="run it again in this folder with VTK output")
     shown.add_argument("--every-s", type=float, default=0.01, help="VTK frame interval (s)")
     args = parser.parse_args(argv)
     try:
@@ -43,8 +43,8 @@ def main(argv: list[str] | None = None) -> int:
 
             folder = show.find_case(args.case)
             print(show.describe(folder))
-            if args.paraview:
-                print(show.paraview(folder, Path(args.paraview), args.every_s))
+            if args.dir:
+                print(show.paraview(folder, Path(args.dir), args.every_s))
             return 0
         if args.command == "plan":
             print(plan_study(args.study))

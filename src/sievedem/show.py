@@ -1,6 +1,6 @@
-"""`sievedem show CASE`: one case folder as a DEM researcher opens it: what it is, its numbers,
-how to run it by hand, and (`--paraview DIR`) the same run again with VTK output for ParaView,
-outside results/ so that no finished case is touched."""
+"""`sievedem show STAGE/CASE [DIR]`: one case folder as a DEM researcher opens it: what it is,
+its numbers, how to run it by hand, and (with DIR) the same run again with VTK output for
+ParaView (and a .pvd series of each), outside results/ so that no finished case is touched."""
 
 from __future__ import annotations
 
@@ -59,7 +59,7 @@ def describe(folder: Path) -> str:
         lines.append(f"missing here (made before case folders kept them): {', '.join(missing)}")
     else:
         lines.append(f"run it by hand: cd {folder} && liggghts -in {liggghts.INPUT_NAME}")
-    lines.append(f"with ParaView output: sievedem show {folder} --paraview DIR")
+    lines.append(f"with ParaView output: sievedem show {folder} DIR")
     return "\n".join(lines)
 
 
@@ -91,12 +91,26 @@ def paraview(folder: Path, out: Path, every_s: float) -> str:
         shutil.copyfile(folder / name, out / name)
     (out / liggghts.INPUT_NAME).write_text(with_vtk(script, every))
     _, wall, _ = liggghts.launch(str(folder), out, "liggghts", out / "stdout.txt", None)
-    frames = len(list((out / VTK_FOLDER).glob("particles_[0-9]*.vtk")))
     post = out / VTK_FOLDER
+    frames = [series(post, part, timestep) for part in ("particles", "meshes")][0]
     return (
         f"ran {folder.name} again in {out} ({wall:.0f} s): {frames} frames every {every} steps "
         f"({every * timestep:g} s)\n"
-        f"open in ParaView: paraview {post}/particles_..vtk {post}/meshes_..vtk (each a time "
-        "series; particles_boundingBox_* is the domain). Show the particles as Glyph: Sphere, "
-        "scaled by radius, scale factor 2."
+        f"open in ParaView: paraview {post}/particles.pvd {post}/meshes.pvd (time series in "
+        "seconds). Show the particles as Glyph: Sphere, scaled by radius, scale factor 2."
     )
+
+
+def series(post: Path, part: str, timestep_s: float) -> int:
+    """`<part>.pvd`: ParaView's series file over the `<part>_<step>.vtk` frames, in seconds."""
+    frames = sorted(
+        (int(f.stem.rsplit("_", 1)[1]), f.name) for f in post.glob(f"{part}_[0-9]*.vtk")
+    )
+    rows = "\n".join(
+        f'    <DataSet timestep="{step * timestep_s:.6g}" file="{name}"/>' for step, name in frames
+    )
+    (post / f"{part}.pvd").write_text(
+        '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
+        f"{rows}\n  </Collection>\n</VTKFile>\n"
+    )
+    return len(frames)
