@@ -89,62 +89,112 @@ def best_worst_table(ds: xr.Dataset) -> pd.DataFrame:
     return ours.join(thesis.add_prefix("thesis_")).reset_index()
 
 
+THESIS_MARKERS = {"flat": ("s", "navy"), "extruded": ("^", "darkgreen")}  # Appendix E, on top
+ROW_LABELS = (
+    ("passed_pct", "passed (crossed the plane)"),
+    ("retained_pct", "retained below at the end"),
+)
+
+
+def ran_label(ds: xr.Dataset, shape: str, n) -> str:
+    """A panel's particle count as run: the thesis's nominal count, and what ran if fewer."""
+    ran = (
+        int(ds.inserted_count.sel(shape=shape, n_particles=n).max())
+        if "inserted_count" in ds
+        else n
+    )
+    return f"{n} particles" if ran == n else f"{n} particles in the thesis ({ran} ran)"
+
+
 def efficiency_figure(ds: xr.Dataset, shape: str, path) -> None:
-    """Figures 23-26: efficiency (top) and retained (bottom) against stroke angle."""
+    """Figures 23-26: passed (top) and retained (bottom) against stroke angle, ours as lines
+    with the count's interval, Appendix E's as dark open markers drawn over them."""
     counts = ds.n_particles.values
     fig, axes = plt.subplots(
-        2, len(counts), figsize=(4.2 * len(counts), 7.5), sharex=True, sharey=True, squeeze=False
+        2, len(counts), figsize=(4.2 * len(counts), 7.8), sharex=True, sharey=True, squeeze=False
     )
     angles = ds.stroke_angle_deg.values
-    for row, (var, label) in enumerate(
-        (("passed_pct", "passed (counted)"), ("retained_pct", "retained below the sieve"))
-    ):
+    for row, (var, label) in enumerate(ROW_LABELS):
         for col, n in enumerate(counts):
             ax = axes[row, col]
             for config in ds.sieve_config.values:
                 sel = dict(shape=shape, sieve_config=config, n_particles=n)
-                ours = ds[var].sel(sel).values
-                low, high = (
+                colour = COLOURS.get(config, None)
+                ax.plot(
+                    angles,
+                    ds[var].sel(sel).values,
+                    "-o",
+                    color=colour,
+                    ms=5,
+                    label=f"{config}: this pipeline (LIGGGHTS)",
+                )
+                ax.fill_between(
+                    angles,
                     ds[f"{var}_ci_low"].sel(sel).values,
                     ds[f"{var}_ci_high"].sel(sel).values,
+                    color=colour,
+                    alpha=0.15,
+                    linewidth=0,
+                    label=f"{config}: 95% interval of the count",
                 )
-                colour = COLOURS.get(config, None)
-                ax.plot(angles, ours, "-o", color=colour, label=f"{config} (ours)")
-                ax.fill_between(angles, low, high, color=colour, alpha=0.15, linewidth=0)
+                marker, dark = THESIS_MARKERS.get(config, ("s", "black"))
                 ax.plot(
                     angles,
                     ds[f"thesis_{var}"].sel(sel).values,
-                    "s",
+                    marker,
                     mfc="none",
-                    color=colour,
-                    label=f"{config} (thesis)",
+                    mec=dark,
+                    mew=1.6,
+                    ms=8,
+                    zorder=5,
+                    label=f"{config}: Appendix E",
                 )
-            ax.set_title(f"{n} particles: {label}", fontsize=10)
+            ax.set_title(f"{ran_label(ds, shape, n)}: {label}", fontsize=10)
             ax.grid(alpha=0.3)
             ax.set_ylim(0, 100)
             ax.set_xticks(angles)
             if row == 1:
                 ax.set_xlabel("stroke angle (deg)")
             if col == 0:
-                ax.set_ylabel("% of undersize particles")
-    axes[0, 0].legend(fontsize=8, loc="upper left")
+                ax.set_ylabel("% of the undersize fed")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    order = [i for kind in range(3) for i in range(kind, len(handles), 3)]  # a row per config
+    fig.legend(
+        [handles[i] for i in order],
+        [labels[i] for i in order],
+        loc="lower center",
+        ncol=3,
+        fontsize=9,
+        frameon=False,
+    )
     fidelity = ds.attrs.get("fidelity", "?")
     fig.suptitle(
-        f"Figure {FIGURE_NUMBER.get(shape, '')}: {shape} sieves, efficiency against "
-        f"stroke angle (fidelity {fidelity}; band: 95% Wilson interval)"
+        f"Figure {FIGURE_NUMBER.get(shape, '')}: {shape} sieves, efficiency against stroke angle "
+        f"(preset '{fidelity}', one seed a case)\n"
+        "Retained: undersize that passed and did not pass back (Appendix E's second table), "
+        "not the oversize a sieve retains.\nThe band is the count's binomial interval only; "
+        "seed to seed, cases vary by 4-5 pp (docs/studies.md).",
+        fontsize=10,
     )
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     save(fig, path)
 
 
 def first_stroke_figure(ds: xr.Dataset, path) -> None:
     """Share of the screened particles that passed during stroke 1, per case."""
+    configs = ds.sieve_config.values
     fig, axes = plt.subplots(
-        1, len(ds.shape), figsize=(4.2 * len(ds.shape), 4), sharey=True, squeeze=False
+        len(configs),
+        len(ds.shape),
+        figsize=(4.2 * len(ds.shape), 3.4 * len(configs) + 0.8),
+        sharex=True,
+        sharey=True,
+        squeeze=False,
     )
-    styles = dict(zip(ds.n_particles.values, ["-", "--", ":"], strict=False))
-    for ax, shape in zip(axes[0], ds.shape.values, strict=True):
-        for config in ds.sieve_config.values:
+    colours = dict(zip(ds.n_particles.values, ["#9ecae1", "#3182bd", "#08306b"], strict=False))
+    markers = dict(zip(ds.n_particles.values, ["o", "s", "^"], strict=False))
+    for row, config in enumerate(configs):
+        for ax, shape in zip(axes[row], ds.shape.values, strict=True):
             for n in ds.n_particles.values:
                 share = ds.first_stroke_share_pct.sel(
                     shape=shape, sieve_config=config, n_particles=n
@@ -152,25 +202,27 @@ def first_stroke_figure(ds: xr.Dataset, path) -> None:
                 ax.plot(
                     ds.stroke_angle_deg,
                     share,
-                    styles.get(n, "-"),
-                    marker="o",
-                    color=COLOURS.get(config),
-                    label=f"{config}, {n}",
+                    "-",
+                    marker=markers.get(n, "o"),
+                    color=colours.get(n, "black"),
+                    label=f"{ran_label(ds, shape, n)}",
                 )
-        ax.axhspan(20, 25, color="grey", alpha=0.15, label="thesis Section 5: 20-25%")
-        ax.set_title(shape)
-        ax.set_xlabel("stroke angle (deg)")
-        ax.set_xticks(ds.stroke_angle_deg.values)
-        ax.set_xlim(ds.stroke_angle_deg.values.min() - 3, ds.stroke_angle_deg.values.max() + 3)
-        ax.set_ylim(0, 100)
-        ax.grid(alpha=0.3)
-    axes[0, 0].set_ylabel("% of the passed that passed in stroke 1")
-    axes[0, -1].legend(fontsize=7)
+            ax.axhspan(20, 25, color="orange", alpha=0.2, label="Section 5: 20-25%")
+            ax.set_title(f"{shape}, {config}", fontsize=10)
+            ax.set_xticks(ds.stroke_angle_deg.values)
+            ax.set_xlim(ds.stroke_angle_deg.values.min() - 3, ds.stroke_angle_deg.values.max() + 3)
+            ax.set_ylim(0, 100)
+            ax.grid(alpha=0.3)
+            if row == len(configs) - 1:
+                ax.set_xlabel("stroke angle (deg)")
+        axes[row, 0].set_ylabel("% of the passed, in stroke 1")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=9, frameon=False)
     fig.suptitle(
-        f"First-stroke share of the screened particles (fidelity "
-        f"{ds.attrs.get('fidelity', '?')}, {len(ds.stroke)} stroke(s) simulated)"
+        f"First-stroke share of the screened particles (preset "
+        f"'{ds.attrs.get('fidelity', '?')}', {len(ds.stroke)} stroke(s) simulated)"
     )
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
     save(fig, path)
 
 
