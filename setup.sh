@@ -20,6 +20,13 @@ as_root() {
   else fail "need root (or sudo) to run: $*"; fi
 }
 
+# Python first: the rest is of no use without it
+command -v "$PYTHON" >/dev/null || fail "no $PYTHON: install Python 3.11 or later (or set PYTHON=...)"
+"$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
+  || fail "$PYTHON is $("$PYTHON" --version 2>&1); sievedem needs Python >= 3.11 (set PYTHON=...)"
+[ -x "$VENV/bin/python" ] || "$PYTHON" -c 'import venv, ensurepip' 2>/dev/null \
+  || fail "$PYTHON cannot make a virtual environment: install python3-venv (apt-get install python3-venv)"
+
 missing_debs=()
 command -v liggghts >/dev/null || missing_debs+=(liggghts)
 [ -d /usr/share/doc/liggghts/doc ] || missing_debs+=(liggghts-doc)
@@ -40,8 +47,6 @@ fi
 command -v liggghts >/dev/null || fail "'liggghts' is still not on PATH after installing"
 say "LIGGGHTS: $(command -v liggghts) ($(cd "${TMPDIR:-/tmp}" && echo | liggghts -log none 2>/dev/null | head -n 1))"
 
-"$PYTHON" -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
-  || fail "$PYTHON is $("$PYTHON" --version 2>&1); sievedem needs Python >= 3.11 (set PYTHON=...)"
 if [ -x "$VENV/bin/python" ]; then
   say "reusing virtual environment $VENV"
 else
