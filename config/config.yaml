@@ -109,6 +109,7 @@ preliminary:
   counting_plane_frame: box                              # Section 2.2: box (moves with it) | lab (height fixed)
   stroke_axis_amplitude_mm: null                         # Section 2.2.1: null (28.3 along the stroke) | 20 per axis
   retained_count: plane                                  # Section 2.2: plane | below_sieve (the "manual count")
+  particle_count_per: all                                # Section 4.2's bed: all sizes | size_class
   allow_invalid_cases: false                             # oversize below / lost particles fail
   max_lost_pct: 1.0                                      # our choice: pinched through a wall, counted
   max_oversize_below_pct: 1.0                            # our choice: squeezed through a slot, counted

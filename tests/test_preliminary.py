@@ -509,3 +509,8 @@ def test_the_stroke_read_per_axis_is_20_mm_along_each_axis_it_uses(config):
     }
     assert lengths == pytest.approx({"0": 0.020, "45": 0.02828, "90": 0.020}, abs=1e-5)
     assert math.hypot(*params(config, angle="0")["_amplitude_m"]) == pytest.approx(0.0283)
+
+
+def test_the_count_read_per_size_class_inserts_that_many_of_each_size(config):
+    per_size = params(config, n="600", prelim={"particle_count_per": "size_class"})
+    assert per_size["n_particles"] == 2400 == 4 * params(config, n="600")["n_particles"]

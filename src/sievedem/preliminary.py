@@ -84,7 +84,10 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
     seeds = replicate_seeds(SIEVE_BOX_SEED_BASE, wildcards["replicate"], len(diameters) + 2)
     period = 1.0 / prelim["frequency_hz"]
     n_steps = int(round(simulated_time(prelim, preset) / prelim["timestep_s"]))
-    n_inserted = inserted_count(int(wildcards["n_particles"]), len(diameters), preset)
+    n_nominal = int(wildcards["n_particles"])
+    if prelim.get("particle_count_per", "all") == "size_class":  # the count of each size
+        n_nominal *= len(diameters)
+    n_inserted = inserted_count(n_nominal, len(diameters), preset)
     lab_plane = prelim.get("counting_plane_frame", "box") == "lab"
     return {
         "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],

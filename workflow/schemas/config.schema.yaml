@@ -342,6 +342,11 @@ properties:
           - {type: "null"}
           - {$ref: "#/definitions/positive"}
         default: null
+      particle_count_per:
+        description: the grid's particle count is of all sizes together, or of each size class
+        type: string
+        enum: [all, size_class]
+        default: all
       retained_count:
         description: retained = undersize below the counting plane, or below the sieve's plane
         type: string
