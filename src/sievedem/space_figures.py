@@ -16,7 +16,7 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
     sieves, types = list(ds.sieve.values), list(ds.particle_type.values)
     x = np.arange(len(sieves))
     width = 0.8 / len(types)
-    fig, ax = plt.subplots(figsize=(9, 5))
+    fig, ax = plt.subplots(figsize=(10, 6))
     for k, (lo, hi) in enumerate(
         zip(ds.our_clumps_bounding_range_min_pct, ds.our_clumps_bounding_range_max_pct, strict=True)
     ):
@@ -27,7 +27,7 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
             color="darkorange",
             alpha=0.15,
             lw=0,
-            label="our clumps' bounding-sphere range (sized from Table 19)" if k == 0 else None,
+            label="iron ore: our clumps' bounding-sphere range (Eq. 2-5)" if k == 0 else None,
         )
     for j, pt in enumerate(types):
         sel = ds.sel(particle_type=pt)
@@ -60,12 +60,16 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
     ax.set_xticks(x, sieves)
     ax.set_ylabel("screened (%)")
     ax.set_title(
-        f"Zero-g space case: screened per sieve (fidelity {ds.attrs['fidelity']}, "
-        f"parameters: {ds.attrs.get('parameters', '?')}, 95% Wilson intervals)",
+        f"Zero-g space case: screened per sieve (preset '{ds.attrs['fidelity']}', "
+        f"restitution and friction: {ds.attrs.get('parameters', '?')}; bars: 95% Wilson "
+        "intervals)",
         fontsize=10,
     )
-    ax.legend(fontsize=8, ncol=2)
-    fig.tight_layout()
+    ax.set_ylim(0, max(60.0, float(ds.our_clumps_bounding_range_max_pct.max()) + 5))
+    fig.legend(
+        *ax.get_legend_handles_labels(), fontsize=9, ncol=3, loc="lower center", frameon=False
+    )
+    fig.tight_layout(rect=(0, 0.13, 1, 1))
     save(fig, path)
 
 

@@ -12,7 +12,7 @@ from sievedem.plotting import plt, save
 TYPE_COLOURS = {
     "yellow_pellet": "gold",
     "white_pellet": "silver",
-    "steel_pellet": "black",
+    "steel_pellet": "steelblue",  # not black: black error bars and markers stay visible on it
     "iron_ore": "darkorange",
 }
 
