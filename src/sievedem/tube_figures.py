@@ -198,7 +198,12 @@ def impact_figure(ds: xr.Dataset, field_mm, plate_mm, path) -> None:
     particle type, every sieve, per release, over the perforated field and the plate."""
     types, sets = list(ds.particle_type.values), list(ds.parameter_set.values)
     fig, axes = plt.subplots(
-        len(sets), len(types), figsize=(3.6 * len(types), 3.7 * len(sets)), squeeze=False
+        len(sets),
+        len(types),
+        figsize=(3.6 * len(types), 3.9 * len(sets) + 0.6),
+        squeeze=False,
+        sharex=True,
+        sharey=True,
     )
     markers = {"single": ("o", 0.35), "batch": ("x", 0.5)}
     for row, name in enumerate(sets):
@@ -207,34 +212,37 @@ def impact_figure(ds: xr.Dataset, field_mm, plate_mm, path) -> None:
             for size, style in ((plate_mm, "k-"), (field_mm, "b--")):
                 w, h = size[0] / 2, size[1] / 2
                 ax.plot([-w, w, w, -w, -w], [-h, -h, h, h, -h], style, lw=1)
+            medians = []
             for release, (marker, alpha) in markers.items():
                 sel = ds.sel(particle_type=pt, parameter_set=name, release=release)
                 y, z = sel.impact_y_mm.values.ravel(), sel.impact_z_mm.values.ravel()
                 hit = np.isfinite(z)
-                ax.scatter(
-                    y[hit],
-                    z[hit],
-                    s=6,
-                    marker=marker,
-                    alpha=alpha,
-                    color=TYPE_COLOURS[pt] if pt != "white_pellet" else "grey",
-                    label=f"{release} (n={hit.sum()}, median z {np.median(z[hit]):.0f} mm)"
-                    if hit.any()
-                    else release,
-                )
+                colour = TYPE_COLOURS[pt] if pt != "white_pellet" else "grey"
+                ax.scatter(y[hit], z[hit], s=6, marker=marker, alpha=alpha, color=colour)
+                if hit.any():
+                    medians.append(f"{release} {np.median(z[hit]):.0f} (n={hit.sum()})")
             ax.set_aspect("equal")
             lim = plate_mm[0] / 2 + 10
             ax.set_xlim(-lim, lim)
             ax.set_ylim(-lim, lim)
-            ax.set_title(f"{pt.replace('_', ' ')} ({name})", fontsize=9)
-            ax.set_xlabel("across the sieve, y (mm)")
+            ax.set_title(
+                f"{pt.replace('_', ' ')} ({name})\nmedian z, mm: " + ", ".join(medians), fontsize=8
+            )
+            if row == len(sets) - 1:
+                ax.set_xlabel("across the sieve, y (mm)")
             if col == 0:
                 ax.set_ylabel("height, z (mm)")
-            ax.legend(fontsize=6, loc="upper right")
+    legend = [
+        plt.Line2D([], [], ls="", marker=m, color="black", label=f"{release} release")
+        for release, (m, _) in markers.items()
+    ]
+    legend += [
+        plt.Line2D([], [], color="black", lw=1, label="plate"),
+        plt.Line2D([], [], color="blue", ls="--", lw=1, label="perforated field"),
+    ]
+    fig.legend(handles=legend, loc="lower center", ncol=4, fontsize=9, frameon=False)
     fig.suptitle(
-        "DEM impact points on the sieve, all four sieves (cf. Figures 47, 48); "
-        "solid: plate, dashed: perforated field",
-        fontsize=10,
+        "DEM impact points on the sieve, all four sieves (cf. Figures 47, 48)", fontsize=10
     )
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     save(fig, path)
