@@ -514,3 +514,24 @@ def test_the_stroke_read_per_axis_is_20_mm_along_each_axis_it_uses(config):
 def test_the_count_read_per_size_class_inserts_that_many_of_each_size(config):
     per_size = params(config, n="600", prelim={"particle_count_per": "size_class"})
     assert per_size["n_particles"] == 2400 == 4 * params(config, n="600")["n_particles"]
+
+
+def test_the_manual_count_keeps_what_is_in_the_apertures_and_no_oversize_is_below(config):
+    """Retained read as the thesis's manual count: the undersize below the sieve's plane, those
+    between it and the counting plane (in an aperture) included; an oversize particle wedged in
+    a funnel is not below the sieve for the oversize check, whichever count is read."""
+    passed = pd.DataFrame({"id": [1], "time_s": [0.01], "diameter_m": [0.002]})
+    final = pd.DataFrame(
+        {
+            "id": [1, 2, 3, 4],
+            "radius": [0.001, 0.0015, 0.0025, 0.003],
+            "z": [-0.05, -0.0005, -0.0004, 0.05],  # below; in an aperture; a wedged 5 mm; above
+        }
+    )
+    plane = preliminary.summarise(passed, final, params(config))
+    manual = preliminary.summarise(
+        passed, final, params(config, prelim={"retained_count": "below_sieve"})
+    )
+    assert (plane["retained_count"], manual["retained_count"]) == (1, 2)
+    assert manual["retained_count"] > manual["passed_count"]  # as the thesis's can
+    assert plane["oversize_below_count"] == manual["oversize_below_count"] == 0

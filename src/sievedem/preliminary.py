@@ -352,8 +352,9 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
     undersize = diameters < cut
     # retained: below the counting plane, or (the thesis's "manual count") below the sieve's
     # plane (z = 0), particles in apertures and funnels included
-    floor = params["_counting_z_m"] if params["_retained_count"] == "plane" else 0.0
-    below = final.z.to_numpy() < floor + box_offset(params, end_time)[2]
+    z = final.z.to_numpy() - box_offset(params, end_time)[2]
+    below = z < params["_counting_z_m"]
+    kept = below if params["_retained_count"] == "plane" else z < 0.0
     final_size = size_class(2 * final.radius)
     fed = np.bincount(final_size, minlength=len(diameters))
     passed_size = size_class(passed.diameter_m) if len(passed) else np.zeros(0, int)
@@ -363,7 +364,7 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
     )
     under_passed = undersize[passed_size]
     by_stroke = np.bincount(stroke_index[under_passed], minlength=params["_strokes"])
-    retained = int((below & undersize[final_size]).sum())
+    retained = int((kept & undersize[final_size]).sum())
     undersize_fed = int(fed[undersize].sum())
     return {
         "n_inserted": int(len(final)),
