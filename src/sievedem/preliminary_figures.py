@@ -262,47 +262,41 @@ def insertion_sweep_figure(speeds: pd.DataFrame, cases: pd.DataFrame, target_pct
     save(fig, path)
 
 
+SIZE_COLOURS = ("#1b9e77", "#7570b3", "#d95f02", "#e7298a")  # four sizes, told apart
+
+
 def snapshot_figure(snapshot_nc, sieve_stl, box_stl, path) -> None:
-    """Figure 22: the particles at the end of the run, coloured by diameter, in the box."""
+    """Figure 22: the particles at the end of the run, one colour per diameter, in the box,
+    with a legend for every part and a 100 mm scale along the box's bottom edge."""
     import json
 
-    import pyvista as pv
     import trimesh
 
     from sievedem import render
 
     with xr.open_dataset(snapshot_nc) as ds:
         offset = np.array(json.loads(ds.attrs["box_offset_m"]))
-        centres = np.column_stack([ds.x.values, ds.y.values, ds.z.values])
-        diameters = ds.diameter_mm.values
+        spheres = np.column_stack(
+            [ds.x.values, ds.y.values, ds.z.values, ds.diameter_mm.values * 5e-4]
+        )
         title = (
             f"Figure 22: {ds.attrs['case']} at t = {ds.attrs['time_s']:.3f} s "
-            f"(fidelity {ds.attrs['fidelity']})"
+            f"(preset '{ds.attrs['fidelity']}')"
         )
-    cloud = pv.PolyData(centres)
-    cloud["diameter (mm)"] = diameters
-    cloud["scale"] = diameters * 1e-3
-    spheres = cloud.glyph(
-        geom=pv.Sphere(radius=0.5, theta_resolution=16, phi_resolution=16),
-        scale="scale",
-        orient=False,
-    )
     parts = []
     for stl, style in (
-        (sieve_stl, {"color": render.COLOURS["sieve"]}),
-        (box_stl, {"color": render.COLOURS["wall"], "opacity": 0.15}),
+        (sieve_stl, {"color": render.COLOURS["sieve"], "label": "sieve"}),
+        (box_stl, {"color": render.COLOURS["wall"], "opacity": 0.15, "label": "box walls"}),
     ):
         mesh = trimesh.load_mesh(stl, process=False)
         mesh.apply_translation(offset)
         parts.append((mesh, style))
-    parts.append(
-        (
-            spheres,
-            {
-                "scalars": "diameter (mm)",
-                "cmap": "viridis",
-                "scalar_bar_args": {"title": "diameter (mm)", "color": "black"},
-            },
+    box = trimesh.load_mesh(box_stl, process=False).bounds + offset
+    for diameter, colour in zip(np.unique(spheres[:, 3] * 2000), SIZE_COLOURS, strict=False):
+        these = spheres[np.isclose(spheres[:, 3] * 2000, diameter)]
+        parts.append(
+            (render.spheres_polydata(these, 16), {"color": colour, "label": f"{diameter:g} mm"})
         )
-    )
-    render.scene(parts, path, title, view="iso", zoom=1.1)
+    lo, hi = box
+    ruler = ([lo[0], lo[1], lo[2]], [lo[0] + 0.1, lo[1], lo[2]])
+    render.scene(parts, path, title, view="iso", zoom=1.0, ruler=ruler)

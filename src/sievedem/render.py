@@ -33,23 +33,46 @@ def to_polydata(mesh) -> pv.PolyData:
 
 
 def spheres_polydata(spheres: np.ndarray, resolution: int = 24) -> pv.PolyData:
-    """One mesh for a set of spheres (n x 4: x, y, z, r)."""
-    parts = [
-        pv.Sphere(
-            radius=r, center=(x, y, z), theta_resolution=resolution, phi_resolution=resolution
-        )
-        for x, y, z, r in spheres
-    ]
-    return parts[0].merge(parts[1:]) if len(parts) > 1 else parts[0]
+    """One mesh for a set of spheres (n x 4: x, y, z, r): a unit sphere glyphed at each centre,
+    scaled by its radius (one VTK filter: about 1 s for thousands, not one mesh each)."""
+    cloud = pv.PolyData(np.asarray(spheres[:, :3], float))
+    cloud["radius"] = np.asarray(spheres[:, 3], float)
+    unit = pv.Sphere(radius=1.0, theta_resolution=resolution, phi_resolution=resolution)
+    return cloud.glyph(geom=unit, scale="radius", orient=False)
 
 
 def scene(
-    parts, path, title: str, view: str = "iso", zoom: float = 1.0, window=(1400, 1000)
+    parts,
+    path,
+    title: str,
+    view: str = "iso",
+    zoom: float = 1.0,
+    window=(1400, 1000),
+    ruler=None,
+    focus=None,
 ) -> None:
-    """Render `parts` — (mesh or PolyData, style dict) pairs — to a PNG at `path`."""
+    """Render `parts` — (mesh or PolyData, style dict) pairs; a style's `label` goes into the
+    legend — to a PNG at `path`. `ruler`: (point a, point b) in metres, drawn as a scale in mm;
+    `focus`: the point the camera looks at (default: the scene's centre)."""
     plotter = pv.Plotter(off_screen=True, window_size=window)
     add_parts(plotter, parts)
-    finish(plotter, title, view, zoom)
+    if ruler is not None:
+        plotter.add_ruler(
+            ruler[0],
+            ruler[1],
+            title="mm",
+            scale=1000.0,
+            number_labels=3,
+            label_format="%.0f",
+            label_color="black",
+            tick_color="black",
+            font_size_factor=0.8,
+        )
+    if any("label" in style for _, style in parts):
+        plotter.add_legend(
+            bcolor="white", border=True, size=(0.14, 0.03 * len(parts)), loc="lower right"
+        )
+    finish(plotter, title, view, zoom, focus)
     save(plotter, path)
 
 
@@ -59,9 +82,9 @@ def add_parts(plotter: pv.Plotter, parts) -> None:
         plotter.add_mesh(data, **{"smooth_shading": False, **style})
 
 
-def finish(plotter: pv.Plotter, title: str, view: str, zoom: float) -> None:
+def finish(plotter: pv.Plotter, title: str, view: str, zoom: float, focus=None) -> None:
     plotter.set_background("white")
-    plotter.add_text(title, font_size=11, color="black")
+    plotter.add_text(title, position="upper_edge", font_size=9, color="black")
     {
         "iso": plotter.view_isometric,
         "xy": plotter.view_xy,
@@ -69,6 +92,11 @@ def finish(plotter: pv.Plotter, title: str, view: str, zoom: float) -> None:
         "xz": plotter.view_xz,
     }[view]()
     plotter.add_axes(color="black")
+    plotter.reset_camera()
+    if focus is not None:
+        shift = np.asarray(focus) - np.asarray(plotter.camera.focal_point)
+        plotter.camera.focal_point = tuple(np.asarray(plotter.camera.focal_point) + shift)
+        plotter.camera.position = tuple(np.asarray(plotter.camera.position) + shift)
     plotter.camera.zoom(zoom)
 
 

@@ -88,14 +88,21 @@ def snapshot_figure(snapshot_nc, sieve_stl, chamber_stl, path) -> None:
         )
         title = (
             f"{ds.attrs['case']}: the sieve meets the stream, t = {ds.attrs['time_s']:.3f} s "
-            f"(fidelity {ds.attrs['fidelity']}; cf. Figures 52, 53)"
+            f"(preset '{ds.attrs['fidelity']}'; cf. Figures 52, 53)"
         )
     sieve = trimesh.load_mesh(sieve_stl, process=False)
     sieve.apply_translation(offset)
     chamber = trimesh.load_mesh(chamber_stl, process=False)
     parts = [
-        (sieve, {"color": render.COLOURS["sieve"]}),
-        (chamber, {"color": render.COLOURS["wall"], "opacity": 0.12}),
-        (render.spheres_polydata(spheres, resolution=10), {"color": render.COLOURS["particle"]}),
+        (sieve, {"color": render.COLOURS["sieve"], "label": "sieve plate"}),
+        (chamber, {"color": render.COLOURS["wall"], "opacity": 0.12, "label": "chamber"}),
+        (
+            render.spheres_polydata(spheres, resolution=10),
+            {"color": render.COLOURS["particle"], "label": "iron ore (clump spheres)"},
+        ),
     ]
-    render.scene(parts, path, title, view="iso", zoom=1.3)
+    # framed on the stream and the plate, not the whole 650 mm tube; a 50 mm scale under them
+    centre = spheres[:, :3].mean(axis=0)
+    low = spheres[:, :3].min(axis=0)
+    ruler = ([low[0], low[1], low[2] - 0.01], [low[0] + 0.05, low[1], low[2] - 0.01])
+    render.scene(parts, path, title, view="iso", zoom=3.0, ruler=ruler, focus=centre)
