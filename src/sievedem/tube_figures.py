@@ -107,9 +107,11 @@ def deflection_figure(ds: xr.Dataset, path) -> None:
                 lw=2,
                 label=f"{pt.replace('_', ' ')} (median {median:.0f} deg, n={int(counts.sum())})",
             )
-        ax.set_xlim(0, 90)
+        ax.set_xlim(-width, 90)  # the first bin clear of the axis
+        ax.set_yscale("log")  # most bodies may sit in one bin; the log shows the rest too
+        ax.set_ylim(0.1, 100)
         ax.set_xlabel(f"flight angle below the horizontal (deg, {width:g} deg bins)")
-        ax.set_ylabel("share of bodies (%)")
+        ax.set_ylabel("share of bodies (%, log scale)")
         ax.set_title(f"parameter set: {name}")
         ax.legend(fontsize=8)
     fig.suptitle(
