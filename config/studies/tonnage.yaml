@@ -7,6 +7,7 @@ stages: [space]
 config:
   space:
     sieves: [square]
+    allow_invalid_cases: true  # at 800 a body can still be in the crowded duct: counted apart
 sweep:
   key: space.particle_count
   values: [100, 200, 400, 800]
