@@ -185,6 +185,8 @@ def pooled(table: pd.DataFrame) -> pd.DataFrame:
 def with_dem(mix: pd.DataFrame, space) -> pd.DataFrame:
     """The mix's chance beside the DEM space case's iron ore (simulated, one pass of the plate:
     one chance each) and Table 21's (transcribed), per sieve."""
+    import pandas as pd
+
     ore = space.sel(particle_type="iron_ore")
     rows = []
     for _, row in mix.iterrows():
