@@ -48,6 +48,32 @@ def test_a_fresh_archive_verifies_and_holds_its_config(tmp_path):
     )
 
 
+def test_an_archive_extracts_into_one_folder_named_like_it(tmp_path):
+    path = make(tmp_path, "sievedem-smoke-abc1234-20261221", [10.0, 20.0])
+    with tarfile.open(path) as tar:
+        tops = {name.split("/", 1)[0] for name in tar.getnames()}
+        tar.extractall(tmp_path / "out", filter="data")
+    assert tops == {"sievedem-smoke-abc1234-20261221"}
+    folder = tmp_path / "out/sievedem-smoke-abc1234-20261221"
+    check = subprocess.run(["sha256sum", "-c", "--quiet", "MANIFEST.sha256"], cwd=folder)
+    assert check.returncode == 0
+    assert "results/cubes/x.nc" in archive.read_members(path)  # names inside the folder
+
+
+def test_a_case_table_brings_its_script_and_log(tmp_path):
+    case = tmp_path / "results/sims/tube/c1"
+    case.mkdir(parents=True)
+    for name in ("case.csv", "in.liggghts", "log.liggghts", "final.dump"):
+        (case / name).write_text(name)
+    (tmp_path / "results/sims/tube/c2").mkdir()
+    (tmp_path / "results/sims/tube/c2/case.csv").write_text("no script beside it")
+    tables = ["results/sims/tube/c1/case.csv", "results/sims/tube/c2/case.csv"]
+    assert archive.case_companions(tables, root=tmp_path) == [
+        "results/sims/tube/c1/in.liggghts",
+        "results/sims/tube/c1/log.liggghts",
+    ]
+
+
 def test_a_changed_byte_is_reported_by_file_name(tmp_path):
     path = make(tmp_path, "a", [10.0, 20.0])
     members = archive.read_members(path)
@@ -144,8 +170,12 @@ def tampered(tmp_path, name, extra, listed=True, config=None):
     """A good archive with `extra` members added: (TarInfo, bytes) pairs; with `listed`, the
     manifest lists them too (so that only the member itself can be what is refused)."""
     good = make(tmp_path, f"{name}_good", [1.0, 2.0])
-    with tarfile.open(good, "r:gz") as tar:
-        members = {m.name: (m, tar.extractfile(m).read()) for m in tar.getmembers()}
+    with tarfile.open(good, "r:gz") as tar:  # flat, as archives before the top folder were
+        members = {}
+        for m in tar.getmembers():
+            data = tar.extractfile(m).read()
+            m.name = m.name.split("/", 1)[1]
+            members[m.name] = (m, data)
     if config is not None:
         info = tarfile.TarInfo(archive.CONFIG)
         info.size = len(config)

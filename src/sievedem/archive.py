@@ -72,19 +72,42 @@ def _os_release() -> str:
     return f"os {fields.get('PRETTY_NAME', '?').strip(chr(34))}\n"
 
 
+def top_folder(path) -> str:
+    """The one folder an archive extracts into: its file name without `.tar.gz`."""
+    name = Path(path).name
+    return name[: -len(".tar.gz")] if name.endswith(".tar.gz") else Path(path).stem
+
+
+def case_companions(files, root=".") -> list[str]:
+    """Beside every case table (`results/sims/<stage>/<case>/case.csv`) the case's rendered
+    `in.liggghts` and its `log.liggghts`, where they exist: a case reruns by hand from the
+    archive alone (its meshes are remade by the geometry rules)."""
+    root = Path(root)
+    found = []
+    for f in map(str, files):
+        if f.startswith("results/sims/") and f.endswith("/case.csv"):
+            for name in ("in.liggghts", "log.liggghts"):
+                companion = str(Path(f).with_name(name))
+                if (root / companion).is_file():
+                    found.append(companion)
+    return found
+
+
 def create(path, files, config: dict, root=".") -> None:
     """Write the archive: `files` (paths under `root`, kept relative), the config as
     config.yaml, the environment (`environment()`) and MANIFEST.sha256 (`<sha256>  <name>` per
-    member), atomically."""
+    member), atomically, all in one top folder (`top_folder`): extracting it writes nothing
+    else, and `sha256sum -c MANIFEST.sha256` checks it from inside that folder."""
     root = Path(root)
     members = {str(Path(f)): (root / f).read_bytes() for f in sorted(map(str, files))}
     members[CONFIG] = yaml.safe_dump(config, sort_keys=True).encode()
     members.update(environment())
     manifest = "".join(f"{sha256(data)}  {name}\n" for name, data in members.items())
     members[MANIFEST] = manifest.encode()
+    top = top_folder(path)
     with atomic_path(path) as tmp, tarfile.open(tmp, "w:gz") as tar:
         for name, data in members.items():
-            info = tarfile.TarInfo(name)
+            info = tarfile.TarInfo(f"{top}/{name}")
             info.size, info.mode = len(data), 0o644
             tar.addfile(info, io.BytesIO(data))
 
@@ -97,7 +120,8 @@ class ArchiveError(ValueError):
 
 
 def read_members(path) -> dict[str, bytes]:
-    """Every file in the archive by name; ArchiveError (one line) if it cannot be read."""
+    """Every file in the archive by its name inside the top folder (archives made before
+    there was one: by their name); ArchiveError (one line) if it cannot be read."""
     p = Path(path)
     if not p.exists():
         raise ArchiveError(path, "no such file")
@@ -110,7 +134,8 @@ def read_members(path) -> dict[str, bytes]:
                 why = unsafe(member)
                 if why:
                     raise ArchiveError(path, f"member {member.name!r} refused: {why}")
-            return {m.name: tar.extractfile(m).read() for m in members if m.isfile()}
+            files = {m.name: tar.extractfile(m).read() for m in members if m.isfile()}
+            return _inside_top_folder(files)
     except (tarfile.ReadError, gzip.BadGzipFile) as exc:
         why = "not a gzip file" if _not_gzip(p) else f"not a tar archive: {exc}"
         raise ArchiveError(path, why) from exc
@@ -134,6 +159,14 @@ def unsafe(member: tarfile.TarInfo) -> str | None:
     if member.size > MAX_MEMBER_BYTES:
         return f"{member.size} bytes, above the {MAX_MEMBER_BYTES} a member may have"
     return None
+
+
+def _inside_top_folder(files: dict[str, bytes]) -> dict[str, bytes]:
+    """Names without their shared top folder, if every member is in one."""
+    tops = {name.split("/", 1)[0] for name in files}
+    if len(tops) == 1 and all("/" in name for name in files):
+        return {name.split("/", 1)[1]: data for name, data in files.items()}
+    return files
 
 
 def _not_gzip(path: Path) -> bool:

@@ -350,9 +350,11 @@ def study_selected():
 
 
 def study_archive_files():
-    """What an archive keeps of every study: its file, outputs, cubes and case tables."""
+    """What an archive keeps of every study (those `--config studies=a,b` names, or all): its
+    file, outputs, cubes and case tables."""
     files = []
-    for name, path in STUDY_FILES.items():
+    for name in study_selected():
+        path = STUDY_FILES[name]
         _, variants = study_variants(name)
         files += [path, *(f"results/studies/{name}/{f}" for f in study_outputs(name))]
         for stage in study_stages(name):
