@@ -108,7 +108,7 @@ preliminary:
   insertion_window_s: 0.0                                # Section 2.2: 0 all at once | > 0 a stream over s
   counting_plane_frame: box                              # Section 2.2: box (moves with it) | lab (height fixed)
   stroke_axis_amplitude_mm: null                         # Section 2.2.1: null (28.3 along the stroke) | 20 per axis
-  retained_count: plane                                  # Section 2.2: plane | below_sieve (the "manual count")
+  retained_count: below_sieve                            # Section 2.2: the "manual count" (decided) | plane
   particle_count_per: all                                # Section 4.2's bed: all sizes | size_class
   allow_invalid_cases: false                             # oversize below / lost particles fail
   max_lost_pct: 1.0                                      # our choice: pinched through a wall, counted

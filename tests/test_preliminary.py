@@ -295,7 +295,7 @@ def test_a_real_case_parses_and_adds_up(repo, config, tmp_path, geometry_files):
     assert sum(json.loads(row["passed_count_by_stroke"])) == row["passed_count"]
     assert by_size[0] + by_size[1] == row["passed_count"] and by_size[2:] == [0, 0]
     assert 0 < row["passed_count"] <= row["undersize_fed"]  # a 90 deg stroke screens some
-    assert row["retained_count"] <= row["passed_count"]
+    assert row["retained_count"] <= row["undersize_fed"]  # the manual count may exceed passed
     assert row["oversize_below_count"] == 0
     assert row["steps_per_s"] > 0
     # whoever passed touched the sieve first; not more passed at first contact than passed
@@ -485,7 +485,15 @@ def test_the_readings_stream_lab_plane_and_manual_count_run_and_add_up(
     assert row["n_inserted"] == p["n_particles"] == 48 and row["lost_count"] == 0
     assert 0 < row["passed_count"] <= row["undersize_fed"]
     assert sum(json.loads(row["passed_count_by_stroke"])) == row["passed_count"]
-    base, _ = real_case(repo, config, tmp_path / "base", geometry_files, preset="demo", n="200")
+    base, _ = real_case(
+        repo,
+        config,
+        tmp_path / "base",
+        geometry_files,
+        preset="demo",
+        n="200",
+        prelim={"retained_count": "plane"},
+    )
     again, _ = real_case(
         repo,
         config,

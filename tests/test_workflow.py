@@ -226,7 +226,8 @@ def test_preliminary_grid_end_to_end(smoke_run):
         assert ds.attrs["fidelity"] == "smoke"
         assert int(ds.oversize_below_count.sum()) == 0 and int(ds.lost_count.sum()) == 0
         assert ds.passed_pct.notnull().all() and ds.thesis_passed_pct.notnull().all()
-        assert (ds.retained_pct <= ds.passed_pct + 1e-9).all()
+        # the manual count (below the sieve's plane) can exceed the passed, as the thesis's can
+        assert ((ds.retained_pct >= 0) & (ds.retained_pct <= 100)).all()
     eff = table(smoke_run, "preliminary_efficiency.csv")
     assert len(eff) == 168 and {"passed_diff_pp", "retained_diff_pp"} <= set(eff)
     best = table(smoke_run, "preliminary_best_worst.csv")

@@ -107,7 +107,7 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "n_steps": n_steps,
         # not in the template: what the parser needs to know
         "_counting_z_m": box["counting_z_mm"] * 1e-3,
-        "_retained_count": prelim.get("retained_count", "plane"),
+        "_retained_count": prelim.get("retained_count", "below_sieve"),
         "_cut_size_m": box["cut_size_mm"] * 1e-3,
         "_strokes": stroke_count(prelim, preset),
         "_diameters_m": diameters.tolist(),

@@ -351,7 +351,7 @@ properties:
         description: retained = undersize below the counting plane, or below the sieve's plane
         type: string
         enum: [plane, below_sieve]
-        default: plane
+        default: below_sieve
       render_case:
         description: the case whose end state Figure 22 shows
         type: object
