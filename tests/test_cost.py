@@ -44,9 +44,12 @@ def test_the_stage_table_measures_wall_from_first_start_to_last_end():
             "cpu_s": [50.0, 70.0, 20.0],
             "start": [0.0, 10.0, 100.0],
             "end": [60.0, 100.0, 130.0],
+            "liggghts_s": [52.0, 78.0, 26.0],
         }
     )
     table = cost.stage_table(plan, measured, cores=2).set_index("stage")
+    # 156 s of LIGGGHTS in 130 s on 2 cores: 40% of the core time ran none
+    assert table.loc["total", "measured_outside_liggghts_pct"] == pytest.approx(40.0)
     assert list(table.columns) == cost.COLUMNS[1:]
     assert table.loc["preliminary", "predicted_wall_min"] == pytest.approx(1.0)  # 120 s on 2
     assert table.loc["preliminary", "measured_wall_min"] == pytest.approx(100 / 60)

@@ -27,6 +27,7 @@ COLUMNS = [
     "predicted_wall_min",
     "measured_cpu_h",
     "measured_wall_min",
+    "measured_outside_liggghts_pct",
 ]
 
 
@@ -150,7 +151,8 @@ def wall_minutes(cpu_s: pd.Series, cores: int) -> float:
 def stage_table(plan: pd.DataFrame, measured: pd.DataFrame | None, cores: int = 2) -> pd.DataFrame:
     """One row per stage and a total: jobs, predicted CPU-h and wall (at `cores`), measured
     CPU-h and wall (from the stage's first case start to its last case end; the total from
-    the run's first case to its last)."""
+    the run's first case to its last), and the share of that span's core time in which no
+    LIGGGHTS ran (`outside_liggghts`)."""
     rows = []
     for stage in [s for s in STAGES if s in set(plan.stage)]:
         p = plan[plan.stage == stage]
@@ -169,6 +171,9 @@ def _row(stage: str, p: pd.DataFrame, m: pd.DataFrame | None, cores: int) -> dic
         "predicted_wall_min": wall_minutes(p.predicted_cpu_s, cores),
         "measured_cpu_h": m.cpu_s.sum() / 3600 if has else math.nan,
         "measured_wall_min": (m.end.max() - m.start.min()) / 60 if has else math.nan,
+        "measured_outside_liggghts_pct": (
+            100 * outside_liggghts(m, cores) if has and "liggghts_s" in m else math.nan
+        ),
     }
 
 
