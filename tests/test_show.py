@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from sievedem import cli, geometry, show
+from sievedem import cli, geometry, plan, show, space, vtk
 
 
 @pytest.mark.liggghts
@@ -44,3 +44,48 @@ def test_a_case_folder_runs_by_hand_and_again_with_vtk_output(repo, tmp_path, mo
 def test_a_missing_case_is_named(tmp_path):
     with pytest.raises(show.ShowError, match="no case space/nothing_here"):
         show.find_case("space/nothing_here", tmp_path)
+
+
+@pytest.mark.liggghts
+def test_vtk_output_in_the_case_folder_changes_no_count(repo, tmp_path, monkeypatch):
+    from test_space import run_case
+
+    monkeypatch.chdir(repo)
+    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
+    geo = cfg["geometry"]
+    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
+    place = geometry.sieve_placement(geo, "space")
+    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    plain, _, _ = run_case(cfg, tmp_path / "plain", mesh, "square")
+    dumped, _, _ = run_case(
+        cfg, tmp_path / "vtk", mesh, "square", extra_params={"_vtk_every_s": 0.5}
+    )
+    for column in ("screened_count", "counted", "stray_count", "n_inserted"):
+        assert plain[column] == dumped[column], column
+    post = tmp_path / "vtk/case" / vtk.FOLDER
+    frames = sorted(post.glob("particles_[0-9]*.vtk"))
+    assert len(frames) >= 3 and (post / "meshes.pvd").is_file()
+    assert (post / "particles.pvd").read_text().count("<DataSet ") == len(frames)
+    assert not (tmp_path / "plain/case" / vtk.FOLDER).exists()
+
+
+def test_the_vtk_switch_enters_a_case_only_when_set(repo):
+    from sievedem.config import validate_config
+
+    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
+    cfg = validate_config(cfg, repo / "workflow/schemas/config.schema.yaml")
+    wc = {
+        "particle_type": "iron_ore",
+        "sieve": "square",
+        "restitution": "0.2",
+        "friction": "0.7",
+        "replicate": "0",
+    }
+    off = plan.case_params(space.STAGE, cfg, wc)
+    cfg["space"]["vtk_every_s"] = 0.05
+    on = plan.case_params(space.STAGE, cfg, wc)
+    assert "_vtk_every_s" not in off and on == {**off, "_vtk_every_s": 0.05}
+    cfg["preliminary"]["vtk_every_s"] = None  # null is off
+    assert "_vtk_every_s" not in plan.case_params(
+        space.STAGE, {**cfg, "space": {**cfg["space"], "vtk_every_s": None}}, wc
+    )

@@ -62,7 +62,7 @@ def test_a_mapping_gives_the_types_it_names_their_own_pair():
     assert pairs == {"yellow_pellet": ("0.7", "0.1"), "iron_ore": (0.9, 0.8)}
 
 
-def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet"):
+def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet", extra_params=None):
     """One smoke-sized case against `sieve_mesh` (already placed in the chamber)."""
     geo = cfg["geometry"]
     chamber = rigs.zero_g_chamber(geo["zero_g_chamber"])
@@ -92,7 +92,7 @@ def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet"):
         "friction": "0.3",
         "replicate": "0",
     }
-    params = space.rule_params(cfg, preset, wc)
+    params = space.rule_params(cfg, preset, wc) | (extra_params or {})
     row = stages.run_case(
         space.STAGE,
         wildcards=wc,

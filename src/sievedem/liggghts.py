@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from itertools import pairwise
 from pathlib import Path
 
+from sievedem import vtk
 from sievedem.mesh_record import MeshError, check_mesh
 
 PLACEHOLDER = re.compile(r"\{\{\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}\}")
@@ -200,6 +201,8 @@ def _scratch(case: str, case_dir: Path, script: str, files: Mapping[str, str | P
     (work / INPUT_NAME).write_text(script)
     for name, source in files.items():
         shutil.copyfile(source, work / name)
+    if f" {vtk.FOLDER}/" in script:  # the VTK dumps' folder (LIGGGHTS does not make it)
+        (work / vtk.FOLDER).mkdir()
     return work
 
 
@@ -271,9 +274,10 @@ def _count_bodies(case, stdout, rows, expected_bodies, spheres_per_body, max_los
 
 
 def _keep(case, work: Path, case_dir: Path, outputs, files: Mapping[str, str | Path]) -> None:
-    """Move the script, the log and every expected output from the scratch folder into the
-    case folder (each by an atomic rename), and the files it read (meshes, clumps) too, so that
-    `liggghts -in in.liggghts` runs there by hand; then remove the scratch folder."""
+    """Move the script, the log, every expected output and the VTK folder (if any) from the
+    scratch folder into the case folder (each by an atomic rename), and the files it read
+    (meshes, clumps) too, so that `liggghts -in in.liggghts` runs there by hand; then remove
+    the scratch folder."""
     missing = [name for name in outputs if not (work / name).is_file()]
     if missing:
         raise LiggghtsError(f"case {case}: LIGGGHTS wrote no {', '.join(missing)}")
@@ -286,6 +290,9 @@ def _keep(case, work: Path, case_dir: Path, outputs, files: Mapping[str, str | P
     for name in [INPUT_NAME, LOG_NAME, *outputs]:
         if (work / name).exists():
             os.replace(work / name, case_dir / name)
+    if (work / vtk.FOLDER).is_dir():  # ParaView output, when the stage's vtk_every_s asks
+        shutil.rmtree(case_dir / vtk.FOLDER, ignore_errors=True)
+        os.replace(work / vtk.FOLDER, case_dir / vtk.FOLDER)
     shutil.rmtree(work)
 
 

@@ -31,7 +31,11 @@ def _file_sha256(path: str) -> str:
 def case_params(stage: Stage, config: dict, wildcards: dict) -> dict:
     """A case's template parameters (and its parser's `_` keys), keys sorted."""
     labels = {k: str(wildcards[k]) for k in stage.wildcards}
-    return canonical(stage.case_params(config, preset(config), labels))
+    params = stage.case_params(config, preset(config), labels)
+    every = config.get(stage.name, {}).get("vtk_every_s")
+    if every:  # only when asked: a case without it keeps its folder (and hash)
+        params = params | {"_vtk_every_s": float(every)}
+    return canonical(params)
 
 
 def case_hash(stage: Stage, config: dict, params: dict, root: str | Path = ".") -> str:

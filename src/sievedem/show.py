@@ -5,19 +5,15 @@ ParaView (and a .pvd series of each), outside results/ so that no finished case 
 from __future__ import annotations
 
 import csv
-import math
 import re
 import shutil
 from pathlib import Path
 
-from sievedem import liggghts
+from sievedem import liggghts, vtk
 
 SIMS = "results/sims"
 CASE_TABLE = "case.csv"
-VTK_FOLDER = "post"  # where the ParaView run writes its .vtk files, inside DIR
-MESH_FIX = re.compile(r"^fix\s+(\S+)\s+\S+\s+mesh/surface(?:/planar)?\s", re.M)
-FIRST_RUN = re.compile(r"^run\s", re.M)
-TIMESTEP = re.compile(r"^timestep\s+(\S+)", re.M)
+VTK_FOLDER = vtk.FOLDER  # where the ParaView run writes its .vtk files, inside DIR
 
 
 class ShowError(ValueError):
@@ -63,54 +59,27 @@ def describe(folder: Path) -> str:
     return "\n".join(lines)
 
 
-def with_vtk(script: str, every_steps: int) -> str:
-    """The script with VTK dumps of the particles and of every mesh before its first run (the
-    physics unchanged: dumps only read)."""
-    meshes = " ".join(MESH_FIX.findall(script))
-    dumps = [
-        f"dump sievedem_particles all custom/vtk {every_steps} {VTK_FOLDER}/particles_*.vtk "
-        "id type radius x y z vx vy vz",
-        f"dump sievedem_meshes all mesh/vtk {every_steps} {VTK_FOLDER}/meshes_*.vtk id {meshes}",
-    ]
-    match = FIRST_RUN.search(script)
-    if not match or not meshes:
-        raise ShowError("the input script has no run command or no mesh to dump")
-    return script[: match.start()] + "\n".join(dumps) + "\n" + script[match.start() :]
-
-
 def paraview(folder: Path, out: Path, every_s: float) -> str:
     """Run the case again in `out` with VTK output every `every_s` simulated seconds."""
     script = (folder / liggghts.INPUT_NAME).read_text()
-    timestep = float(TIMESTEP.search(script).group(1))
-    every = max(1, math.floor(every_s / timestep))
+    try:
+        dumped, every = vtk.with_vtk(script, every_s)
+    except vtk.VtkError as error:
+        raise ShowError(f"{folder}: {error}") from error
     out.mkdir(parents=True, exist_ok=True)
     (out / VTK_FOLDER).mkdir(exist_ok=True)
     for name in set(re.findall(r"\bfile\s+(\S+)", script)) - {"passed.txt"}:
         if not (folder / name).is_file():
             raise ShowError(f"{folder} has no {name}: rerun the case to make its folder runnable")
         shutil.copyfile(folder / name, out / name)
-    (out / liggghts.INPUT_NAME).write_text(with_vtk(script, every))
+    (out / liggghts.INPUT_NAME).write_text(dumped)
     _, wall, _ = liggghts.launch(str(folder), out, "liggghts", out / "stdout.txt", None)
     post = out / VTK_FOLDER
-    frames = [series(post, part, timestep) for part in ("particles", "meshes")][0]
+    frames = vtk.write_series(post, script)
+    timestep = vtk.timestep_s(script)
     return (
         f"ran {folder.name} again in {out} ({wall:.0f} s): {frames} frames every {every} steps "
         f"({every * timestep:g} s)\n"
         f"open in ParaView: paraview {post}/particles.pvd {post}/meshes.pvd (time series in "
         "seconds). Show the particles as Glyph: Sphere, scaled by radius, scale factor 2."
     )
-
-
-def series(post: Path, part: str, timestep_s: float) -> int:
-    """`<part>.pvd`: ParaView's series file over the `<part>_<step>.vtk` frames, in seconds."""
-    frames = sorted(
-        (int(f.stem.rsplit("_", 1)[1]), f.name) for f in post.glob(f"{part}_[0-9]*.vtk")
-    )
-    rows = "\n".join(
-        f'    <DataSet timestep="{step * timestep_s:.6g}" file="{name}"/>' for step, name in frames
-    )
-    (post / f"{part}.pvd").write_text(
-        '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
-        f"{rows}\n  </Collection>\n</VTKFile>\n"
-    )
-    return len(frames)

@@ -168,16 +168,19 @@ def run_case(
     The run must have inserted `n_particles` bodies (one when params have none) of
     `_spheres_per_body` spheres (default 1; None for clumps of mixed sizes) and may lose at
     most params["_max_lost"] spheres (default 0; None: any number), unless
-    params["_allow_invalid"] (the stage's `allow_invalid_cases`) keeps any case. `planes`: the
+    params["_allow_invalid"] (the stage's `allow_invalid_cases`) keeps any case. With
+    params["_vtk_every_s"] the case folder gets ParaView output (`sievedem.vtk`). `planes`: the
     rig's judging positions (JSON, from the geometry stage), given to the parser as
     params["_planes"]."""
-    from sievedem import liggghts
+    from sievedem import liggghts, vtk
     from sievedem.theory import RAYLEIGH_LIMIT
 
     checked = not params.get("_allow_invalid", False)
     case_dir = Path(case_dir)
     case = f"{stage.name}/{case_dir.name}"
     script = liggghts.render(Path(template).read_text(), template_params(params), case)
+    if params.get("_vtk_every_s"):
+        script, _ = vtk.with_vtk(script, params["_vtk_every_s"])
     result = liggghts.run_case(
         case,
         case_dir,
@@ -191,6 +194,8 @@ def run_case(
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,
     )
+    if params.get("_vtk_every_s"):
+        vtk.write_series(case_dir / vtk.FOLDER, script)
     if planes is not None:
         params = {**params, "_planes": json.loads(Path(planes).read_text())}
     try:

@@ -339,6 +339,11 @@ def study_outputs(name):
     return studies.outputs(study_variants(name)[0], STUDY_OUTPUTS)
 
 
+def study_config(name):
+    """The validated config of a study (of its first variant, for a sweep)."""
+    return study_variants(name)[1][0].config
+
+
 def study_selected():
     """The studies `--config studies=a,b` names, or all of them."""
     chosen = config.get("studies")

@@ -127,9 +127,9 @@ rule irregular_probability:
         "results/benchmarks/studies/irregular_probability.tsv"
     params:
         action="irregular_probability",
-        iron_ore=lambda wc: study_variants("irregular_probability")[1][0].config["geometry"]["iron_ore"],
+        iron_ore=lambda wc: study_config("irregular_probability")["geometry"]["iron_ore"],
         space_sieves=config["geometry"]["space_sieves"],
-        monte_carlo=lambda wc: study_variants("irregular_probability")[1][0].config["irregular_probability"],
+        monte_carlo=lambda wc: study_config("irregular_probability")["irregular_probability"],
         dpi=config["figures"]["dpi"],
         fidelity=FIDELITY,
     script:

@@ -13,6 +13,13 @@ definitions:
   positive:
     type: number
     exclusiveMinimum: 0
+  vtk_every_s:
+    description: >-
+      ParaView output (optional, off when absent or null): every case of the stage writes VTK
+      frames of its particles and meshes every this many simulated seconds into post/ in its
+      case folder, with a .pvd series; the counts are the same
+    type: [number, "null"]
+    exclusiveMinimum: 0
   restitution:
     description: coefficient of restitution, 0 < e <= 1
     type: number
@@ -215,6 +222,7 @@ properties:
     additionalProperties: false
     required: [particle_types, drop_height_mm, timestep_s, simulated_time_s, plate_poisson_ratio]
     properties:
+      vtk_every_s: {$ref: "#/definitions/vtk_every_s"}
       particle_types:
         type: array
         minItems: 1
@@ -274,6 +282,7 @@ properties:
                max_oversize_below_pct, render_case, frame,
                contact_interval_s]
     properties:
+      vtk_every_s: {$ref: "#/definitions/vtk_every_s"}
       shapes:
         type: array
         minItems: 1
@@ -371,6 +380,7 @@ properties:
                release_window_s, release_extrude_mm, track_interval_s, neighbor_skin_mm, sieves, flight_plane_mm,
                counting]
     properties:
+      vtk_every_s: {$ref: "#/definitions/vtk_every_s"}
       pellet_count: {$ref: "#/definitions/particle_count"}
       iron_ore_count: {$ref: "#/definitions/particle_count"}
       timestep_s: {$ref: "#/definitions/timestep_s"}
@@ -446,6 +456,7 @@ properties:
                timestep_s, insertion_window_s, fill_time_s,
                neighbor_skin_mm]
     properties:
+      vtk_every_s: {$ref: "#/definitions/vtk_every_s"}
       # optional, so that archives made before it was added still remake (from_archive)
       allow_invalid_cases: {type: boolean, default: false}
       gravity_m_s2: {type: number, minimum: 0, default: 0.0}

@@ -1,0 +1,64 @@
+"""ParaView output of a LIGGGHTS run: VTK dumps of the particles and the meshes added to a
+rendered script (they only read the state, so every count stays the same), and a `.pvd`
+series file per part that ParaView opens as one time series in seconds."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+FOLDER = "post"  # beside in.liggghts: the .vtk frames and their .pvd series
+PARTS = ("particles", "meshes")
+MESH_FIX = re.compile(r"^fix\s+(\S+)\s+\S+\s+mesh/surface(?:/planar)?\s", re.M)
+FIRST_RUN = re.compile(r"^run\s", re.M)
+TIMESTEP = re.compile(r"^timestep\s+(\S+)", re.M)
+
+
+class VtkError(ValueError):
+    """A script that cannot be given VTK output (the message names why)."""
+
+
+def timestep_s(script: str) -> float:
+    """The script's time step (its `timestep` command)."""
+    match = TIMESTEP.search(script)
+    if not match:
+        raise VtkError("the input script has no timestep command")
+    return float(match.group(1))
+
+
+def with_vtk(script: str, every_s: float) -> tuple[str, int]:
+    """The script with VTK dumps of the particles (id, type, radius, position, velocity) and
+    of every mesh every `every_s` simulated seconds, before its first run; and that interval
+    in steps."""
+    every = max(1, math.floor(every_s / timestep_s(script)))
+    meshes = " ".join(MESH_FIX.findall(script))
+    match = FIRST_RUN.search(script)
+    if not match or not meshes:
+        raise VtkError("the input script has no run command or no mesh to dump")
+    dumps = [
+        f"dump sievedem_particles all custom/vtk {every} {FOLDER}/particles_*.vtk "
+        "id type radius x y z vx vy vz",
+        f"dump sievedem_meshes all mesh/vtk {every} {FOLDER}/meshes_*.vtk id {meshes}",
+    ]
+    return script[: match.start()] + "\n".join(dumps) + "\n" + script[match.start() :], every
+
+
+def series(post: Path, part: str, timestep: float) -> int:
+    """`<part>.pvd` over the `<part>_<step>.vtk` frames in `post`, in seconds; the frame count."""
+    frames = sorted(
+        (int(f.stem.rsplit("_", 1)[1]), f.name) for f in post.glob(f"{part}_[0-9]*.vtk")
+    )
+    rows = "\n".join(
+        f'    <DataSet timestep="{step * timestep:.6g}" file="{name}"/>' for step, name in frames
+    )
+    (post / f"{part}.pvd").write_text(
+        '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
+        f"{rows}\n  </Collection>\n</VTKFile>\n"
+    )
+    return len(frames)
+
+
+def write_series(post: Path, script: str) -> int:
+    """Both parts' series files; the number of particle frames."""
+    return [series(post, part, timestep_s(script)) for part in PARTS][0]
