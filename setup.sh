@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Set-up for a fresh Debian/Ubuntu machine; safe to run again (it only adds what is missing).
-#  1. LIGGGHTS 3.8.0 from Debian's packages `liggghts` and `liggghts-doc`, and Debian's
-#     `chromium` (to look at the HTML report headless), unless already there;
+#  1. LIGGGHTS 3.8.0 from Debian's packages `liggghts` and `liggghts-doc`, unless already there;
 #  2. a virtual environment (.venv, or $SIEVEDEM_VENV), created once and then reused;
 #  3. the sievedem package with its test tools, installed into it (editable), at the versions
-#     pinned in constraints.txt (those of the published run; `pip freeze` in its archive);
-#  4. the SLURM executor plugins, into $VENV/slurm-plugins (for tools/snakemake-slurm).
+#     pinned in constraints.txt (those of the published run; `pip freeze` in its archive).
+# Options (what running and testing do not need):
+#  --report-check  Debian's `chromium`, to look at the HTML report headless (tools/check_report.sh)
+#  --slurm         the SLURM executor plugins, into $VENV/slurm-plugins (tools/snakemake-slurm)
+#  --all           both (CI uses it)
 set -euo pipefail
 cd "$(dirname "$0")"
 VENV=${SIEVEDEM_VENV:-.venv}
@@ -13,6 +15,16 @@ PYTHON=${PYTHON:-python3}
 
 say() { echo "setup: $*"; }
 fail() { echo "setup: ERROR: $*" >&2; exit 1; }
+
+REPORT_CHECK=0 SLURM=0
+for option in "$@"; do
+  case "$option" in
+    --report-check) REPORT_CHECK=1 ;;
+    --slurm) SLURM=1 ;;
+    --all) REPORT_CHECK=1 SLURM=1 ;;
+    *) fail "unknown option $option (options: --report-check, --slurm, --all)" ;;
+  esac
+done
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"
@@ -38,7 +50,7 @@ if [ ${#missing_debs[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq "${missing_debs[@]}" >/dev/null \
     || fail "apt-get install ${missing_debs[*]} failed"
 fi
-if ! command -v chromium >/dev/null && command -v apt-get >/dev/null; then
+if [ "$REPORT_CHECK" = 1 ] && ! command -v chromium >/dev/null && command -v apt-get >/dev/null; then
   say "installing Debian package: chromium (for tools/check_report.sh and its test)"
   as_root apt-get update -qq || fail "apt-get update failed (no access to the package registry?)"
   DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq --no-install-recommends chromium \
@@ -65,8 +77,10 @@ if "$VENV/bin/python" -m pip show -q snakemake-executor-plugin-slurm 2>/dev/null
   "$VENV/bin/python" -m pip uninstall -q -y snakemake-executor-plugin-slurm \
     snakemake-executor-plugin-slurm-jobstep
 fi
-"$VENV/bin/python" -m pip install -q --disable-pip-version-check -c constraints.txt --no-deps \
-  --upgrade --target "$VENV/slurm-plugins" snakemake-executor-plugin-slurm \
-  snakemake-executor-plugin-slurm-jobstep \
-  || fail "pip could not install the SLURM executor plugins into $VENV/slurm-plugins"
+if [ "$SLURM" = 1 ]; then
+  "$VENV/bin/python" -m pip install -q --disable-pip-version-check -c constraints.txt --no-deps \
+    --upgrade --target "$VENV/slurm-plugins" snakemake-executor-plugin-slurm \
+    snakemake-executor-plugin-slurm-jobstep \
+    || fail "pip could not install the SLURM executor plugins into $VENV/slurm-plugins"
+fi
 say "done: snakemake $("$VENV/bin/snakemake" --version), sievedem $("$VENV/bin/python" -c 'import sievedem; print(sievedem.__version__)')"

@@ -124,7 +124,12 @@ def test_the_report_is_one_html_page_with_captions(smoke_run):
 
 
 def test_the_report_renders_in_a_real_browser(smoke_run, repo, tmp_path):
+    import shutil
+
     import matplotlib.image
+
+    if not shutil.which("chromium"):  # CI's ./setup.sh --all has it
+        pytest.skip("no chromium: ./setup.sh --report-check installs it")
 
     report = smoke_run / "results/report.html"
     if not report.exists():

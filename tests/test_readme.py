@@ -21,7 +21,8 @@ def test_ci_runs_setup_then_exactly_the_readme_test_command(repo):
         for ln in (repo / ".ci/run").read_text().splitlines()
         if ln and not ln.startswith(("#", "set ", "cd "))
     ]
-    assert lines[0] == "./setup.sh" and lines[-1] == commands(repo)[1]
+    # CI's set-up adds the report check's browser and the SLURM plugins (the smoke study)
+    assert lines[0] == "./setup.sh --all" and lines[-1] == commands(repo)[1]
     # between them only the SLURM smoke study, whose folder the tests then check
     assert lines[1:-1] == [
         'export SIEVEDEM_SMOKE_RUN="$(mktemp -d)/wf"',
