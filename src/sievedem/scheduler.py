@@ -12,18 +12,51 @@ the same pass), and as a daemon it does not hold the process at exit.
 
 from __future__ import annotations
 
+import sys
 import threading
+
+# The Snakemake releases whose JobScheduler this was read against and tested with (9.0 up to,
+# not including, 9.17); pyproject.toml pins the same range. Outside it nothing is patched.
+APPLIES_FROM, APPLIES_BEFORE = (9, 0), (9, 17)
+_warned = False
+
+
+def applies_to(version: str) -> bool:
+    """Whether a Snakemake version (e.g. "9.16.3") is one this workaround is written for."""
+    try:
+        major_minor = tuple(int(part) for part in version.split(".")[:2])
+    except ValueError:
+        return False
+    return APPLIES_FROM <= major_minor < APPLIES_BEFORE
+
+
+def _warn_once(why: str) -> None:
+    global _warned
+    if not _warned:
+        _warned = True
+        print(f"sievedem.scheduler: not applied: {why}", file=sys.stderr)
 
 
 def coalesce_wakeups() -> bool:
     """Let Snakemake's scheduler keep at most one timed wake-up pending; False (and nothing
-    changed) if this Snakemake has no such method or it is already patched."""
+    changed) if it is already patched, or (with one warning) if this Snakemake is not one the
+    workaround is written for or has no such method."""
+    import snakemake
+
+    version = getattr(snakemake, "__version__", "unknown")
+    if not applies_to(version):
+        _warn_once(f"Snakemake {version} is outside {APPLIES_FROM} to {APPLIES_BEFORE}")
+        return False
     try:
         from snakemake.scheduling.job_scheduler import JobScheduler
     except ImportError:
+        _warn_once(f"Snakemake {version} has no snakemake.scheduling.job_scheduler")
         return False
     original = getattr(JobScheduler, "_schedule_reevalutation", None)  # sic, Snakemake's name
-    if original is None or getattr(original, "coalesced", False):
+    if original is None:
+        _warn_once(f"Snakemake {version}'s JobScheduler has no _schedule_reevalutation")
+        return False
+    if getattr(original, "coalesced", False):
         return False
 
     def schedule_reevaluation(self, delay) -> None:
