@@ -236,6 +236,12 @@ def summary(study, mix: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def _bar(ax, x, value, low, high, color, label) -> None:
+    """One bar with its 95% interval as a black error bar."""
+    ax.bar(x, value, 0.25, color=color, label=label)
+    ax.errorbar(x, value, [[value - low], [high - value]], color="black", capsize=3)
+
+
 def figure(table: pd.DataFrame, mix: pd.DataFrame, path, dpi: int) -> None:
     """Per sieve: each clump's chance by scale (dots), the mix (bar), the bounding-sphere range
     (band), the DEM space case and Table 21."""
@@ -256,37 +262,11 @@ def figure(table: pd.DataFrame, mix: pd.DataFrame, path, dpi: int) -> None:
             color="0.85",
             label="Eq. 2-5, max to min bounding sphere" if i == 0 else None,
         )
-        ax.bar(
-            i - 0.15,
-            m.pass_pct,
-            0.25,
-            color="tab:blue",
-            label="Monte Carlo, mix" if i == 0 else None,
-        )
-        ax.errorbar(
-            i - 0.15,
-            m.pass_pct,
-            [[m.pass_pct - m.pass_pct_low], [m.pass_pct_high - m.pass_pct]],
-            color="black",
-            capsize=3,
-        )
-        ax.bar(
-            i + 0.15,
-            m.dem_screened_pct,
-            0.25,
-            color="tab:orange",
-            label="DEM space case" if i == 0 else None,
-        )
-        ax.errorbar(
-            i + 0.15,
-            m.dem_screened_pct,
-            [
-                [m.dem_screened_pct - m.dem_screened_pct_low],
-                [m.dem_screened_pct_high - m.dem_screened_pct],
-            ],
-            color="black",
-            capsize=3,
-        )
+        first = i == 0
+        _bar(ax, i - 0.15, m.pass_pct, m.pass_pct_low, m.pass_pct_high, "tab:blue",
+             "Monte Carlo, mix" if first else None)  # fmt: skip
+        _bar(ax, i + 0.15, m.dem_screened_pct, m.dem_screened_pct_low, m.dem_screened_pct_high,
+             "tab:orange", "DEM space case" if first else None)  # fmt: skip
         ax.plot(
             i + 0.15,
             m.thesis_table21_pct,

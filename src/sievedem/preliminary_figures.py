@@ -92,7 +92,7 @@ def best_worst_table(ds: xr.Dataset) -> pd.DataFrame:
 THESIS_MARKERS = {"flat": ("s", "navy"), "extruded": ("^", "darkgreen")}  # Appendix E, on top
 ROW_LABELS = (
     ("passed_pct", "passed (crossed the plane)"),
-    ("retained_pct", "retained below at the end"),
+    ("retained_pct", "retained (below the sieve at the end)"),
 )
 
 
@@ -104,6 +104,26 @@ def ran_label(ds: xr.Dataset, shape: str, n) -> str:
         else n
     )
     return f"{n} particles" if ran == n else f"{n} particles in the thesis ({ran} ran)"
+
+
+def _efficiency_lines(ax, ds: xr.Dataset, var: str, sel: dict, angles, config: str) -> None:
+    """One sieve configuration in one panel: ours with its interval, and Appendix E's."""
+    colour = COLOURS.get(config, None)
+    ours = f"{config}: this pipeline (LIGGGHTS)"
+    ax.plot(angles, ds[var].sel(sel).values, "-o", color=colour, ms=5, label=ours)
+    ax.fill_between(
+        angles,
+        ds[f"{var}_ci_low"].sel(sel).values,
+        ds[f"{var}_ci_high"].sel(sel).values,
+        color=colour,
+        alpha=0.15,
+        linewidth=0,
+        label=f"{config}: 95% interval of the count",
+    )
+    marker, dark = THESIS_MARKERS.get(config, ("s", "black"))
+    thesis = ds[f"thesis_{var}"].sel(sel).values
+    ax.plot(angles, thesis, marker, mfc="none", mec=dark, mew=1.6, ms=8, zorder=5,
+            label=f"{config}: Appendix E")  # fmt: skip
 
 
 def efficiency_figure(ds: xr.Dataset, shape: str, path) -> None:
@@ -119,36 +139,7 @@ def efficiency_figure(ds: xr.Dataset, shape: str, path) -> None:
             ax = axes[row, col]
             for config in ds.sieve_config.values:
                 sel = dict(shape=shape, sieve_config=config, n_particles=n)
-                colour = COLOURS.get(config, None)
-                ax.plot(
-                    angles,
-                    ds[var].sel(sel).values,
-                    "-o",
-                    color=colour,
-                    ms=5,
-                    label=f"{config}: this pipeline (LIGGGHTS)",
-                )
-                ax.fill_between(
-                    angles,
-                    ds[f"{var}_ci_low"].sel(sel).values,
-                    ds[f"{var}_ci_high"].sel(sel).values,
-                    color=colour,
-                    alpha=0.15,
-                    linewidth=0,
-                    label=f"{config}: 95% interval of the count",
-                )
-                marker, dark = THESIS_MARKERS.get(config, ("s", "black"))
-                ax.plot(
-                    angles,
-                    ds[f"thesis_{var}"].sel(sel).values,
-                    marker,
-                    mfc="none",
-                    mec=dark,
-                    mew=1.6,
-                    ms=8,
-                    zorder=5,
-                    label=f"{config}: Appendix E",
-                )
+                _efficiency_lines(ax, ds, var, sel, angles, config)
             ax.set_title(f"{ran_label(ds, shape, n)}: {label}", fontsize=10)
             ax.grid(alpha=0.3)
             ax.set_ylim(0, 100)
@@ -171,8 +162,9 @@ def efficiency_figure(ds: xr.Dataset, shape: str, path) -> None:
     fig.suptitle(
         f"Figure {FIGURE_NUMBER.get(shape, '')}: {shape} sieves, efficiency against stroke angle "
         f"(preset '{fidelity}', one seed a case)\n"
-        "Retained: undersize that passed and did not pass back (Appendix E's second table), "
-        "not the oversize a sieve retains.\nThe band is the count's binomial interval only; "
+        "Retained: undersize below the sieve at the end, the thesis's manual count (Appendix "
+        "E's second table), not the oversize a sieve retains.\nThe band is the count's "
+        "binomial interval only; "
         "seed to seed, cases vary by 4-5 pp (docs/studies.md).",
         fontsize=10,
     )

@@ -10,16 +10,12 @@ from sievedem.plotting import plt, save
 from sievedem.tube_figures import TYPE_COLOURS
 
 
-def efficiency_figure(ds: xr.Dataset, path) -> None:
-    """Screened % per sieve and particle type (95% Wilson), theory, Table 21 and the iron-ore
-    bounding-sphere range as a band."""
-    sieves, types = list(ds.sieve.values), list(ds.particle_type.values)
-    x = np.arange(len(sieves))
-    width = 0.8 / len(types)
-    fig, ax = plt.subplots(figsize=(10, 6))
-    for k, (lo, hi) in enumerate(
-        zip(ds.our_clumps_bounding_range_min_pct, ds.our_clumps_bounding_range_max_pct, strict=True)
-    ):
+def _bounding_band(ax, ds: xr.Dataset) -> None:
+    """The iron ore's bounding-sphere range (Eq. 2-5 at our clumps' spheres), a band a sieve."""
+    ranges = zip(
+        ds.our_clumps_bounding_range_min_pct, ds.our_clumps_bounding_range_max_pct, strict=True
+    )
+    for k, (lo, hi) in enumerate(ranges):
         ax.fill_between(
             [k - 0.45, k + 0.45],
             float(lo),
@@ -29,6 +25,16 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
             lw=0,
             label="iron ore: our clumps' bounding-sphere range (Eq. 2-5)" if k == 0 else None,
         )
+
+
+def efficiency_figure(ds: xr.Dataset, path) -> None:
+    """Screened % per sieve and particle type (95% Wilson), theory, Table 21 and the iron-ore
+    bounding-sphere range as a band."""
+    sieves, types = list(ds.sieve.values), list(ds.particle_type.values)
+    x = np.arange(len(sieves))
+    width = 0.8 / len(types)
+    fig, ax = plt.subplots(figsize=(10, 6))
+    _bounding_band(ax, ds)
     for j, pt in enumerate(types):
         sel = ds.sel(particle_type=pt)
         value = sel.screened_pct.values

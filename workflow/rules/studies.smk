@@ -111,8 +111,7 @@ rule studies:
 
 
 rule irregular_probability:
-    """Each iron-ore clump's chance through one space-case aperture by Monte Carlo on its
-    geometry (no LIGGGHTS), beside Eq. 2-5 at its bounding spheres and the DEM space case."""
+    """Each iron-ore clump's Monte Carlo chance through a space-case aperture (no LIGGGHTS)."""
     localrule: True
     input:
         study=STUDY_FILES.get("irregular_probability", []),

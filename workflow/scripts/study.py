@@ -75,7 +75,9 @@ def irregular_probability():
     from sievedem import studies
 
     study = studies.load_file(job.input.study)
-    table = ip.probability_table(job.params.iron_ore, job.params.space_sieves, job.params.monte_carlo)
+    table = ip.probability_table(
+        job.params.iron_ore, job.params.space_sieves, job.params.monte_carlo
+    )
     mix = ip.with_dem(ip.pooled(table), xr.load_dataset(job.input.space))
     io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
     with io.atomic_path(job.output.summary) as tmp:
