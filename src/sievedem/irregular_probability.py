@@ -292,5 +292,5 @@ def figure(table: pd.DataFrame, mix: pd.DataFrame, path, dpi: int) -> None:
     )
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
+    fig.savefig(path, dpi=dpi, format="png")  # path may be a temporary name
     plt.close(fig)
