@@ -60,7 +60,7 @@ def test_an_archive_extracts_into_one_folder_named_like_it(tmp_path):
     assert "results/cubes/x.nc" in archive.read_members(path)  # names inside the folder
 
 
-def test_a_case_table_brings_its_script_and_log(tmp_path):
+def test_a_case_table_brings_its_script_and_log_and_the_meshes_come_once(tmp_path):
     case = tmp_path / "results/sims/tube/c1"
     case.mkdir(parents=True)
     for name in ("case.csv", "in.liggghts", "log.liggghts", "final.dump"):
@@ -72,6 +72,9 @@ def test_a_case_table_brings_its_script_and_log(tmp_path):
         "results/sims/tube/c1/in.liggghts",
         "results/sims/tube/c1/log.liggghts",
     ]
+    (tmp_path / "results/geometry/experiment").mkdir(parents=True)
+    (tmp_path / "results/geometry/experiment/tube.stl").write_text("solid tube")
+    assert archive.geometry_files(tmp_path) == ["results/geometry/experiment/tube.stl"]
 
 
 def test_a_changed_byte_is_reported_by_file_name(tmp_path):

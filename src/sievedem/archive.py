@@ -93,6 +93,14 @@ def case_companions(files, root=".") -> list[str]:
     return found
 
 
+def geometry_files(root=".") -> list[str]:
+    """Every mesh, clump file and rig record the cases read (`results/geometry/`), stored once:
+    with them a case's folder from the archive runs by hand (copy in the files its
+    `in.liggghts` names; 1 MB compressed)."""
+    base = Path(root) / "results/geometry"
+    return sorted(str(f.relative_to(root)) for f in base.rglob("*") if f.is_file())
+
+
 def create(path, files, config: dict, root=".") -> None:
     """Write the archive: `files` (paths under `root`, kept relative), the config as
     config.yaml, the environment (`environment()`) and MANIFEST.sha256 (`<sha256>  <name>` per

@@ -25,8 +25,8 @@ def make_archive():
     from sievedem import archive
 
     kept = ("results/", "config/studies/")
-    files = [f for f in job.input if f.startswith(kept) and not f.endswith(".stl")]
-    files += archive.case_companions(files)
+    files = [f for f in job.input if f.startswith(kept) and not f.startswith("results/geometry/")]
+    files += archive.case_companions(files) + archive.geometry_files()
     config = {k: v for k, v in job.config.items() if k not in ("from_archive", "studies")}
     archive.create(job.output[0], files, config)
     io.stage_logger("archive", job.log[0]).info(
