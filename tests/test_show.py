@@ -32,13 +32,20 @@ def test_a_case_folder_runs_by_hand_and_again_with_vtk_output(repo, tmp_path, mo
     subprocess.run(["liggghts", "-in", "in.liggghts"], cwd=folder, check=True, capture_output=True)
     assert (folder / "final.dump").read_text() == before
     out = tmp_path / "pv"
-    assert cli.main(["show", str(folder), str(out), "--every-s", "0.5"]) == 0
+    assert cli.main(["show", str(folder), str(out), "--every-s", "0.5", "--movie"]) == 0
     particles = sorted((out / show.VTK_FOLDER).glob("particles_[0-9]*.vtk"))
     meshes = sorted((out / show.VTK_FOLDER).glob("meshes_*.vtk"))
     assert len(particles) >= 3 and len(meshes) == len(particles)
     pvd = (out / show.VTK_FOLDER / "particles.pvd").read_text()
     assert pvd.count("<DataSet ") == len(particles) and 'timestep="0"' in pvd
     assert "open in ParaView" in capsys.readouterr().out
+    from PIL import Image
+
+    with Image.open(out / show.MOVIE) as gif:  # a frame of the animation per VTK frame
+        assert gif.n_frames == len(particles) and gif.size == (900, 700)
+        gif.seek(gif.n_frames - 1)
+        drawn = (np.asarray(gif.convert("L")) < 200).mean()
+    assert drawn > 0.01, drawn  # not a blank frame: the chamber and its bodies
 
 
 def test_a_missing_case_is_named(tmp_path):

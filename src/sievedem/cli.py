@@ -34,6 +34,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     shown.add_argument("dir", nargs="?", help="run it again in this folder with VTK output")
     shown.add_argument("--every-s", type=float, default=0.01, help="VTK frame interval (s)")
+    shown.add_argument("--movie", action="store_true", help="also DIR/movie.gif (pyvista)")
+    shown.add_argument(
+        "--archive", help="the case of this archive, rerun first with today's code into DIR"
+    )
     args = parser.parse_args(argv)
     try:
         if args.command == "show":
@@ -41,10 +45,13 @@ def main(argv: list[str] | None = None) -> int:
 
             from sievedem import show
 
-            folder = show.find_case(args.case)
+            if args.archive:
+                folder = show.from_archive(args.archive, args.case, Path(args.dir or "."))
+            else:
+                folder = show.find_case(args.case)
             print(show.describe(folder))
             if args.dir:
-                print(show.paraview(folder, Path(args.dir), args.every_s))
+                print(show.paraview(folder, Path(args.dir), args.every_s, args.movie))
             return 0
         if args.command == "plan":
             print(plan_study(args.study))

@@ -106,3 +106,44 @@ def save(plotter: pv.Plotter, path) -> None:
         plotter.screenshot(str(tmp.with_suffix(".png")))
         tmp.with_suffix(".png").replace(tmp)
     plotter.close()
+
+
+def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120) -> int:
+    """An animated GIF of a VTK series (`post/particles_<step>.vtk` and `meshes_<step>.vtk`, as
+    `sievedem.vtk` writes them): the meshes translucent, the particles as spheres by radius,
+    coloured by type, one camera for every frame (framed on the first); the frame count."""
+    from PIL import Image
+
+    def step(f: Path) -> int:
+        return int(f.stem.rsplit("_", 1)[1])
+
+    particles = sorted(post.glob("particles_[0-9]*.vtk"), key=step)
+    particles = particles[:: max(1, -(-len(particles) // max_frames))]
+    if not particles:
+        raise ValueError(f"no particles_<step>.vtk frames in {post}")
+    meshes = {step(f): f for f in post.glob("meshes_[0-9]*.vtk")}
+    unit = pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=12)
+    plotter = pv.Plotter(off_screen=True, window_size=(900, 700))
+    camera, images = None, []
+    for frame in particles:
+        plotter.clear_actors()
+        if step(frame) in meshes:
+            plotter.add_mesh(pv.read(meshes[step(frame)]), color=COLOURS["wall"], opacity=0.35)
+        cloud = pv.read(frame)
+        if cloud.n_points:
+            balls = cloud.glyph(geom=unit, scale="radius", orient=False)
+            plotter.add_mesh(balls, scalars="type", cmap="tab10", show_scalar_bar=False)
+        if camera is None:
+            finish(plotter, title, "iso", 1.0)
+            camera = plotter.camera.copy()
+        plotter.camera = camera.copy()
+        plotter.add_text(title, position="upper_edge", font_size=9, color="black", name="title")
+        when = f"t = {step(frame) * timestep_s:.3f} s"
+        plotter.add_text(when, position="lower_left", font_size=9, color="black", name="time")
+        images.append(Image.fromarray(plotter.screenshot(return_img=True)))
+    plotter.close()
+    with atomic_path(path) as tmp:
+        images[0].save(
+            tmp, format="GIF", save_all=True, append_images=images[1:], duration=100, loop=0
+        )
+    return len(images)

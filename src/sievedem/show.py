@@ -14,6 +14,7 @@ from sievedem import liggghts, vtk
 SIMS = "results/sims"
 CASE_TABLE = "case.csv"
 VTK_FOLDER = vtk.FOLDER  # where the ParaView run writes its .vtk files, inside DIR
+MOVIE = "movie.gif"
 
 
 class ShowError(ValueError):
@@ -35,6 +36,20 @@ def find_case(ref: str, root: str | Path = ".") -> Path:
         raise ShowError(f"no case {ref}: no folder {sims}/{label}_h* with an {liggghts.INPUT_NAME}")
     names = ", ".join(f.name for f in found)
     raise ShowError(f"case {ref} is ambiguous: {names} (give the folder with its _h<hash>)")
+
+
+def from_archive(archive_path, stage_case: str, out: Path) -> Path:
+    """An archived case's folder made again (`sievedem rerun`, today's code) in a workflow copy
+    under `out/workflow`; its report is printed, and a case that no longer reproduces is said
+    so, not refused."""
+    from sievedem import rerun
+
+    work = out / "workflow"
+    identical, report = rerun.rerun(archive_path, stage_case, workdir=work)
+    print(report)
+    if not identical:
+        print(f"note: {stage_case} does not reproduce the archive's counts with today's code")
+    return find_case(stage_case, work)
 
 
 def describe(folder: Path) -> str:
@@ -59,8 +74,9 @@ def describe(folder: Path) -> str:
     return "\n".join(lines)
 
 
-def paraview(folder: Path, out: Path, every_s: float) -> str:
-    """Run the case again in `out` with VTK output every `every_s` simulated seconds."""
+def paraview(folder: Path, out: Path, every_s: float, movie: bool = False) -> str:
+    """Run the case again in `out` with VTK output every `every_s` simulated seconds (and, with
+    `movie`, an animated GIF of it, `out/movie.gif`)."""
     script = (folder / liggghts.INPUT_NAME).read_text()
     try:
         dumped, every = vtk.with_vtk(script, every_s)
@@ -77,9 +93,16 @@ def paraview(folder: Path, out: Path, every_s: float) -> str:
     post = out / VTK_FOLDER
     frames = vtk.write_series(post, script)
     timestep = vtk.timestep_s(script)
+    if movie:
+        from sievedem import render
+
+        shown = render.movie(post, out / MOVIE, f"{folder.name} (LIGGGHTS)", timestep)
+        frames_note = f"; {out / MOVIE}: {shown} frames"
+    else:
+        frames_note = ""
     return (
         f"ran {folder.name} again in {out} ({wall:.0f} s): {frames} frames every {every} steps "
-        f"({every * timestep:g} s)\n"
+        f"({every * timestep:g} s){frames_note}\n"
         f"open in ParaView: paraview {post}/particles.pvd {post}/meshes.pvd (time series in "
         "seconds). Show the particles as Glyph: Sphere, scaled by radius, scale factor 2."
     )
