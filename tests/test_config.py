@@ -169,6 +169,10 @@ BAD_CONFIGS = [
     ),
     ({"space": {"fill_time_s": 0.5}}, ["space.fill_time_s = 0.5", "raise space.fill_time_s"]),
     (
+        {"preliminary": {"insertion_window_s": 0.5}},
+        ["preliminary.insertion_window_s = 0.5", "must end before the run's"],
+    ),
+    (
         {"fidelity": "demo", "presets": {"demo": {"stroke_angles_deg": [0, 40]}}},
         ["presets.demo.stroke_angles_deg = [0, 40]", "[40] not in preliminary.stroke_angles_deg"],
     ),

@@ -50,6 +50,21 @@ def params(config, preset_name="thesis", frame="box", prelim=None, **kw):
     )
 
 
+def test_every_streamed_batch_enters_a_run_shortened_by_its_preset(config):
+    """A smoke run simulates 2% of the thesis's time: a 0.0625 s window shrinks with it, so
+    that the last batch still starts before the run ends (it once inserted 1 of 8)."""
+    import re
+
+    for preset in ("thesis", "smoke"):
+        p = params(config, preset, prelim={"insertion_window_s": 0.0625})
+        starts = [int(s) for s in re.findall(r" start (\d+) ", p["feed"])]
+        assert len(starts) == preliminary.STREAM_BATCHES
+        assert max(starts) < p["n_steps"], (preset, starts, p["n_steps"])
+    thesis = params(config, prelim={"insertion_window_s": 0.0625})
+    last = max(int(s) for s in re.findall(r" start (\d+) ", thesis["feed"]))
+    assert last * thesis["timestep_s"] == pytest.approx(0.0625 * 7 / 8, abs=2e-5)
+
+
 def test_grid_is_168_cases(config):
     assert len(preliminary.case_grid(config["preliminary"], 1)) == 168
     assert len(preliminary.case_grid(config["preliminary"], 3)) == 504

@@ -129,6 +129,18 @@ def chamber_problems(config: dict) -> list[str]:
     return []
 
 
+def insertion_window_problems(config: dict) -> list[str]:
+    """A streamed insertion must end before the run does: every batch enters."""
+    p = config["preliminary"]
+    window = p.get("insertion_window_s", 0.0)
+    if window and window >= p["simulated_time_s"]:
+        why = (
+            f"must end before the run's preliminary.simulated_time_s = {p['simulated_time_s']:g} s"
+        )
+        return [_error("preliminary.insertion_window_s", window, why)]
+    return []
+
+
 def space_timeline_problems(config: dict) -> list[str]:
     from sievedem import space
 
@@ -293,4 +305,5 @@ def problems(config: dict) -> list[str]:
         found += render_case_problems(config)
     found += [*cut_size_problems(config), *chamber_problems(config), *tube_rig_problems(config)]
     found += [*timestep_problems(config), *fit_problems(config)]
+    found += insertion_window_problems(config)
     return found or space_timeline_problems(config)

@@ -99,7 +99,9 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         },
         **feed_params(prelim, diameters, half, seeds),
         "n_particles": n_inserted,
-        "feed": feed_commands(prelim, stroke, period, seeds[-1], n_inserted, half, diameters),
+        "feed": feed_commands(
+            prelim, stroke, period, seeds[-1], n_inserted, half, diameters, preset
+        ),
         "counting_plane_shift_m": -abs(float(stroke[2])) if lab_plane else 0.0,
         "stroke_motion": stroke_motion(prelim["frame"], stroke, period, lab_plane),
         "thermo_every": max(1, n_steps // 100),
@@ -159,13 +161,14 @@ def stroke_vector_m(prelim: dict, angle_deg: float) -> np.ndarray:
 
 
 def feed_commands(
-    prelim: dict, stroke: np.ndarray, period_s: float, seed: int, n: int, half, diameters
+    prelim: dict, stroke: np.ndarray, period_s: float, seed: int, n: int, half, diameters, preset
 ) -> str:
     """The insertion as LIGGGHTS commands: all `n` at once into the feed region (the top half,
     `insertion_window_s` 0), or a stream of STREAM_BATCHES batches spread evenly over the window
     through a slab under the lid, each entering at the insertion velocity less the box's
-    velocity at its moment (in the box's frame)."""
-    window = prelim.get("insertion_window_s", 0.0)
+    velocity at its moment (in the box's frame). The window shrinks with the preset's simulated
+    time (1 at the thesis's and demo's), so that every batch enters a shortened run too."""
+    window = prelim.get("insertion_window_s", 0.0) * preset["simulated_time_scale"]
     if not window:
         velocity = " ".join(repr(v) for v in entry_velocity(prelim, stroke, period_s, 0.0))
         return (
