@@ -551,7 +551,7 @@ def test_the_manual_count_keeps_what_is_in_the_apertures_and_no_oversize_is_belo
             "z": [-0.05, -0.0005, -0.0004, 0.05],  # below; in an aperture; a wedged 5 mm; above
         }
     )
-    plane = preliminary.summarise(passed, final, params(config))
+    plane = preliminary.summarise(passed, final, params(config, prelim={"retained_count": "plane"}))
     manual = preliminary.summarise(
         passed, final, params(config, prelim={"retained_count": "below_sieve"})
     )
