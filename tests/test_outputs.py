@@ -112,6 +112,9 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     assert {"zero_gravity_box", "dip_30_60"} <= studies  # the shipped studies are archived
     for study in studies:  # and their comparisons remade from their cubes
         name = f"results/studies/{study}/comparison.csv"
+        if name not in original:  # a computed study (irregular_probability): its own tables
+            assert (elsewhere / f"results/studies/{study}/summary.md").is_file(), study
+            continue
         assert (elsewhere / name).read_bytes() == original[name], name
 
 
