@@ -9,16 +9,21 @@ import yaml
 from sievedem import cli, geometry, plan, show, space, vtk
 
 
+def square_space_sieve(repo):
+    """The shipped config and the square space sieve, placed in the chamber."""
+    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
+    geo = cfg["geometry"]
+    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
+    place = geometry.sieve_placement(geo, "space")
+    return cfg, geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+
+
 @pytest.mark.liggghts
 def test_a_case_folder_runs_by_hand_and_again_with_vtk_output(repo, tmp_path, monkeypatch, capsys):
     from test_space import run_case
 
     monkeypatch.chdir(repo)
-    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
-    geo = cfg["geometry"]
-    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
-    place = geometry.sieve_placement(geo, "space")
-    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    cfg, mesh = square_space_sieve(repo)
     row, _, _ = run_case(cfg, tmp_path, mesh, "square")
     folder = tmp_path / "case"
     (folder / "case.csv").write_text(
@@ -58,11 +63,7 @@ def test_vtk_output_in_the_case_folder_changes_no_count(repo, tmp_path, monkeypa
     from test_space import run_case
 
     monkeypatch.chdir(repo)
-    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
-    geo = cfg["geometry"]
-    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
-    place = geometry.sieve_placement(geo, "space")
-    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    cfg, mesh = square_space_sieve(repo)
     plain, _, _ = run_case(cfg, tmp_path / "plain", mesh, "square")
     dumped, _, _ = run_case(
         cfg, tmp_path / "vtk", mesh, "square", extra_params={"_vtk_every_s": 0.5}
