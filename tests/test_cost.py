@@ -86,9 +86,11 @@ def test_the_plan_counts_every_case_of_the_thesis_study(repo):
     plan = cost.plan(config, table10)
     jobs = plan.groupby("stage").size()
     assert jobs["preliminary"] == 168 and jobs["drop_test"] == 3 and jobs["space"] == 16
-    # types x (the adaptive search's most pairs + the confirmation's 2 pairs x 2 more seeds)
-    # x sieves
-    assert jobs["calibration"] == 4 * (25 + 2 * 2) * 4
+    # types x sieves x (the adaptive search's most pairs + the confirmation's 2 pairs x 2 more
+    # seeds + the held-out check's 3 fresh seeds x 2 releases + the region's first round: the
+    # checkerboard's 41 pairs and Table 10's where it is not one of them)
+    region = {"yellow_pellet": 41, "white_pellet": 41, "steel_pellet": 42, "iron_ore": 42}
+    assert jobs["calibration"] == sum(4 * (25 + 2 * 2 + 3 * 2 + n) for n in region.values())
     assert (plan.steps > 0).all() and (plan.bodies > 0).all()
     demo = copy.deepcopy(config)
     demo["fidelity"] = "demo"

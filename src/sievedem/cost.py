@@ -227,7 +227,7 @@ def added(variants: list[dict], baseline: dict, table10: dict, stages, root=".")
 
 def tube_plan(config: dict, preset: dict, table10: dict) -> list[tuple[str, dict]]:
     """The tube's and the calibration's cases, as (stage in the cost table, wildcards)."""
-    from sievedem import calibration, tube
+    from sievedem import calibration, calibration_check, tube
 
     def case(pt, sieve, release, pair, replicate):
         e, mu = pair
@@ -256,9 +256,24 @@ def tube_plan(config: dict, preset: dict, table10: dict) -> list[tuple[str, dict
     pairs = max(calibration.most_pairs(m, *axes) for m in methods)
     confirm = cal["confirm"]
     extra = confirm["pairs"] * max(0, confirm["replicates"] - len(replicates))  # more seeds
+    region = cal["region"]
     for pt in calibrated:
         for r in [*list(replicates) * pairs, *[len(replicates)] * extra]:
             out += [("calibration", case(pt, s, "batch", table10[pt], r)) for s in sieves]
+        # the held-out check: both releases at the selected pair (priced at Table 10's)
+        for sieve, release, r in product(sieves, tube.RELEASES, range(cal["heldout_seeds"])):
+            r += calibration_check.HELDOUT_REPLICATE_BASE
+            out.append(("calibration", case(pt, sieve, release, table10[pt], r)))
+        # the region's first round; its second (more seeds where p is uncertain) depends on
+        # the first's results and is not priced: the region costs at least this
+        also = [tuple(float(v) for v in table10[pt])]
+        for e, mu in calibration_check.region_pairs(*axes, also=also):
+            pair = (calibration.wildcard(e), calibration.wildcard(mu))
+            out += [
+                ("calibration", case(pt, s, "batch", pair, r))
+                for s in sieves
+                for r in range(region["seeds"])
+            ]
     return out
 
 
