@@ -1,4 +1,4 @@
-"""A toy rig, declared as a new rig would be (README, "Adding a rig"): one sphere falling
+"""A toy rig, declared as a new rig would be (docs/layout.md, "Adding a rig"): one sphere falling
 freely in an empty box. Nothing in `sievedem` knows it; its rules name it `toy_fall:STAGE`."""
 
 from pathlib import Path

@@ -1,4 +1,4 @@
-# A toy rig's rules: a case rule and a cube rule, nothing else (README, "Adding a rig").
+# A toy rig's rules: a case rule and a cube rule, nothing else (docs/layout.md, "Adding a rig").
 from toy_fall import HEIGHTS_MM, STAGE as TOY
 
 
