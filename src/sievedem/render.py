@@ -108,10 +108,16 @@ def save(plotter: pv.Plotter, path) -> None:
     plotter.close()
 
 
+def _size_classes(frames: list[Path]) -> np.ndarray:
+    """The particle diameters (mm, rounded to 1 um) found in any of the VTK frames."""
+    found = [pv.read(f) for f in frames]
+    return np.unique(np.concatenate([np.round(2000.0 * c["radius"], 3) for c in found if c.n_points]))
+
+
 def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120) -> int:
     """An animated GIF of a VTK series (`post/particles_<step>.vtk` and `meshes_<step>.vtk`, as
     `sievedem.vtk` writes them): the meshes translucent, the particles as spheres by radius,
-    coloured by type, one camera for every frame (framed on the first); the frame count."""
+    coloured by diameter, one camera for every frame (framed on the first); the frame count."""
     from PIL import Image
 
     def step(f: Path) -> int:
@@ -122,6 +128,7 @@ def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120
     if not particles:
         raise ValueError(f"no particles_<step>.vtk frames in {post}")
     meshes = {step(f): f for f in post.glob("meshes_[0-9]*.vtk")}
+    sizes = _size_classes(particles)  # one colour per size in every frame
     unit = pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=12)
     plotter = pv.Plotter(off_screen=True, window_size=(900, 700))
     camera, images = None, []
@@ -131,15 +138,22 @@ def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120
             plotter.add_mesh(pv.read(meshes[step(frame)]), color=COLOURS["wall"], opacity=0.35)
         cloud = pv.read(frame)
         if cloud.n_points:
+            diameter_mm = np.round(2000.0 * cloud["radius"], 3)
+            cloud["size"] = np.searchsorted(sizes, diameter_mm).astype(float)
             balls = cloud.glyph(geom=unit, scale="radius", orient=False)
-            plotter.add_mesh(balls, scalars="type", cmap="tab10", show_scalar_bar=False)
+            plotter.add_mesh(  # one colour per size class, each named on the bar
+                balls, scalars="size", cmap="viridis", n_colors=len(sizes),
+                clim=(-0.5, len(sizes) - 0.5), interpolate_before_map=False,
+                annotations={float(k): f"{d:g} mm" for k, d in enumerate(sizes)},
+                scalar_bar_args={"title": "diameter", "color": "black", "n_labels": 0},
+            )
         if camera is None:
             finish(plotter, title, "iso", 1.0)
             camera = plotter.camera.copy()
         plotter.camera = camera.copy()
         plotter.add_text(title, position="upper_edge", font_size=9, color="black", name="title")
         when = f"t = {step(frame) * timestep_s:.3f} s"
-        plotter.add_text(when, position="lower_left", font_size=9, color="black", name="time")
+        plotter.add_text(when, position=(12, 12), font_size=9, color="black", name="time")
         images.append(Image.fromarray(plotter.screenshot(return_img=True)))
     plotter.close()
     with atomic_path(path) as tmp:
