@@ -23,8 +23,10 @@ def test_ci_runs_setup_then_exactly_the_readme_test_command(repo):
     ]
     # CI's set-up adds the report check's browser and the SLURM plugins (the smoke study)
     assert lines[0] == "./setup.sh --all" and lines[-1] == commands(repo)[1]
-    # between them only the SLURM smoke study, whose folder the tests then check
+    # between them the published archive's rerun check and the SLURM smoke study, whose folder
+    # the tests then check
     assert lines[1:-1] == [
+        "tools/check_published.sh",
         'export SIEVEDEM_SMOKE_RUN="$(mktemp -d)/wf"',
         '.ci/slurm_smoke.sh "$SIEVEDEM_SMOKE_RUN"',
     ]

@@ -2,8 +2,8 @@
 # A few cheap cases of the published archive rerun with this checkout's code (`sievedem rerun`):
 # one drop test, one tube run, one space run and the README's 200-particle preliminary case,
 # each a few seconds of LIGGGHTS; any difference in a case's input or counts fails (exit 1).
-# After the republish, .ci/run runs it, so that a change that alters numbers must republish or
-# say in its commit why the archive stays. Today it says the archive of older code differs.
+# .ci/run runs it, so that a change that alters numbers must republish or say in its commit why
+# the published archive stays.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 shopt -s nullglob
