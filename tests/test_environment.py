@@ -26,6 +26,7 @@ def test_the_published_archive_was_made_with_the_pinned_packages(repo):
     frozen = members[archive.PIP_FREEZE].decode().split()
     pinned = {line.lower() for line in (repo / "constraints.txt").read_text().split()}
     assert frozen and not [p for p in frozen if p.lower() not in pinned and "sievedem" not in p]
-    assert b"python 3." in members[archive.PLATFORM] and b"liggghts=3.8.0" in members[
-        archive.DEB_PACKAGES
-    ]
+    assert (
+        b"python 3." in members[archive.PLATFORM]
+        and b"liggghts=3.8.0" in members[archive.DEB_PACKAGES]
+    )

@@ -111,7 +111,8 @@ def save(plotter: pv.Plotter, path) -> None:
 def _size_classes(frames: list[Path]) -> np.ndarray:
     """The particle diameters (mm, rounded to 1 um) found in any of the VTK frames."""
     found = [pv.read(f) for f in frames]
-    return np.unique(np.concatenate([np.round(2000.0 * c["radius"], 3) for c in found if c.n_points]))
+    diameters = [np.round(2000.0 * c["radius"], 3) for c in found if c.n_points]
+    return np.unique(np.concatenate(diameters))
 
 
 def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120) -> int:
@@ -142,8 +143,12 @@ def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120
             cloud["size"] = np.searchsorted(sizes, diameter_mm).astype(float)
             balls = cloud.glyph(geom=unit, scale="radius", orient=False)
             plotter.add_mesh(  # one colour per size class, each named on the bar
-                balls, scalars="size", cmap="viridis", n_colors=len(sizes),
-                clim=(-0.5, len(sizes) - 0.5), interpolate_before_map=False,
+                balls,
+                scalars="size",
+                cmap="viridis",
+                n_colors=len(sizes),
+                clim=(-0.5, len(sizes) - 0.5),
+                interpolate_before_map=False,
                 annotations={float(k): f"{d:g} mm" for k, d in enumerate(sizes)},
                 scalar_bar_args={"title": "diameter", "color": "black", "n_labels": 0},
             )
