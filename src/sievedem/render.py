@@ -108,11 +108,9 @@ def save(plotter: pv.Plotter, path) -> None:
     plotter.close()
 
 
-def _size_classes(frames: list[Path]) -> np.ndarray:
-    """The particle diameters (mm, rounded to 1 um) found in any of the VTK frames."""
-    found = [pv.read(f) for f in frames]
-    diameters = [np.round(2000.0 * c["radius"], 3) for c in found if c.n_points]
-    return np.unique(np.concatenate(diameters))
+def _diameters_mm(cloud: pv.PolyData) -> np.ndarray:
+    """Each particle's diameter in mm, rounded to 1 um (so equal sizes compare equal)."""
+    return np.round(2000.0 * cloud["radius"], 3)
 
 
 def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120) -> int:
@@ -129,18 +127,17 @@ def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120
     if not particles:
         raise ValueError(f"no particles_<step>.vtk frames in {post}")
     meshes = {step(f): f for f in post.glob("meshes_[0-9]*.vtk")}
-    sizes = _size_classes(particles)  # one colour per size in every frame
+    clouds = [pv.read(f) for f in particles]  # read once: the size classes span every frame
+    sizes = np.unique(np.concatenate([_diameters_mm(c) for c in clouds if c.n_points]))
     unit = pv.Sphere(radius=1.0, theta_resolution=12, phi_resolution=12)
     plotter = pv.Plotter(off_screen=True, window_size=(900, 700))
     camera, images = None, []
-    for frame in particles:
+    for frame, cloud in zip(particles, clouds, strict=True):
         plotter.clear_actors()
         if step(frame) in meshes:
             plotter.add_mesh(pv.read(meshes[step(frame)]), color=COLOURS["wall"], opacity=0.35)
-        cloud = pv.read(frame)
         if cloud.n_points:
-            diameter_mm = np.round(2000.0 * cloud["radius"], 3)
-            cloud["size"] = np.searchsorted(sizes, diameter_mm).astype(float)
+            cloud["size"] = np.searchsorted(sizes, _diameters_mm(cloud)).astype(float)
             balls = cloud.glyph(geom=unit, scale="radius", orient=False)
             plotter.add_mesh(  # one colour per size class, each named on the bar
                 balls,
