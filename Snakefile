@@ -4,7 +4,8 @@ import sys
 
 from snakemake.utils import min_version
 
-from sievedem import archive, quoting, scheduler
+from sievedem.outputs import archive
+from sievedem.run import quoting, scheduler
 from sievedem.config import ConfigError, file_problem, validate_config
 
 min_version("9.0")
@@ -42,7 +43,7 @@ except ConfigError as error:
 include: "workflow/rules/common.smk"
 
 
-# every case folder's input hash (sievedem.plan)
+# every case folder's input hash (sievedem.run.plan)
 wildcard_constraints:
     case_hash=f"[0-9a-f]{{{HASH_LENGTH}}}",
 
@@ -80,7 +81,7 @@ rule all:
 
 onstart:
     # before any job runs (never for -n): a run with LIGGGHTS cases checks LIGGGHTS starts
-    from sievedem.liggghts import start_problem
+    from sievedem.run.liggghts import start_problem
 
     cases = [job for job in workflow.dag.needrun_jobs() if "case_dir" in job.rule.params.keys()]
     if cases and (problem := start_problem()):

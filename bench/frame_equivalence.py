@@ -21,7 +21,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from sievedem import preliminary
+from sievedem.stages import preliminary
 
 REPO = Path(__file__).resolve().parents[1]
 # (sieve configuration, N, stroke angle): flat and extruded, N = 200 and 1800, 0 / 45 / 90 deg

@@ -22,7 +22,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from sievedem import preliminary
+from sievedem.stages import preliminary
 
 REPO = Path(__file__).resolve().parents[1]
 

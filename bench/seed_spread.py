@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from sievedem.stats import wilson_interval
+from sievedem.core.stats import wilson_interval
 
 
 def main() -> None:

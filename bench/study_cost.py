@@ -1,5 +1,5 @@
 """Benchmark: what the study costs at each fidelity, from a config's plan and the per-case cost
-model (sievedem.cost), and, for finished runs, predicted beside measured.
+model (sievedem.outputs.cost), and, for finished runs, predicted beside measured.
 
     .venv/bin/python bench/study_cost.py                       # thesis and demo, from the model
     .venv/bin/python bench/study_cost.py --measured results    # a finished run beside its plan
@@ -19,8 +19,9 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from sievedem import cost, thesis
 from sievedem.config import validate_config
+from sievedem.core import thesis
+from sievedem.outputs import cost
 
 REPO = Path(__file__).resolve().parents[1]
 

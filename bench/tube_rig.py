@@ -22,7 +22,8 @@ import pandas as pd
 import xarray as xr
 import yaml
 
-from sievedem import plotting, thesis, tube, tube_figures
+from sievedem.core import plotting, thesis
+from sievedem.stages import tube, tube_figures
 
 SIEVES = ("square", "rectangular")
 CASE = "results/sims/tube/{}_{}_{}_e{}_mu{}_r0"

@@ -19,7 +19,9 @@ from pathlib import Path
 
 import yaml
 
-from sievedem import calibration, iron_ore, space, thesis, tube
+from sievedem.core import thesis
+from sievedem.geometry import iron_ore
+from sievedem.stages import calibration, space, tube
 
 REPO = Path(__file__).resolve().parents[1]
 GEO = REPO / "results/geometry"

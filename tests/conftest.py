@@ -57,7 +57,7 @@ def stale_cubes(wf: Path) -> dict[str, str | None]:
     """Cubes in `wf` whose provenance commit is not the commit under test (name -> commit)."""
     import xarray as xr
 
-    from sievedem.provenance import history_commit
+    from sievedem.core.provenance import history_commit
 
     head = subprocess.run(
         ["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True

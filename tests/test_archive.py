@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sievedem import archive, cube
+from sievedem.outputs import archive
+from sievedem.run import cube
 
 
 def make(tmp_path, name, passed, angles=(0.0, 45.0), fidelity="smoke", config=None):

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from sievedem import calibration
+from sievedem.stages import calibration
 
 EXPERIMENT = {"square": 16.0, "rectangular": 31.0, "circular": 11.0, "oval": 24.0}
 

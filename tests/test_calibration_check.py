@@ -5,7 +5,7 @@ import math
 import pandas as pd
 import pytest
 
-from sievedem import calibration, calibration_check
+from sievedem.stages import calibration, calibration_check
 
 AXIS = calibration.grid_values(0.1, 0.9, 9)
 

@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sievedem import clogging, studies
-from sievedem.preliminary import DIMS
+from sievedem import studies
+from sievedem.stages.preliminary import DIMS
+from sievedem.studies import extruded_clogging
 
 
 def cube(lodged, oversize, undersize_fed=100, inserted=200):
@@ -38,23 +39,27 @@ def test_lodged_particles_are_summed_over_replicates_and_split_by_size():
     # flat 200: 2+4 lodged, 1+1 oversize; extruded 600: 30+10 lodged, 20+10 oversize
     lodged = [[2, 4], [5, 5], [10, 10], [30, 10]]
     oversize = [[1, 1], [0, 0], [5, 5], [20, 10]]
-    cells = clogging.table(cube(lodged, oversize)).set_index(["sieve_config", "n_particles"])
+    cells = extruded_clogging.table(cube(lodged, oversize)).set_index(
+        ["sieve_config", "n_particles"]
+    )
     flat = cells.loc[("flat", 200)]
     assert flat.lodged_count == 6 and flat.lodged_oversize_count == 2
     assert flat.lodged_undersize_pp == pytest.approx(100 * 4 / 200)  # 2 replicates of 100
     assert flat.lodged_pct == pytest.approx(100 * 6 / 400)
     assert cells.loc[("extruded", 600)].lodged_undersize_count == 10
-    means = clogging.by_count(cells.reset_index()).set_index(["sieve_config", "n_particles"])
+    means = extruded_clogging.by_count(cells.reset_index()).set_index(
+        ["sieve_config", "n_particles"]
+    )
     assert means.loc[("extruded", 600)].lodged_count == 40
 
 
 def test_the_clogging_page_and_figure_are_written(tmp_path):
-    cells = clogging.table(cube([[1, 1]] * 4, [[0, 1]] * 4))
+    cells = extruded_clogging.table(cube([[1, 1]] * 4, [[0, 1]] * 4))
     study = studies.Study("extruded_clogging", "flat against extruded", "why", {})
-    text = clogging.summary(study, cells)
+    text = extruded_clogging.summary(study, cells)
     assert "| extruded | 600 | 2.0 | 1.0 |" in text
     path = tmp_path / "clogging.png"
-    clogging.figure(cells, path, dpi=40)
+    extruded_clogging.figure(cells, path, dpi=40)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -14,19 +14,46 @@ PACKAGE = REPO / "src" / "sievedem"
 MAX_FUNCTION_LINES = 60
 
 
+# the package's floors, lowest first: a module imports only from its own floor or lower ones
+FLOORS = [
+    {"core"},
+    {"geometry"},
+    {"run"},
+    {"stages"},
+    {"config", "config_checks"},
+    {"studies"},
+    {"outputs"},
+    {"cli", "show", "rerun"},
+]
+MAX_TOP_LEVEL_MODULES = 10
+
+
+def module_name(path: Path) -> str:
+    """`sievedem.a.b` for src/sievedem/a/b.py (a package's __init__ by the package's name)."""
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {module_name(p): p for p in PACKAGE.rglob("*.py")}
+
+
 def imports_of(path: Path) -> set[str]:
     """The sievedem modules a module imports anywhere in it (function-level imports too)."""
     found = set()
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            if node.module == "sievedem":
-                found |= {a.name for a in node.names}
-            elif node.module.startswith("sievedem."):
-                found.add(node.module.split(".")[1])
+            if node.module == "sievedem" or node.module.startswith("sievedem."):
+                for a in node.names:  # a module of a package, or a name in a module
+                    dotted = f"{node.module}.{a.name}"
+                    found.add(dotted if dotted in MODULES else node.module)
         elif isinstance(node, ast.Import):
-            found |= {a.name.split(".")[1] for a in node.names if a.name.startswith("sievedem.")}
-    modules = {p.stem for p in PACKAGE.glob("*.py")}
-    return (found & modules) - {path.stem, "__init__"}
+            found |= {a.name for a in node.names if a.name.startswith("sievedem.")}
+    return (found & set(MODULES)) - {module_name(path), "sievedem"}
+
+
+def floor(module: str) -> int:
+    part = module.split(".")[1]
+    return next(i for i, names in enumerate(FLOORS) if part in names)
 
 
 def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
@@ -58,18 +85,35 @@ def test_find_cycle_finds_one():
 
 
 def test_no_import_cycle_in_the_package():
-    graph = {p.stem: imports_of(p) for p in PACKAGE.glob("*.py")}
+    graph = {name: imports_of(path) for name, path in MODULES.items()}
     assert find_cycle(graph) is None, " -> ".join(find_cycle(graph))
+
+
+def test_every_module_sits_on_a_floor_and_imports_nothing_above_it():
+    """The folders show the data flow (docs/layout.md): nothing imports upwards."""
+    upward = [
+        f"{name} -> {other}"
+        for name, path in MODULES.items()
+        if name != "sievedem"
+        for other in imports_of(path)
+        if floor(other) > floor(name)
+    ]
+    assert not upward, upward
+
+
+def test_the_top_level_is_small():
+    top = sorted(p.name for p in PACKAGE.glob("*.py"))
+    assert len(top) <= MAX_TOP_LEVEL_MODULES, top
 
 
 def test_no_function_longer_than_60_lines():
     long = []
-    for path in sorted(PACKAGE.glob("*.py")):
+    for path in sorted(PACKAGE.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 lines = node.end_lineno - node.lineno + 1
                 if lines > MAX_FUNCTION_LINES:
-                    long.append(f"{path.name}:{node.lineno} {node.name} ({lines} lines)")
+                    long.append(f"{module_name(path)}:{node.lineno} {node.name} ({lines} lines)")
     assert not long, long
 
 

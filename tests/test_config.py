@@ -8,7 +8,8 @@ import pytest
 import yaml
 
 from conftest import SNAKEMAKE, snakemake
-from sievedem.config import ConfigError, preset, validate_config
+from sievedem.config import ConfigError, validate_config
+from sievedem.core.preset import preset
 
 SCHEMA = "workflow/schemas/config.schema.yaml"
 

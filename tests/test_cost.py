@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import cost, thesis
+from sievedem.core import thesis
+from sievedem.outputs import cost
 
 
 def cases(family, steps, bodies, start_s, step_s, body_step_s, stage="preliminary"):

@@ -2,7 +2,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from sievedem import deflector, studies
+from sievedem import studies
+from sievedem.studies import deflector_orientation
 
 
 def flights(tmp_path, setting, replicate, faces, angles):
@@ -27,24 +28,24 @@ def test_the_flight_angle_is_read_per_setting_and_related_to_the_face(tmp_path):
     faces = np.linspace(1, 89, 60)
     random = [flights(tmp_path, "random", r, faces, 20 + faces / 3) for r in (0, 3)]
     template = [flights(tmp_path, "template", 0, np.full(60, 45.0), np.full(60, 5.0))]
-    table = deflector.bodies({"random": random, "template": template})
+    table = deflector_orientation.bodies({"random": random, "template": template})
     assert sorted(set(table.replicate)) == [0, 3] and len(table) == 180
-    rows = deflector.by_setting(table).set_index("insertion_orientation")
+    rows = deflector_orientation.by_setting(table).set_index("insertion_orientation")
     assert rows.loc["random", "spearman_face_flight"] == pytest.approx(1.0)
     assert np.isnan(rows.loc["template", "spearman_face_flight"])  # one face angle only
     assert rows.loc["template", "sliding_pct"] == 100.0 and rows.loc["random", "sliding_pct"] == 0
-    bins = deflector.by_face(table)
+    bins = deflector_orientation.by_face(table)
     assert bins.bodies.sum() == 120 and bins.flight_angle_median_deg.is_monotonic_increasing
-    assert deflector.difference_p(table) < 1e-6
+    assert deflector_orientation.difference_p(table) < 1e-6
     study = studies.Study("deflector_orientation", "d", "m", {})
     assert "| template | 60 | 5.0 [5.0, 5.0] | 100.0% | none (one face angle) |" in (
-        deflector.summary(study, table)
+        deflector_orientation.summary(study, table)
     )
     path = tmp_path / "orientation.png"
-    deflector.figure(table, path, dpi=40)
+    deflector_orientation.figure(table, path, dpi=40)
     assert path.read_bytes()[:4] == b"\x89PNG"
 
 
 def test_a_body_that_never_met_the_deflector_is_left_out(tmp_path):
     path = flights(tmp_path, "random", 0, [10.0, np.nan], [30.0, 25.0])
-    assert deflector.bodies({"random": [path]}).body.tolist() == [1]
+    assert deflector_orientation.bodies({"random": [path]}).body.tolist() == [1]

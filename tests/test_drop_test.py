@@ -5,7 +5,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import drop_test, stages
+from sievedem.run import stage
+from sievedem.stages import drop_test
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +54,7 @@ def test_measured_restitution_matches_the_set_value(repo, config, tmp_path, part
     params = drop_test.case_params(
         config["particle_types"][particle_type], config["drop_test"], config["materials"]
     )
-    row = stages.run_case(
+    row = stage.run_case(
         drop_test.STAGE,
         wildcards={"particle_type": particle_type},
         params=params,

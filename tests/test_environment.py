@@ -19,7 +19,7 @@ def test_every_installed_package_is_pinned_in_constraints(repo):
 def test_the_published_archive_was_made_with_the_pinned_packages(repo):
     """constraints.txt is what made the published run: every package in the archive's
     `pip freeze` is pinned at that version (the SLURM plugins are pinned beside them)."""
-    from sievedem import archive
+    from sievedem.outputs import archive
 
     (path,) = sorted((repo / "published").glob("sievedem-thesis-*.tar.gz"))
     members = archive.read_members(path)

@@ -7,9 +7,9 @@ import trimesh
 import yaml
 
 from conftest import ONE_MATERIAL, liggghts_preamble
-from sievedem import geometry, iron_ore, rigs
-from sievedem.geometry import GeometryError
-from sievedem.seeds import SIEVE_BOX_SEED_BASE, prime_seeds
+from sievedem.core.seeds import SIEVE_BOX_SEED_BASE, prime_seeds
+from sievedem.geometry import iron_ore, plates, rigs
+from sievedem.geometry.plates import GeometryError
 
 THESIS = "resources/thesis"
 
@@ -23,11 +23,11 @@ def geo(repo):
 def sieves(geo):
     """Every sieve of the study, built once: (family, shape, config) -> (mesh, rows, spec)."""
     built = {}
-    for family in geometry.FAMILIES:
-        for shape in geometry.SHAPES:
-            for config in geometry.sieve_configs(family):
-                spec = geometry.sieve_spec(geo, family, shape, config)
-                built[family, shape, config] = (*geometry.build_sieve(spec), spec)
+    for family in plates.FAMILIES:
+        for shape in plates.SHAPES:
+            for config in plates.sieve_configs(family):
+                spec = plates.sieve_spec(geo, family, shape, config)
+                built[family, shape, config] = (*plates.build_sieve(spec), spec)
     return built
 
 
@@ -45,7 +45,7 @@ def open_areas(repo, sieves, tmp_path_factory):
         "table12": "table12_space_sieves",
     }
     thesis = {k: pd.read_csv(repo / THESIS / f"{v}.csv") for k, v in names.items()}
-    return geometry.open_area_table(paths, thesis)
+    return plates.open_area_table(paths, thesis)
 
 
 def test_every_sieve_is_within_2pp_of_the_thesis(open_areas):
@@ -74,7 +74,7 @@ def test_plates_are_near_the_fewest_triangles_and_never_sharp(sieves, geo):
         # fewest for a plate with h holes and no added vertex: n + 2h - 2 (n = 4 + h * sides);
         # funnel walls add 2 triangles per side; the split rim adds about 2 per rim vertex
         fewest = 4 + holes * sides + 2 * holes - 2 + (2 * holes * sides if spec["taper"] else 0)
-        rim = len(geometry.rectangle_ring(spec["plate_mm"], min(spec["pitch_mm"])))
+        rim = len(plates.rectangle_ring(spec["plate_mm"], min(spec["pitch_mm"])))
         assert fewest <= len(mesh.faces) <= 1.05 * fewest + 2 * rim, (family, shape, config)
         # the target angle cannot hold in a bar between two long aperture edges (no vertex may
         # go on an outline), but every angle stays well above LIGGGHTS's limit (0.256 deg)
@@ -90,20 +90,20 @@ def test_meshes_are_clean(sieves, geo):
     ):
         meshes.update(build)
     for name, mesh in meshes.items():
-        assert geometry.mesh_problems(mesh, name) == []
+        assert plates.mesh_problems(mesh, name) == []
         assert len(np.unique(np.sort(mesh.faces, axis=1), axis=0)) == len(mesh.faces)
 
 
 def test_mesh_problems_are_found():
-    plate = geometry.rectangle([0, 0, 0], [1, 0, 0], [0, 1, 0])
+    plate = plates.rectangle([0, 0, 0], [1, 0, 0], [0, 1, 0])
     doubled = trimesh.Trimesh(
         plate.vertices, np.vstack([plate.faces, plate.faces[:1]]), process=False
     )
-    assert any("duplicate" in p for p in geometry.mesh_problems(doubled, "x"))
+    assert any("duplicate" in p for p in plates.mesh_problems(doubled, "x"))
     flipped = trimesh.Trimesh(plate.vertices, [[0, 1, 2], [0, 3, 2]], process=False)
-    assert any("winding" in p for p in geometry.mesh_problems(flipped, "x"))
+    assert any("winding" in p for p in plates.mesh_problems(flipped, "x"))
     sliver = trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [2, 0, 0]], [[0, 1, 2]], process=False)
-    assert any("degenerate" in p for p in geometry.mesh_problems(sliver, "x"))
+    assert any("degenerate" in p for p in plates.mesh_problems(sliver, "x"))
 
 
 def sphere_passes(mesh, centre_xy, diameter_mm, depth_mm):
@@ -117,11 +117,11 @@ def sphere_passes(mesh, centre_xy, diameter_mm, depth_mm):
     return bool(distance.min() >= r)
 
 
-@pytest.mark.parametrize("shape", geometry.SHAPES)
+@pytest.mark.parametrize("shape", plates.SHAPES)
 @pytest.mark.parametrize("config", ["flat", "extruded"])
 def test_preliminary_apertures_pass_3_9_and_block_4_1_mm(sieves, shape, config, geo):
     mesh, _, spec = sieves["preliminary", shape, config]
-    apertures, _ = geometry.aperture_set(spec, spec["segments"])
+    apertures, _ = plates.aperture_set(spec, spec["segments"])
     depth = spec["taper"]["height_mm"] if spec["taper"] else 0.0
     for a in (apertures[0], apertures[len(apertures) // 2], apertures[-1]):
         centre = a.top.mean(axis=0)
@@ -131,31 +131,31 @@ def test_preliminary_apertures_pass_3_9_and_block_4_1_mm(sieves, shape, config, 
 
 @pytest.mark.parametrize("family", ["experiment", "space"])
 def test_8mm_sieves_pass_7_9_and_block_8_1_mm(sieves, family):
-    for shape in geometry.SHAPES:
+    for shape in plates.SHAPES:
         mesh, _, spec = sieves[family, shape, "flat"]
-        apertures, _ = geometry.aperture_set(spec, spec["segments"])
+        apertures, _ = plates.aperture_set(spec, spec["segments"])
         centre = apertures[len(apertures) // 2].top.mean(axis=0)
         assert sphere_passes(mesh, centre, 7.9, 0.0)
         assert not sphere_passes(mesh, centre, 8.1, 0.0)
 
 
 def test_extruded_tops_open_to_5_411_mm(geo):
-    spec = geometry.sieve_spec(geo, "preliminary", "square", "extruded")
-    _, inlet = geometry.aperture_outlines(spec, 4)
+    spec = plates.sieve_spec(geo, "preliminary", "square", "extruded")
+    _, inlet = plates.aperture_outlines(spec, 4)
     assert np.ptp(inlet, axis=0) == pytest.approx([5.411, 5.411], abs=5e-4)
 
 
 def test_long_axis_y_turns_rectangles_upright(geo):
-    spec = geometry.sieve_spec(geo, "experiment", "rectangular", "flat")
-    outlet, _ = geometry.aperture_outlines(spec, 4)
+    spec = plates.sieve_spec(geo, "experiment", "rectangular", "flat")
+    outlet, _ = plates.aperture_outlines(spec, 4)
     assert np.ptp(outlet, axis=0) == pytest.approx([8.0, 24.0])
-    assert geometry.polygon_area(outlet) > 0  # still counter-clockwise
+    assert plates.polygon_area(outlet) > 0  # still counter-clockwise
 
 
 def test_placement_puts_the_experiment_sieve_upright_at_130_mm(sieves, geo):
     mesh, _, _ = sieves["experiment", "square", "flat"]
-    moved = geometry.placed(
-        mesh, np.asarray(geometry.sieve_placement(geo, "experiment")["rotation"]), [130.0, 0, 0]
+    moved = plates.placed(
+        mesh, np.asarray(plates.sieve_placement(geo, "experiment")["rotation"]), [130.0, 0, 0]
     )
     assert moved.bounds[:, 0] == pytest.approx([0.130, 0.130])
     assert moved.bounds[1, 1:] == pytest.approx([0.115, 0.115])  # fills the 230 mm face
@@ -163,7 +163,7 @@ def test_placement_puts_the_experiment_sieve_upright_at_130_mm(sieves, geo):
 
 def test_stl_is_in_metres(tmp_path, geo):
     walls = rigs.sieve_box(geo)["box"]
-    geometry.save_stl(walls, tmp_path / "box.stl", "box")
+    plates.save_stl(walls, tmp_path / "box.stl", "box")
     loaded = trimesh.load_mesh(tmp_path / "box.stl")
     assert loaded.extents == pytest.approx([0.2, 0.1, 0.2])
 
@@ -177,21 +177,21 @@ def test_counting_planes_sit_below_each_sieve(geo, sieves):
 
 
 def test_overlapping_apertures_are_refused(geo):
-    spec = geometry.sieve_spec(geo, "preliminary", "oval", "extruded") | {"pitch_mm": [13.8, 3.0]}
+    spec = plates.sieve_spec(geo, "preliminary", "oval", "extruded") | {"pitch_mm": [13.8, 3.0]}
     with pytest.raises(GeometryError, match="overlap"):
-        geometry.aperture_set(spec, spec["segments"])
+        plates.aperture_set(spec, spec["segments"])
 
 
 def test_narrow_bars_are_refused(geo):
-    spec = geometry.sieve_spec(geo, "experiment", "square", "flat") | {"pitch_mm": [9.5, 9.5]}
+    spec = plates.sieve_spec(geo, "experiment", "square", "flat") | {"pitch_mm": [9.5, 9.5]}
     with pytest.raises(GeometryError, match="narrower than 2.0 mm"):
-        geometry.build_sieve(spec)
+        plates.build_sieve(spec)
 
 
 def test_aperture_wider_than_pitch_is_a_config_error(geo):
     bad = yaml.safe_load(yaml.safe_dump(geo))
     bad["preliminary_sieves"]["layouts"]["extruded"]["square"]["pitch_mm"] = [5.0, 7.6]
-    problems = geometry.layout_problems(bad)
+    problems = plates.layout_problems(bad)
     assert problems == [
         "config error: geometry.preliminary_sieves.layouts.extruded.square.pitch_mm is not "
         "allowed: preliminary/square_extruded: aperture 5.411 mm along x is not smaller than its "
@@ -244,7 +244,7 @@ def test_multisphere_file_is_in_metres_with_the_scale_applied(tmp_path, geo):
 @pytest.mark.liggghts
 def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
     """Each STL loads as a LIGGGHTS mesh (no sharp, duplicate or over-connected elements)."""
-    from sievedem import liggghts
+    from sievedem.run import liggghts
 
     meshes = {f"sieve_{f}_{s}_{c}": m for (f, s, c), (m, _, _) in sieves.items()}
     for name, build in (
@@ -255,7 +255,7 @@ def test_liggghts_accepts_every_mesh(sieves, geo, tmp_path):
         meshes.update({f"{name}_{k}": m for k, m in build.items()})
     lines = []
     for name, mesh in meshes.items():
-        geometry.save_stl(mesh, tmp_path / f"{name}.stl", name)
+        plates.save_stl(mesh, tmp_path / f"{name}.stl", name)
         lines.append(f"fix {name} all mesh/surface file {name}.stl type 1")
     lo, hi = (
         np.min([m.bounds[0] for m in meshes.values()], axis=0) - 0.01,
@@ -281,7 +281,7 @@ def test_liggghts_reads_the_clumps_with_our_bounding_spheres(geo, particles, tmp
     """LIGGGHTS computes each template's max bounding sphere (Table 19's source): it is ours."""
     import re
 
-    from sievedem import liggghts
+    from sievedem.run import liggghts
 
     ore = geo["iron_ore"]
     files, lines = {}, []

@@ -1,11 +1,11 @@
-"""Script jobs' logs and atomic outputs (sievedem.io)."""
+"""Script jobs' logs and atomic outputs (sievedem.core.io)."""
 
 import warnings
 from types import SimpleNamespace
 
 import pytest
 
-from sievedem import io
+from sievedem.core import io
 
 
 def job(tmp_path, rule="some_cube"):
@@ -53,7 +53,7 @@ def test_a_script_job_runs_the_action_its_rule_names(tmp_path):
 
 
 def test_an_interrupted_write_leaves_nothing_taken_for_the_file(tmp_path):
-    from sievedem.io import atomic_path
+    from sievedem.core.io import atomic_path
 
     path = tmp_path / "sievedem-smoke-abc1234-20261218.tar.gz"
     with pytest.raises(KeyboardInterrupt), atomic_path(path) as tmp:

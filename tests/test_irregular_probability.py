@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import yaml
 
-from sievedem import irregular_probability as ip
-from sievedem import theory
+from sievedem.core import theory
+from sievedem.studies import irregular_probability as ip
 
 SIEVE = {"cut_size_mm": 8.0, "bar_mm": 2.0, "aspect_ratio": 3.0, "long_axis": "y"}
 SPHERE_4MM = np.array([[0.0, 0.0, 0.0, 2.0]])

@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 from conftest import ONE_MATERIAL
-from sievedem import dumps, liggghts
-from sievedem.liggghts import LiggghtsError
+from sievedem.run import dumps, liggghts
+from sievedem.run.liggghts import LiggghtsError
 
 pytestmark = pytest.mark.liggghts
 
@@ -222,10 +222,10 @@ def mesh(tmp_path):
     """A real mesh with the record the geometry stage keeps beside it."""
     import trimesh
 
-    from sievedem import geometry
+    from sievedem.geometry import plates
 
     path = tmp_path / "plate.stl"
-    geometry.save_stl(trimesh.creation.box((0.01, 0.01, 0.001)), path, "plate")
+    plates.save_stl(trimesh.creation.box((0.01, 0.01, 0.001)), path, "plate")
     return path
 
 
@@ -263,9 +263,9 @@ def test_the_input_checksum_covers_every_file_the_script_reads(tmp_path):
     assert first.input_sha256 == liggghts.inputs_sha256(script, {"sieve.stl": path})
     import trimesh
 
-    from sievedem import geometry
+    from sievedem.geometry import plates
 
-    geometry.save_stl(trimesh.creation.box((0.02, 0.01, 0.001)), path, "plate")
+    plates.save_stl(trimesh.creation.box((0.02, 0.01, 0.001)), path, "plate")
     second = liggghts.run_case("sha", tmp_path / "b", script, extra_files={"sieve.stl": path})
     assert second.input_sha256 != first.input_sha256
 

@@ -38,7 +38,7 @@ def archived(smoke_run):
 
 
 def test_the_archive_is_named_verified_and_complete(archived):
-    from sievedem import archive
+    from sievedem.outputs import archive
 
     assert re.fullmatch(r"sievedem-smoke-[0-9a-z]+-\d{8}\.tar\.gz", archived.name)
     assert archive.verify(archived) == []
@@ -64,7 +64,7 @@ def test_the_archive_is_named_verified_and_complete(archived):
 
 
 def test_an_archived_case_reruns_to_the_same_counts(archived, tmp_path):
-    from sievedem import archive
+    from sievedem.outputs import archive
 
     names = sorted(archive.read_members(archived))
     case = next(n for n in names if n.startswith("results/sims/preliminary/")).split("/")[3]
@@ -86,7 +86,7 @@ def test_an_archived_case_reruns_to_the_same_counts(archived, tmp_path):
 
 
 def test_a_studys_archived_case_reruns_under_the_studys_own_overlay(archived):
-    from sievedem import archive
+    from sievedem.outputs import archive
 
     # tonnage's space cases share the baseline's labels (another body count, another hash)
     folders = sorted({n.split("/")[3] for n in archive.read_members(archived) if "/space/" in n})
@@ -124,7 +124,7 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     assert remade == set(ARCHIVED_STUDIES.split(","))
     region = (elsewhere / "results/studies/calibration_region/summary.md").read_text()
     assert "| yellow pellet |" in region and "Table 10's pair" in region
-    from sievedem import archive
+    from sievedem.outputs import archive
 
     original = archive.read_members(elsewhere / archived)
     for table in (
@@ -186,7 +186,7 @@ def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
     import pandas as pd
 
     summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
-    from sievedem.summary import COLUMNS
+    from sievedem.outputs.summary import COLUMNS
 
     assert list(summary.columns) == [*COLUMNS, "fidelity"]
     assert COLUMNS[:3] == ["table", "row", "column"] and "kind" in COLUMNS
@@ -211,7 +211,7 @@ def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
 def test_every_summary_row_says_what_kind_of_number_it_is(smoke_run):
     import pandas as pd
 
-    from sievedem.summary import KINDS
+    from sievedem.outputs.summary import KINDS
 
     summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
     assert summary.kind.isin(list(KINDS)).all()

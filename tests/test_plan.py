@@ -1,12 +1,13 @@
-"""Case folders addressed by their input (sievedem.plan): one folder per distinct input."""
+"""Case folders addressed by their input (sievedem.run.plan): one folder per distinct input."""
 
 import copy
 
 import pytest
 import yaml
 
-from sievedem import plan, preliminary, space
 from sievedem.config import validate_config
+from sievedem.run import plan
+from sievedem.stages import preliminary, space
 
 SCHEMA = "workflow/schemas/config.schema.yaml"
 PRELIM = {"shape": "square", "sieve_config": "flat", "n_particles": "200"}

@@ -11,9 +11,10 @@ import pytest
 import xarray as xr
 import yaml
 
-from sievedem import preliminary, stages
-from sievedem.liggghts import LiggghtsError
-from sievedem.preliminary import InvalidCase
+from sievedem.run import stage
+from sievedem.run.liggghts import LiggghtsError
+from sievedem.stages import preliminary
+from sievedem.stages.preliminary import InvalidCase
 
 
 @pytest.fixture(scope="module")
@@ -90,11 +91,11 @@ def test_thesis_counts_times_and_sizes(config):
 
 
 def test_render_puts_the_case_into_the_script(repo, config):
-    from sievedem import liggghts
+    from sievedem.run import liggghts
 
     template = (repo / "workflow/templates/preliminary.liggghts").read_text()
     lab = params(config, angle="0", frame="lab")
-    script = liggghts.render(template, stages.template_params(lab))
+    script = liggghts.render(template, stage.template_params(lab))
     wiggles = re.findall(r"mesh (\w+) wiggle amplitude (\S+) (\S+) (\S+) period (\S+)", script)
     assert [w[0] for w in wiggles] == ["box", "sieve", "cplane"]  # all three move together
     for w in wiggles:
@@ -105,11 +106,11 @@ def test_render_puts_the_case_into_the_script(repo, config):
 
 
 def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, config):
-    from sievedem import liggghts
+    from sievedem.run import liggghts
 
     template = (repo / "workflow/templates/preliminary.liggghts").read_text()
     p = params(config, angle="45", frame="box")
-    script = liggghts.render(template, stages.template_params(p))
+    script = liggghts.render(template, stage.template_params(p))
     assert "move/mesh" not in script and "addforce" not in script
     w = 2 * math.pi * 16
     amp = re.search(r"variable inertia_m_s2 equal (\S+)\*sin\((\S+)\*time\)", script)
@@ -138,7 +139,7 @@ def test_in_the_box_frame_a_free_sphere_moves_as_seen_from_the_stroking_box(tmp_
     moving freely at v in the lab is, seen from the box, at r0 + v t - A sin(w t). In the box's
     frame (the rendered stroke lines, the box's start speed A w taken off) it must be there."""
     from conftest import ONE_MATERIAL, liggghts_preamble
-    from sievedem import liggghts
+    from sievedem.run import liggghts
 
     amplitude = np.array([1.0, 0.0, 1.0]) * 0.0283 / math.sqrt(2)
     period, dt, steps = 1 / 16, 5e-6, 5000  # 0.025 s: 0.4 strokes
@@ -294,7 +295,7 @@ def real_case(
     planes = tmp_path / "planes.json"
     tmp_path.mkdir(parents=True, exist_ok=True)
     planes.write_text(json.dumps({"counting_z_m": {wc["sieve_config"]: p["_counting_z_m"]}}))
-    row = stages.run_case(
+    row = stage.run_case(
         preliminary.STAGE,
         wildcards=wc,
         params=p,
@@ -311,19 +312,19 @@ def real_case(
 
 @pytest.fixture(scope="module")
 def geometry_files(config, tmp_path_factory):
-    from sievedem import geometry, rigs
+    from sievedem.geometry import plates, rigs
 
     folder = tmp_path_factory.mktemp("geo")
     geo = config["geometry"]
 
     def files(shape, sieve_config):
-        spec = geometry.sieve_spec(geo, "preliminary", shape, sieve_config)
-        mesh, _ = geometry.build_sieve(spec)
-        geometry.save_stl(mesh, folder / f"{shape}_{sieve_config}.stl", "sieve")
+        spec = plates.sieve_spec(geo, "preliminary", shape, sieve_config)
+        mesh, _ = plates.build_sieve(spec)
+        plates.save_stl(mesh, folder / f"{shape}_{sieve_config}.stl", "sieve")
         meshes = rigs.sieve_box(geo)
-        geometry.save_stl(meshes["box"], folder / "box.stl", "box")
+        plates.save_stl(meshes["box"], folder / "box.stl", "box")
         plane = meshes[f"counting_plane_{sieve_config}"]
-        geometry.save_stl(plane, folder / f"plane_{sieve_config}.stl", "plane")
+        plates.save_stl(plane, folder / f"plane_{sieve_config}.stl", "plane")
         return {
             "box.stl": folder / "box.stl",
             "sieve.stl": folder / f"{shape}_{sieve_config}.stl",
@@ -436,7 +437,7 @@ def test_cube_dims_units_and_provenance(repo, config, tmp_path):
     for i, row in enumerate(rows):
         paths.append(tmp_path / f"{i}.csv")
         pd.DataFrame([row]).to_csv(paths[-1], index=False)
-    from sievedem import cube
+    from sievedem.run import cube
 
     inputs = {
         "cases": paths,
@@ -491,7 +492,7 @@ def test_a_hand_edited_case_table_or_script_is_refused_by_name(
 ):
     """The cube builder checks each case against itself: a passed_count edited from its run's
     value (the per-stroke counts still say otherwise), or an edited input script, is refused."""
-    from sievedem.cube import CaseTableError, check_case
+    from sievedem.run.cube import CaseTableError, check_case
 
     row, _ = real_case(repo, config, tmp_path, geometry_files, n="200")
     name = preliminary.STAGE.case_name(**wildcards(n="200"))

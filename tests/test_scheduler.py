@@ -6,7 +6,7 @@ from types import SimpleNamespace
 
 from snakemake.scheduling.job_scheduler import JobScheduler
 
-from sievedem import scheduler
+from sievedem.run import scheduler
 
 
 def test_many_wakeups_asked_for_make_one_daemon_timer():

@@ -6,16 +6,19 @@ import numpy as np
 import pytest
 import yaml
 
-from sievedem import cli, geometry, plan, show, space, vtk
+from sievedem import cli, show
+from sievedem.geometry import plates
+from sievedem.run import plan, vtk
+from sievedem.stages import space
 
 
 def square_space_sieve(repo):
     """The shipped config and the square space sieve, placed in the chamber."""
     cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
     geo = cfg["geometry"]
-    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
-    place = geometry.sieve_placement(geo, "space")
-    return cfg, geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    mesh, _ = plates.build_sieve(plates.sieve_spec(geo, "space", "square", "flat"))
+    place = plates.sieve_placement(geo, "space")
+    return cfg, plates.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
 
 
 @pytest.mark.liggghts

@@ -4,7 +4,7 @@ import string
 
 import yaml
 
-from sievedem import registry
+from sievedem.stages import registry
 
 
 def test_the_slurm_groups_bundle_each_stage_by_its_own_wildcards(repo):

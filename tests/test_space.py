@@ -7,7 +7,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from sievedem import dumps, geometry, iron_ore, rigs, space, stages
+from sievedem.geometry import iron_ore, plates, rigs
+from sievedem.run import dumps, stage
+from sievedem.stages import space
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +34,7 @@ def test_a_fill_too_short_to_clear_the_duct_is_found(cfg):
 
 
 def test_the_largest_iron_ore_body_is_the_largest_clump_at_its_largest_scale(cfg):
-    from sievedem import iron_ore
+    from sievedem.geometry import iron_ore
 
     ore = cfg["geometry"]["iron_ore"]
     exact = max(
@@ -72,7 +74,7 @@ def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet", extr
         ("insertion_face", chamber["insertion_face"]),
         ("sieve", sieve_mesh),
     ):
-        geometry.save_stl(mesh, tmp_path / f"{part}.stl", part)
+        plates.save_stl(mesh, tmp_path / f"{part}.stl", part)
         files[f"{part}.stl"] = tmp_path / f"{part}.stl"
     if particle_type == "iron_ore":
         ore = geo["iron_ore"]
@@ -93,7 +95,7 @@ def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet", extr
         "replicate": "0",
     }
     params = space.rule_params(cfg, preset, wc) | (extra_params or {})
-    row = stages.run_case(
+    row = stage.run_case(
         space.STAGE,
         wildcards=wc,
         params=params,
@@ -112,9 +114,9 @@ def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet", extr
 def test_a_tiny_space_case_adds_up(cfg, tmp_path, repo, monkeypatch):
     monkeypatch.chdir(repo)
     geo = cfg["geometry"]
-    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "rectangular", "flat"))
-    place = geometry.sieve_placement(geo, "space")
-    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    mesh, _ = plates.build_sieve(plates.sieve_spec(geo, "space", "rectangular", "flat"))
+    place = plates.sieve_placement(geo, "space")
+    mesh = plates.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
     row, params, _ = run_case(cfg, tmp_path, mesh, "rectangular")
     assert row["n_inserted"] == params["n_particles"] > 0  # nothing lost, all inserted
     assert row["stray_count"] == 0  # every body either went through or was swept along
@@ -162,7 +164,7 @@ def test_a_plate_without_apertures_screens_nothing_and_reaches_the_counting_plan
     monkeypatch.chdir(repo)
     ch = cfg["geometry"]["zero_g_chamber"]
     h = ch["cross_section_mm"] / 2e3
-    blank = geometry.rectangle([ch["sieve_start_mm"] * 1e-3, 0, 0], [0, h, 0], [0, 0, h])
+    blank = plates.rectangle([ch["sieve_start_mm"] * 1e-3, 0, 0], [0, h, 0], [0, 0, h])
     row, params, final = run_case(cfg, tmp_path, blank, "blank")
     assert row["screened_count"] == 0 and row["counted"] == row["n_inserted"]
     # the plate swept every body beyond the counting plane (those it struck run ahead of it)
@@ -176,13 +178,13 @@ def test_liggghts_spins_inserted_pellets_but_not_inserted_clumps(cfg, tmp_path, 
     but a clump's body starts with zero angular momentum (multisphere.cpp, add_body) and so
     turns at 0 until something hits it. Asked for 30 rad/s about y, bodies that touched nothing
     by the plate's impact (still at the insertion velocity) turn at 30 and 0 rad/s."""
-    from sievedem import dumps
+    from sievedem.run import dumps
 
     monkeypatch.chdir(repo)
     geo = cfg["geometry"]
-    mesh, _ = geometry.build_sieve(geometry.sieve_spec(geo, "space", "square", "flat"))
-    place = geometry.sieve_placement(geo, "space")
-    mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    mesh, _ = plates.build_sieve(plates.sieve_spec(geo, "space", "square", "flat"))
+    place = plates.sieve_placement(geo, "space")
+    mesh = plates.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
     spun = {**cfg, "space": {**cfg["space"], "insertion_spin_rad_s": [0.0, 30.0, 0.0]}}
     for particle_type, expected in (("steel_pellet", 30.0), ("iron_ore", 0.0)):
         folder = tmp_path / particle_type

@@ -1,4 +1,4 @@
-"""Each stage's case declared once (sievedem.stages)."""
+"""Each stage's case declared once (sievedem.run.stage)."""
 
 import os
 import shutil
@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from snakemake.io import Namedlist
 
-from sievedem import preliminary, registry, stages, tube
+from sievedem.run import stage
+from sievedem.stages import preliminary, registry, tube
 
 
 def test_every_case_path_comes_from_the_declaration():
@@ -21,7 +22,7 @@ def test_every_case_path_comes_from_the_declaration():
         friction="0.7", replicate="1",
     )  # fmt: skip
     assert s.wildcards == tuple(wc)
-    wc["case_hash"] = "0123456789ab"  # the hash of its input (sievedem.plan)
+    wc["case_hash"] = "0123456789ab"  # the hash of its input (sievedem.run.plan)
     folder = "iron_ore_oval_batch_e0.2_mu0.7_r1_h0123456789ab"
     assert s.case_dir.format(**wc) == f"results/sims/tube/{folder}"
     assert s.log.format(**wc) == f"results/logs/tube/{folder}.log"
@@ -31,7 +32,7 @@ def test_every_case_path_comes_from_the_declaration():
 
 
 def test_a_case_job_hands_its_rule_to_the_stage_run(monkeypatch):
-    monkeypatch.setattr(stages, "run_case", lambda stage, **kw: {**kw, "stage": stage})
+    monkeypatch.setattr(stage, "run_case", lambda stage, **kw: {**kw, "stage": stage})
     inputs = Namedlist(fromdict={"template": "t.liggghts", "box": "b.stl", "sieve": "s.stl",
                                  "counting_plane": "c.stl"})  # fmt: skip
     job = SimpleNamespace(
@@ -44,7 +45,7 @@ def test_a_case_job_hands_its_rule_to_the_stage_run(monkeypatch):
         log=["results/logs/x.log"],
         resources=SimpleNamespace(runtime=2),
     )
-    seen = stages.job_case(job, preliminary.INSERTION_STAGE)
+    seen = stage.job_case(job, preliminary.INSERTION_STAGE)
     assert seen["files"] == {
         "box.stl": "b.stl",
         "sieve.stl": "s.stl",

@@ -8,8 +8,10 @@ import xarray as xr
 import yaml
 
 from conftest import snakemake
-from sievedem import cube, studies, study_compare
+from sievedem import studies
 from sievedem.config import validate_config
+from sievedem.run import cube
+from sievedem.studies import compare
 
 SCHEMA = "workflow/schemas/config.schema.yaml"
 
@@ -79,11 +81,11 @@ def test_the_shipped_studies_load_and_validate(repo, baseline):
 
 
 def test_a_cell_is_compared_as_counts_with_an_interval_and_a_test():
-    low, high, p = study_compare.difference(60, 100, 40, 100)  # 60% against 40%
+    low, high, p = compare.difference(60, 100, 40, 100)  # 60% against 40%
     assert low < 20 < high and 5 < low and p < 0.01
-    low, high, p = study_compare.difference(40, 100, 40, 100)
+    low, high, p = compare.difference(40, 100, 40, 100)
     assert low < 0 < high and p == pytest.approx(1.0)
-    assert all(math.isnan(v) for v in study_compare.difference(1, 10, math.nan, math.nan))
+    assert all(math.isnan(v) for v in compare.difference(1, 10, math.nan, math.nan))
 
 
 def small_cube(k, n, angles=(0.0, 45.0)):
@@ -93,13 +95,13 @@ def small_cube(k, n, angles=(0.0, 45.0)):
 
 def test_the_comparison_rows_are_the_cells_of_the_study():
     study = studies.Study("s", "d", "m", {})
-    rows = study_compare.compare("space", small_cube([30, 10], [96, 96]),
+    rows = compare.compare("space", small_cube([30, 10], [96, 96]),
                                  small_cube([8, 10], [96, 96]), study)  # fmt: skip
-    assert list(rows.columns) == study_compare.COLUMNS
+    assert list(rows.columns) == compare.COLUMNS
     assert rows.cell.tolist() == ["sieve=square", "sieve=oval"]
     assert rows.difference_pp.round(2).tolist() == [round(100 * 22 / 96, 2), 0.0]
     assert rows.p_value.iloc[0] < 0.001 and rows.p_value.iloc[1] == pytest.approx(1.0)
-    text = study_compare.summary(study, rows, {})
+    text = compare.summary(study, rows, {})
     assert "1 differ significantly" in text and "sieve=square" in text
 
 

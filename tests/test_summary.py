@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from conftest import REPO, stale_cubes
-from sievedem import summary
+from sievedem.outputs import summary
 
 
 def rows(**columns):

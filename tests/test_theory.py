@@ -4,8 +4,8 @@ import math
 
 import pytest
 
-from sievedem import theory
-from sievedem.stats import wilson_interval
+from sievedem.core import theory
+from sievedem.core.stats import wilson_interval
 
 
 @pytest.mark.parametrize(

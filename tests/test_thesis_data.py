@@ -5,7 +5,7 @@ import math
 import pandas as pd
 import pytest
 
-from sievedem import theory
+from sievedem.core import theory
 
 DATA = "resources/thesis"
 

@@ -8,7 +8,9 @@ import pytest
 import yaml
 
 from conftest import liggghts_preamble
-from sievedem import geometry, iron_ore, rigs, stages, tube
+from sievedem.geometry import iron_ore, plates, rigs
+from sievedem.run import stage
+from sievedem.stages import tube
 
 
 def track(*paths):
@@ -99,18 +101,18 @@ def setup(repo, tmp_path_factory):
     rig = rigs.tube_rig(geo["tube_rig"])
     files = {}
     for name in ("box", "deflector", "release_face"):
-        geometry.save_stl(rig[name], folder / f"{name}.stl", name)
+        plates.save_stl(rig[name], folder / f"{name}.stl", name)
         files[f"{name}.stl"] = folder / f"{name}.stl"
     rig_params = tube.rig_params(geo["tube_rig"])
     # the judging planes, as the geometry stage writes them beside the rig's meshes
     (folder / "planes.json").write_text(json.dumps(rigs.tube_rig_planes(geo["tube_rig"])))
 
     def sieve(shape):
-        spec = geometry.sieve_spec(geo, "experiment", shape, "flat")
-        mesh, _ = geometry.build_sieve(spec)
-        place = geometry.sieve_placement(geo, "experiment")
-        mesh = geometry.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
-        geometry.save_stl(mesh, folder / f"sieve_{shape}.stl", shape)
+        spec = plates.sieve_spec(geo, "experiment", shape, "flat")
+        mesh, _ = plates.build_sieve(spec)
+        place = plates.sieve_placement(geo, "experiment")
+        mesh = plates.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+        plates.save_stl(mesh, folder / f"sieve_{shape}.stl", shape)
         return folder / f"sieve_{shape}.stl"
 
     return cfg, files, rig_params, sieve
@@ -140,7 +142,7 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
         wc,
     )
     meshes = {**files, "sieve.stl": sieve("rectangular")}
-    row = stages.run_case(
+    row = stage.run_case(
         tube.STAGE,
         wildcards=wc,
         params=params | {"_max_lost": None},
@@ -206,9 +208,9 @@ def test_iron_ore_drops_use_every_clump_in_equal_numbers(setup):
 def aimed_sphere_z(sieve_mesh, folder, x_mm, y_mm, diameter_mm=6.0):
     """Final height (m) of one sphere shot straight down at (x, y) onto a horizontal plate at
     z = 0, real LIGGGHTS, no gravity: below the plate it passed, above it bounced."""
-    from sievedem import liggghts
+    from sievedem.run import liggghts
 
-    geometry.save_stl(sieve_mesh, folder / "sieve.stl", "sieve")
+    plates.save_stl(sieve_mesh, folder / "sieve.stl", "sieve")
     lo, hi = sieve_mesh.bounds[0] - 0.02, sieve_mesh.bounds[1] + 0.02
     script = "\n".join(
         [
@@ -248,9 +250,9 @@ def aimed_sphere_z(sieve_mesh, folder, x_mm, y_mm, diameter_mm=6.0):
 @pytest.mark.liggghts
 def test_a_6mm_sphere_passes_an_8mm_aperture_at_its_centre_and_not_at_a_bar(repo, tmp_path):
     cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
-    spec = geometry.sieve_spec(cfg["geometry"], "experiment", "square", "flat")
-    mesh, _ = geometry.build_sieve(spec)
-    apertures, _ = geometry.aperture_set(spec, spec["segments"])
+    spec = plates.sieve_spec(cfg["geometry"], "experiment", "square", "flat")
+    mesh, _ = plates.build_sieve(spec)
+    apertures, _ = plates.aperture_set(spec, spec["segments"])
     centres = np.array([a.top.mean(axis=0) for a in apertures])
     middle = centres[len(centres) // 2]
     right = centres[(np.abs(centres[:, 1] - middle[1]) < 1e-6) & (centres[:, 0] > middle[0] + 1)]

@@ -361,7 +361,7 @@ def test_the_preliminary_restitution_reruns_only_the_preliminary_stage(smoke_run
 
 
 def test_each_stage_names_its_cases_and_paths_once():
-    from sievedem import drop_test, preliminary, registry
+    from sievedem.stages import drop_test, preliminary, registry
 
     wc = {"shape": "oval", "sieve_config": "flat", "n_particles": "200"}
     wc |= {"stroke_angle_deg": "45", "replicate": "0"}
@@ -374,7 +374,7 @@ def test_each_stage_names_its_cases_and_paths_once():
         "stroke_angle_deg",
         "replicate",
     )
-    wc["case_hash"] = "0123456789ab"  # the hash of its input (sievedem.plan)
+    wc["case_hash"] = "0123456789ab"  # the hash of its input (sievedem.run.plan)
     folder = "oval_flat_n200_a45_r0_h0123456789ab"
     assert stage.case_path(**wc) == f"results/sims/preliminary/{folder}/case.csv"
     assert stage.log.format(**wc) == f"results/logs/preliminary/{folder}.log"

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from sievedem import archive
+from sievedem.outputs import archive
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -76,8 +76,10 @@ def plan_study(path: str, root: str = ".") -> str:
     import pandas as pd
     import yaml
 
-    from sievedem import cost, studies, thesis
+    from sievedem import studies
     from sievedem.config import validate_config
+    from sievedem.core import thesis
+    from sievedem.outputs import cost
 
     root = Path(root)
     schema = root / "workflow/schemas/config.schema.yaml"

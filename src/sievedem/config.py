@@ -10,6 +10,8 @@ from typing import TYPE_CHECKING
 
 import yaml
 
+from sievedem.core.preset import preset
+
 if TYPE_CHECKING:  # imported where it validates: a case job reads config helpers only
     import jsonschema
 
@@ -130,7 +132,7 @@ def _preset_grid(config: dict) -> list[str]:
 def _range_checks(config: dict) -> list[str]:
     """Checks a JSON schema cannot express (sievedem.config_checks); one line each."""
     from sievedem import config_checks
-    from sievedem.geometry import layout_problems
+    from sievedem.geometry.plates import layout_problems
 
     return config_checks.problems(config) + layout_problems(config["geometry"])
 
@@ -195,8 +197,3 @@ def _filling_defaults(validator_class):
     from jsonschema.validators import extend
 
     return extend(validator_class, {"properties": properties})
-
-
-def preset(config: dict) -> dict:
-    """The cost factors of the fidelity in force."""
-    return dict(config["presets"][config["fidelity"]], fidelity=config["fidelity"])

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import json
 
-from sievedem import theory
-from sievedem.naming import wildcard
-from sievedem.theory import RAYLEIGH_LIMIT  # why 55%: see there
+from sievedem.core import theory
+from sievedem.core.naming import wildcard
+from sievedem.core.theory import RAYLEIGH_LIMIT  # why 55%: see there
 
 
 def _error(key: str, value, why: str) -> str:
@@ -142,7 +142,7 @@ def insertion_window_problems(config: dict) -> list[str]:
 
 
 def space_timeline_problems(config: dict) -> list[str]:
-    from sievedem import space
+    from sievedem.stages import space
 
     chamber = config["geometry"]["zero_g_chamber"]
     for pt, body_mm in sorted(space.largest_body_mm(config).items(), key=lambda kv: -kv[1]):
@@ -213,7 +213,7 @@ def tube_rig_problems(config: dict) -> list[str]:
     """The deflector and the release face inside the box, the release above the deflector."""
     import math
 
-    from sievedem.rigs import deflector_hit_z_mm
+    from sievedem.geometry.rigs import deflector_hit_z_mm
 
     rig = config["geometry"]["tube_rig"]
     key = "geometry.tube_rig"
@@ -258,7 +258,7 @@ def tube_rig_problems(config: dict) -> list[str]:
 def fit_problems(config: dict) -> list[str]:
     """Every particle and clump fits the rig it is simulated in: the sieve box's feed (its top
     half), the tube's section (the release face) and the zero-g chamber's side-entry duct."""
-    from sievedem import space
+    from sievedem.stages import space
 
     geo, found = config["geometry"], []
     box_mm = geo["sieve_box"]["size_mm"]

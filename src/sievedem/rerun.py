@@ -17,7 +17,7 @@ from pathlib import Path
 
 import yaml
 
-from sievedem import archive
+from sievedem.outputs import archive
 
 REPO = Path(__file__).resolve().parents[2]
 WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "resources", "profiles")
@@ -44,7 +44,7 @@ def archived_tables(members: dict, stage: str, case: str) -> list[str]:
     """The archive members that are a case's one-row table: `case` is its folder's name (one),
     or its label alone (the folder's input hash left out: the thesis study's case and those of
     its studies with the same label, if any)."""
-    from sievedem import registry
+    from sievedem.stages import registry
 
     table = registry.stage(stage).table
     exact = f"results/sims/{stage}/{case}/{table}"
@@ -64,9 +64,9 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
     the caller's and stays)."""
     import pandas as pd
 
-    from sievedem import registry
-    from sievedem.naming import wildcard
-    from sievedem.plan import Plan
+    from sievedem.core.naming import wildcard
+    from sievedem.run.plan import Plan
+    from sievedem.stages import registry
 
     stage, _, case = stage_case.strip("/").partition("/")
     members = archive.sievedem_members(archive_path)
@@ -126,7 +126,7 @@ def study_renders(config: dict, work: Path, stage, wildcards: dict) -> bool:
     """Whether some config of the archive (the baseline's or a study variant's) renders the
     case of `wildcards` (its folder's `case_hash` among them) with that hash today."""
     from sievedem import studies
-    from sievedem.plan import Plan
+    from sievedem.run.plan import Plan
 
     try:
         Plan(config, work, lambda: studies.all_variants(config, work)).params(stage, wildcards)

@@ -9,7 +9,7 @@ import re
 import shutil
 from pathlib import Path
 
-from sievedem import liggghts, vtk
+from sievedem.run import liggghts, vtk
 
 SIMS = "results/sims"
 CASE_TABLE = "case.csv"
@@ -94,7 +94,7 @@ def paraview(folder: Path, out: Path, every_s: float, movie: bool = False) -> st
     frames = vtk.write_series(post, script)
     timestep = vtk.timestep_s(script)
     if movie:
-        from sievedem import render
+        from sievedem.geometry import render
 
         shown = render.movie(post, out / MOVIE, f"{folder.name} (LIGGGHTS)", timestep)
         frames_note = f"; {out / MOVIE}: {shown} frames"

@@ -3,7 +3,7 @@ freely in an empty box. Nothing in `sievedem` knows it; its rules name it `toy_f
 
 from pathlib import Path
 
-from sievedem.stages import Coord, CubeSpec, Stage, Var
+from sievedem.run.stage import Coord, CubeSpec, Stage, Var
 
 HEIGHTS_MM = [100, 200]  # the release heights: its one wildcard's values
 FALL_TIME_S = 0.1

@@ -5,13 +5,17 @@
 import functools
 import os
 
-from sievedem import calibration, deflector, drop_test, iron_ore, preliminary, space, studies
-from sievedem import theory, thesis
-from sievedem import archive, calibration_check, tube
-from sievedem.calibration_check import HELDOUT_REPLICATE_BASE
-from sievedem.config import preset
-from sievedem.naming import canonical
-from sievedem.plan import HASH_LENGTH, Plan
+from sievedem import studies
+from sievedem.geometry import iron_ore
+from sievedem.stages import calibration, drop_test, preliminary, space
+from sievedem.studies import deflector_orientation
+from sievedem.core import theory, thesis
+from sievedem.outputs import archive
+from sievedem.stages import calibration_check, tube
+from sievedem.stages.calibration_check import HELDOUT_REPLICATE_BASE
+from sievedem.core.preset import preset
+from sievedem.core.naming import canonical
+from sievedem.run.plan import HASH_LENGTH, Plan
 
 PRESET = preset(config)
 FIDELITY = PRESET["fidelity"]
@@ -70,13 +74,13 @@ def plan_config():
 def short_commit():
     """The short commit of the code that made the cubes, for the archive's name (`nogit`
     outside a checkout): the package's checkout, as the cubes' history records it."""
-    from sievedem.provenance import git_state
+    from sievedem.core.provenance import git_state
 
     state = git_state()
     return "nogit" if state == "unknown" else state[:7]
 
 
-# every case folder is named by its label and the hash of its input (sievedem.plan); a case
+# every case folder is named by its label and the hash of its input (sievedem.run.plan); a case
 # rule finds its parameters from its folder's name (the baseline's, else a study's)
 PLAN = Plan(config, ROOT, lambda: studies.all_variants(config, ROOT))
 
@@ -355,12 +359,12 @@ def study_cube_inputs(name, stage):
 
 
 def study_iron_ore_drops(name):
-    """A study's iron-ore single drops (sievedem.deflector.drop_cases) per variant
+    """A study's iron-ore single drops (sievedem.studies.deflector_orientation.drop_cases) per variant
     (`variant<i>`): their flight tables."""
     return {
         f"variant{i}": [
             case_path(tube.STAGE, wc, tube.FLIGHT, v.config)
-            for wc in deflector.drop_cases(v.config, TABLE10)
+            for wc in deflector_orientation.drop_cases(v.config, TABLE10)
         ]
         for i, v in enumerate(study_variants(name)[1])
     }

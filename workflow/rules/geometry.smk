@@ -1,12 +1,12 @@
-# Geometry stage: every sieve, rig and particle template, made with trimesh (sievedem.geometry,
-# sievedem.rigs).
-from sievedem import geometry, iron_ore
+# Geometry stage: every sieve, rig and particle template, made with trimesh (sievedem.geometry.plates,
+# sievedem.geometry.rigs).
+from sievedem.geometry import iron_ore, plates
 
 SIEVES = [
     (family, shape, sieve_config)
-    for family in geometry.FAMILIES
-    for shape in geometry.SHAPES
-    for sieve_config in geometry.sieve_configs(family)
+    for family in plates.FAMILIES
+    for shape in plates.SHAPES
+    for sieve_config in plates.sieve_configs(family)
 ]
 SIEVE_BOX = {
     name: f"{GEO}/preliminary/{name}.stl"
@@ -35,8 +35,8 @@ GEOMETRY_OUTPUTS = [
 
 
 wildcard_constraints:
-    family="|".join(geometry.FAMILIES),
-    shape="|".join(geometry.SHAPES),
+    family="|".join(plates.FAMILIES),
+    shape="|".join(plates.SHAPES),
     sieve_config="flat|extruded",
 
 
@@ -52,9 +52,9 @@ rule sieve:
     params:
         action="sieve",
         spec=lambda wc: canonical(
-            geometry.sieve_spec(config["geometry"], wc.family, wc.shape, wc.sieve_config)
+            plates.sieve_spec(config["geometry"], wc.family, wc.shape, wc.sieve_config)
         ),
-        placement=lambda wc: geometry.sieve_placement(config["geometry"], wc.family),
+        placement=lambda wc: plates.sieve_placement(config["geometry"], wc.family),
         fidelity=FIDELITY,
     script:
         "../scripts/geometry.py"

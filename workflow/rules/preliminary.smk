@@ -1,6 +1,6 @@
-# Preliminary stage (Section 2.2): the 168-case sieve-box grid in LIGGGHTS (sievedem.preliminary).
-from sievedem import preliminary
-from sievedem.naming import wildcard
+# Preliminary stage (Section 2.2): the 168-case sieve-box grid in LIGGGHTS (sievedem.stages.preliminary).
+from sievedem.stages import preliminary
+from sievedem.core.naming import wildcard
 
 PRELIM = config["preliminary"]
 FIGURE_NUMBERS = preliminary.FIGURE_NUMBER

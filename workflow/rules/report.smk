@@ -1,10 +1,10 @@
 # Report stage: the reproduction summary, the HTML report's front page and the result archive
-# (sievedem.summary, sievedem.archive).
+# (sievedem.outputs.summary, sievedem.outputs.archive).
 import datetime
 import os
 import re
 
-from sievedem import archive
+from sievedem.outputs import archive
 
 
 report: "../report/workflow.rst"

@@ -1,4 +1,4 @@
-# Space stage (Sections 2.5, 3.4): the 16 zero-g moving-sieve runs (sievedem.space).
+# Space stage (Sections 2.5, 3.4): the 16 zero-g moving-sieve runs (sievedem.stages.space).
 SPACE_OUTPUTS = [
     "results/cubes/space.nc",
     "results/tables/table21_space.csv",

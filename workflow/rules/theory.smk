@@ -1,5 +1,5 @@
-# Theory stage: Equations 1-10, no simulation (sievedem.theory).
-from sievedem import theory
+# Theory stage: Equations 1-10, no simulation (sievedem.core.theory).
+from sievedem.core import theory
 
 THEORY_TABLES = [
     "results/tables/theory_probabilities.csv",

@@ -1,5 +1,5 @@
-# Tube stage (Sections 2.3-2.4): the vertical-tube experiment in DEM (sievedem.tube) and the
-# calibration of restitution and friction against it (sievedem.calibration).
+# Tube stage (Sections 2.3-2.4): the vertical-tube experiment in DEM (sievedem.stages.tube) and the
+# calibration of restitution and friction against it (sievedem.stages.calibration).
 import os
 
 REGION_TABLE = "results/tables/calibration_region.csv"  # study calibration_region's table

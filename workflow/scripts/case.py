@@ -2,7 +2,8 @@
 path (render, run, parse, check, write its row). A script, not `run:`: a script job starts in
 a fraction of the time, and the study has hundreds of cases."""
 
-from sievedem import registry, stages
+from sievedem.run import stage
+from sievedem.stages import registry
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
-stages.job_case(job, registry.stage(job.params.stage))
+stage.job_case(job, registry.stage(job.params.stage))

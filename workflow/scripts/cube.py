@@ -1,13 +1,14 @@
 """Every stage's cube rule: the stage named in `params.stage`, its case tables and its variable
-table made into its cube (sievedem.cube.stage_cube)."""
+table made into its cube (sievedem.run.cube.stage_cube)."""
 
-from sievedem import io
+from sievedem.core import io
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
 
 def write():
-    from sievedem import cube, registry
+    from sievedem.run import cube
+    from sievedem.stages import registry
 
     stage = registry.stage(job.params.stage)
     cube.write(

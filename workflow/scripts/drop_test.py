@@ -1,6 +1,7 @@
-"""The drop test's table rule: one call into sievedem.drop_test."""
+"""The drop test's table rule: one call into sievedem.stages.drop_test."""
 
-from sievedem import drop_test, io
+from sievedem.core import io
+from sievedem.stages import drop_test
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 

@@ -1,12 +1,13 @@
 """The geometry stage's rules, each one call into sievedem (see workflow/rules/geometry.smk)."""
 
-from sievedem import geometry, io, rigs
+from sievedem.core import io
+from sievedem.geometry import plates, rigs
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
 
 def sieve():
-    geometry.write_sieve(
+    plates.write_sieve(
         job.params.spec, job.params.placement, job.output.stl, job.output.areas, job.params.fidelity
     )
 
@@ -15,7 +16,7 @@ def open_areas():
     import pandas as pd
 
     thesis = {k: pd.read_csv(v) for k, v in job.input.items() if k.startswith("table")}
-    table = geometry.open_area_table(job.input.areas, thesis)
+    table = plates.open_area_table(job.input.areas, thesis)
     io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
 
 
@@ -35,7 +36,7 @@ def chamber():
 
 
 def particles():
-    from sievedem import iron_ore
+    from sievedem.geometry import iron_ore
 
     iron_ore.write_templates(
         job.params.iron_ore,
@@ -47,25 +48,23 @@ def particles():
 
 
 def render_sieve():
-    from sievedem import geometry_render
+    from sievedem.geometry import views
 
     w = job.wildcards
-    geometry_render.sieve(
-        job.input[0], job.output[0], f"{w.family} sieve: {w.shape}, {w.sieve_config}"
-    )
+    views.sieve(job.input[0], job.output[0], f"{w.family} sieve: {w.shape}, {w.sieve_config}")
 
 
 def render_assembly():
-    from sievedem import geometry_render
+    from sievedem.geometry import views
 
     parts = [(job.input[name], role) for name, role in job.params.parts]
-    geometry_render.assembly(parts, job.output[0], job.params.title)
+    views.assembly(parts, job.output[0], job.params.title)
 
 
 def render_iron_ore():
-    from sievedem import geometry_render
+    from sievedem.geometry import views
 
-    geometry_render.particles(job.params.iron_ore, job.output[0], "iron-ore clumps (mm)")
+    views.particles(job.params.iron_ore, job.output[0], "iron-ore clumps (mm)")
 
 
 io.script_action(

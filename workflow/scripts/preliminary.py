@@ -1,6 +1,7 @@
 """The preliminary stage's table, figure and snapshot rules, each one call into sievedem."""
 
-from sievedem import io, preliminary
+from sievedem.core import io
+from sievedem.stages import preliminary
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -8,7 +9,7 @@ job = snakemake  # noqa: F821  (provided by Snakemake)
 def tables():
     import xarray as xr
 
-    from sievedem import preliminary_figures
+    from sievedem.stages import preliminary_figures
 
     with xr.open_dataset(job.input[0]) as ds:
         fidelity = ds.attrs["fidelity"]
@@ -22,7 +23,8 @@ def tables():
 def figures():
     import xarray as xr
 
-    from sievedem import plotting, preliminary_figures
+    from sievedem.core import plotting
+    from sievedem.stages import preliminary_figures
 
     plotting.configure(job.params.figures)
     with xr.open_dataset(job.input[0]) as ds:
@@ -32,7 +34,8 @@ def figures():
 
 
 def insertion_sweep():
-    from sievedem import plotting, preliminary_figures
+    from sievedem.core import plotting
+    from sievedem.stages import preliminary_figures
 
     speeds, cases = preliminary.insertion_sweep_tables(
         job.input.cases, job.params.target, job.params.chosen_speed
@@ -45,7 +48,7 @@ def insertion_sweep():
 
 
 def snapshot():
-    from sievedem import cube
+    from sievedem.run import cube
 
     params = job.params
     cube.write(
@@ -55,7 +58,7 @@ def snapshot():
 
 
 def snapshot_figure():
-    from sievedem import preliminary_figures
+    from sievedem.stages import preliminary_figures
 
     preliminary_figures.snapshot_figure(
         job.input.snapshot, job.input.sieve, job.input.box, job.output[0]

@@ -1,6 +1,6 @@
-"""The report stage's rules, each one call into sievedem.summary or sievedem.archive."""
+"""The report stage's rules, each one call into sievedem.outputs.summary or .archive."""
 
-from sievedem import io
+from sievedem.core import io
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -10,7 +10,7 @@ def summary():
 
     import pandas as pd
 
-    from sievedem import summary as s
+    from sievedem.outputs import summary as s
 
     tables = {name: pd.read_csv(path) for name, path in job.input.items()}
     theory = ("probabilities", "rayleigh", "table18", "printed_timesteps")
@@ -22,7 +22,7 @@ def summary():
 
 
 def make_archive():
-    from sievedem import archive
+    from sievedem.outputs import archive
 
     kept = ("results/", "config/studies/")
     files = [f for f in job.input if f.startswith(kept) and not f.startswith("results/geometry/")]
@@ -35,13 +35,14 @@ def make_archive():
 
 
 def unpack():
-    from sievedem import archive
+    from sievedem.outputs import archive
 
     archive.extract(job.input[0], job.output[0], job.output[0])  # the member of the same name
 
 
 def study_cost():
-    from sievedem import archive, cost, thesis
+    from sievedem.core import thesis
+    from sievedem.outputs import archive, cost
 
     if job.input[0].endswith(".tar.gz"):  # from an archive: the cost its own run measured
         archive.extract(job.input[0], "results/tables/study_cost.csv", job.output[0])

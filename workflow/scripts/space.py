@@ -1,6 +1,7 @@
-"""The space stage's rules, each one call into sievedem.space or sievedem.space_figures."""
+"""The space stage's rules, each one call into sievedem.stages.space or .space_figures."""
 
-from sievedem import io, space
+from sievedem.core import io
+from sievedem.stages import space
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -15,7 +16,8 @@ def table():
 def figure():
     import xarray as xr
 
-    from sievedem import plotting, space_figures
+    from sievedem.core import plotting
+    from sievedem.stages import space_figures
 
     plotting.configure(job.params.figures)
     with xr.open_dataset(job.input[0]) as ds:
@@ -23,7 +25,7 @@ def figure():
 
 
 def snapshot():
-    from sievedem import cube
+    from sievedem.run import cube
 
     params = job.params
     cube.write(
@@ -33,7 +35,7 @@ def snapshot():
 
 
 def snapshot_figure():
-    from sievedem import space_figures
+    from sievedem.stages import space_figures
 
     space_figures.snapshot_figure(
         job.input.snapshot, job.input.sieve, job.input.chamber, job.output[0]

@@ -1,7 +1,7 @@
 """A study's rules (workflow/rules/studies.smk): its cubes, its comparison with the baseline
 and its cost, each the function the rule's params.action names."""
 
-from sievedem import io
+from sievedem.core import io
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -9,7 +9,9 @@ job = snakemake  # noqa: F821  (provided by Snakemake)
 def study_cube():
     import xarray as xr
 
-    from sievedem import cube, registry, studies
+    from sievedem import studies
+    from sievedem.run import cube
+    from sievedem.stages import registry
 
     stage = registry.stage(job.wildcards.stage)
     study = studies.load_file(job.input.study)
@@ -33,7 +35,8 @@ def study_comparison():
     import pandas as pd
     import xarray as xr
 
-    from sievedem import studies, study_compare
+    from sievedem import studies
+    from sievedem.studies import compare
 
     study = studies.load_file(job.input.study)
     stages = job.params.stages
@@ -41,21 +44,22 @@ def study_comparison():
     bases = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.baselines, strict=True)}
 
     table = pd.concat(
-        [study_compare.compare(s, cubes[s], bases[s], study) for s in job.params.stages],
+        [compare.compare(s, cubes[s], bases[s], study) for s in job.params.stages],
         ignore_index=True,
     )
     io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
-    spreads = {s: study_compare.seed_spread(cubes[s], s) for s in job.params.stages}
+    spreads = {s: compare.seed_spread(cubes[s], s) for s in job.params.stages}
     with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(study_compare.summary(study, table, spreads) + "\n")
+        tmp.write_text(compare.summary(study, table, spreads) + "\n")
     with io.atomic_path(job.output.figure) as tmp:
-        study_compare.figure(study, cubes, bases, tmp, job.params.dpi)
+        compare.figure(study, cubes, bases, tmp, job.params.dpi)
 
 
 def study_cost():
     import pandas as pd
 
-    from sievedem import cost, thesis
+    from sievedem.core import thesis
+    from sievedem.outputs import cost
 
     table10 = thesis.table10_parameters(job.input.table10)
     plan = cost.added(
@@ -71,8 +75,8 @@ def study_cost():
 def irregular_probability():
     import xarray as xr
 
-    from sievedem import irregular_probability as ip
     from sievedem import studies
+    from sievedem.studies import irregular_probability as ip
 
     study = studies.load_file(job.input.study)
     table = ip.probability_table(
@@ -89,35 +93,39 @@ def irregular_probability():
 def extruded_clogging():
     import xarray as xr
 
-    from sievedem import clogging, studies
+    from sievedem import studies
+    from sievedem.studies import extruded_clogging
 
     study = studies.load_file(job.input.study)
-    cells = clogging.table(xr.load_dataset(job.input.cube))
+    cells = extruded_clogging.table(xr.load_dataset(job.input.cube))
     io.write_table(cells, job.output.table, job.params.fidelity, job.log[0])
     with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(clogging.summary(study, cells) + "\n")
+        tmp.write_text(extruded_clogging.summary(study, cells) + "\n")
     with io.atomic_path(job.output.figure) as tmp:
-        clogging.figure(cells, tmp, job.params.dpi)
+        extruded_clogging.figure(cells, tmp, job.params.dpi)
 
 
 def deflector_orientation():
-    from sievedem import deflector, studies
+    from sievedem import studies
+    from sievedem.studies import deflector_orientation
 
     study = studies.load_file(job.input.study)
     flights = {setting: job.input[f"variant{i}"] for i, setting in enumerate(job.params.settings)}
-    table = deflector.bodies(flights)
+    table = deflector_orientation.bodies(flights)
     io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
     with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(deflector.summary(study, table) + "\n")
+        tmp.write_text(deflector_orientation.summary(study, table) + "\n")
     with io.atomic_path(job.output.figure) as tmp:
-        deflector.figure(table, tmp, job.params.dpi)
+        deflector_orientation.figure(table, tmp, job.params.dpi)
 
 
 def calibration_region():
     import pandas as pd
     import xarray as xr
 
-    from sievedem import calibration_check, plotting, studies, thesis, tube_figures
+    from sievedem import studies
+    from sievedem.core import plotting, thesis
+    from sievedem.stages import calibration_check, tube_figures
 
     study = studies.load_file(job.input.study)
     region = pd.read_csv(job.input.region)

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from sievedem import io, theory
+from sievedem.core import io, theory
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 p, fidelity, log = getattr(job.params, "probability", None), job.params.fidelity, job.log[0]

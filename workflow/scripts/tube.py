@@ -1,7 +1,8 @@
-"""The tube stage's rules, each one call into sievedem.tube, sievedem.calibration or
-sievedem.tube_figures."""
+"""The tube stage's rules, each one call into sievedem.stages.tube, sievedem.stages.calibration or
+sievedem.stages.tube_figures."""
 
-from sievedem import calibration, io, thesis, tube
+from sievedem.core import io, thesis
+from sievedem.stages import calibration, tube
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
 
@@ -40,7 +41,7 @@ def calibration_search():
 def calibration_cube():
     import pandas as pd
 
-    from sievedem import cube
+    from sievedem.run import cube
 
     searches = [pd.read_csv(p) for p in job.input.searches]
     types = sorted({pt for s in searches for pt in s.particle_type})
@@ -64,7 +65,8 @@ def calibration_figure():
 
     import xarray as xr
 
-    from sievedem import plotting, tube_figures
+    from sievedem.core import plotting
+    from sievedem.stages import tube_figures
 
     plotting.configure(job.params.figures)
     pt = job.wildcards.particle_type
@@ -77,7 +79,7 @@ def calibration_figure():
 def calibration_heldout():
     import xarray as xr
 
-    from sievedem import calibration_check
+    from sievedem.stages import calibration_check
 
     with xr.open_dataset(job.input[0]) as ds:
         table = calibration_check.heldout_table(ds, job.params.seeds)
@@ -87,7 +89,7 @@ def calibration_heldout():
 def calibration_region():
     import pandas as pd
 
-    from sievedem import calibration_check
+    from sievedem.stages import calibration_check
 
     runs = pd.concat([pd.read_csv(p) for p in job.input.cases], ignore_index=True)
     if "lost_spheres" not in runs:
@@ -110,7 +112,8 @@ def tables():
 def figures():
     import xarray as xr
 
-    from sievedem import plotting, tube_figures
+    from sievedem.core import plotting
+    from sievedem.stages import tube_figures
 
     plotting.configure(job.params.figures)
     with xr.open_dataset(job.input[0]) as ds:

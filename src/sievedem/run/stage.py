@@ -1,0 +1,250 @@
+"""A simulation stage, declared once: how a case is named from its wildcards and where its files
+live, the template and meshes it reads, its `case_params` (config slice + wildcards -> template
+parameters), its `parse` (a finished case folder -> one row) and the table of its cube's
+variables. One case path (`run_case`) and one cube builder (`sievedem.run.cube.build`) serve every
+stage; the stages themselves are declared beside their physics (`preliminary.STAGE`, ...) and
+found by name in `sievedem.stages.registry`. Nothing here imports a heavy library: the Snakefile
+imports it."""
+
+from __future__ import annotations
+
+import json
+import string
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+# a stage's case_params: (config, preset, wildcards) -> the template's parameters (SI), with
+# the parser's own keys starting with `_`
+CaseParams = Callable[[dict, dict, dict], dict]
+# a stage's parse: (case name, case folder, params, run result) -> the row's own columns, or
+# (columns, {side table file name: DataFrame}) for a stage with side tables
+Parse = Callable[[str, Path, dict, Any], Any]
+
+
+@dataclass(frozen=True)
+class Coord:
+    """A cube coordinate: its long name and units; its values come from the cube rule's
+    `coords` param, from the case tables (`from_table`), or from `values` (a function of the
+    cube's `Cells`)."""
+
+    long_name: str
+    units: str | None = None
+    from_table: bool = False
+    values: Callable[[Any], Any] | None = None
+    attrs: Callable[[Any], dict] | None = None  # more attributes, from the cube's `Cells`
+
+
+@dataclass(frozen=True)
+class Var:
+    """A cube variable: dims, units (None: no units attribute), long name, and how it is made
+    from the case columns: `column` on the grid pooled by `pool` (sum, first, sha256, or lists:
+    a JSON list per case, summed over the dims the variable lacks); with `of`, the percent
+    100 column / of (and its 95% Wilson interval, unless `interval` is False); or `compute`, a
+    function of the cube's `Cells` giving the values (or a dict of whole variables)."""
+
+    dims: tuple[str, ...]
+    units: str | None
+    long_name: str | Callable[[Any], str]
+    column: str | None = None
+    pool: str = "sum"
+    of: str | None = None
+    interval: bool = True
+    compute: Callable[[Any], Any] | None = None
+
+
+@dataclass(frozen=True)
+class CubeSpec:
+    """A stage's cube: title, coordinates, variables (in order: a `compute` may read those
+    before it), the dims one case is a cell of, and any global attributes from its config."""
+
+    title: str
+    coords: Mapping[str, Coord]
+    variables: Mapping[str, Var]
+    run_dims: tuple[str, ...] = ()
+    set_dim: str | None = None  # inputs `cases_<set>`: the set's name as this coordinate
+    attrs: Callable[[dict], dict] | None = None
+
+
+@dataclass(frozen=True)
+class Check:
+    """A count a case row must agree with: `column` equals `expected(row)` (what `says` it is),
+    checked when the cube is built, so a hand-edited case table is refused by name."""
+
+    column: str
+    says: str
+    expected: Callable[[Mapping], Any]
+
+
+def sum_check(column: str, of_list: str) -> Check:
+    """`column` is the sum of the JSON list in `of_list`."""
+    return Check(column, f"the sum of {of_list}", lambda row: sum(json.loads(row[of_list])))
+
+
+def share_check(column: str, count: str, of: str) -> Check:
+    """`column` is the percent 100 count / of."""
+    return Check(column, f"100 {count} / {of}", lambda row: 100.0 * row[count] / row[of])
+
+
+@dataclass(frozen=True)
+class Stage:
+    name: str  # results/sims/<name>/, results/logs/<name>/, results/benchmarks/<name>/
+    label: str  # a case folder's name, its wildcards in braces in order
+    template: str  # workflow/templates/<template>
+    case_params: CaseParams
+    parse: Parse
+    meshes: tuple[str, ...] = ()  # STL files the template reads (rule inputs by their stem)
+    outputs: tuple[str, ...] = ()  # files LIGGGHTS writes
+    kept: tuple[str, ...] = ()  # of those, the ones left in the case folder after parsing
+    side_tables: tuple[str, ...] = ()  # tables `parse` writes beside the case table
+    table: str = "case.csv"  # the case's one-row table in its folder
+    cube: CubeSpec | None = None
+    checks: tuple[Check, ...] = ()  # what a case row must agree with, beyond its script
+
+    @property
+    def wildcards(self) -> tuple[str, ...]:
+        """The label's wildcards, in order (a case folder adds its `case_hash`)."""
+        return tuple(f for _, f, _, _ in string.Formatter().parse(self.label) if f)
+
+    def case_name(self, **wildcards) -> str:
+        return self.label.format(**{k: wildcards[k] for k in self.wildcards})
+
+    @property
+    def folder(self) -> str:
+        """A case folder's name: its label and the hash of its input (`sievedem.run.plan`)."""
+        return f"{self.label}_h{{case_hash}}"
+
+    @property
+    def case_dir(self) -> str:
+        return f"results/sims/{self.name}/{self.folder}"
+
+    def case_file(self, file: str | None = None) -> str:
+        """A file of a case folder, as a pattern of the stage's wildcards."""
+        return f"{self.case_dir}/{file or self.table}"
+
+    def case_path(self, file: str | None = None, **wildcards) -> str:
+        """A file of one case folder (`wildcards` with its `case_hash`)."""
+        keys = (*self.wildcards, "case_hash")
+        return self.case_file(file).format(**{k: wildcards[k] for k in keys})
+
+    @property
+    def log(self) -> str:
+        return f"results/logs/{self.name}/{self.folder}.log"
+
+    @property
+    def benchmark(self) -> str:
+        return f"results/benchmarks/{self.name}/{self.folder}.tsv"
+
+    @property
+    def template_path(self) -> str:
+        return f"workflow/templates/{self.template}"
+
+
+def template_params(params: dict) -> dict:
+    """A case's params less the parser's own (keys starting with `_`)."""
+    return {k: v for k, v in params.items() if not k.startswith("_")}
+
+
+def run_case(
+    stage: Stage,
+    *,
+    wildcards: Mapping[str, str],
+    params: dict,
+    template: str | Path,
+    files: Mapping[str, str | Path],
+    case_dir: str | Path,
+    table: str | Path,
+    log: str | Path,
+    fidelity: str,
+    timeout_s: float | None = None,
+    planes: str | Path | None = None,
+) -> dict:
+    """One case of any stage: render the template with `params`, run LIGGGHTS with every check
+    of `liggghts.run_case`, parse with the stage's `parse`, delete the bulky outputs, and write
+    the side tables, then the case's one-row table (wildcards, the parsed columns, timing and
+    provenance) last. Nothing is written when any step fails.
+
+    The run must have inserted `n_particles` bodies (one when params have none) of
+    `_spheres_per_body` spheres (default 1; None for clumps of mixed sizes) and may lose at
+    most params["_max_lost"] spheres (default 0; None: any number), unless
+    params["_allow_invalid"] (the stage's `allow_invalid_cases`) keeps any case. With
+    params["_vtk_every_s"] the case folder gets ParaView output (`sievedem.run.vtk`). `planes`: the
+    rig's judging positions (JSON, from the geometry stage), given to the parser as
+    params["_planes"]."""
+    from sievedem.core.theory import RAYLEIGH_LIMIT
+    from sievedem.run import liggghts, vtk
+
+    checked = not params.get("_allow_invalid", False)
+    case_dir = Path(case_dir)
+    case = f"{stage.name}/{case_dir.name}"
+    script = liggghts.render(Path(template).read_text(), template_params(params), case)
+    if params.get("_vtk_every_s"):
+        script, _ = vtk.with_vtk(script, params["_vtk_every_s"])
+    result = liggghts.run_case(
+        case,
+        case_dir,
+        script,
+        outputs=stage.outputs,
+        stdout_log=log,
+        expected_bodies=params.get("n_particles", 1) if checked else None,
+        spheres_per_body=params.get("_spheres_per_body", 1),
+        max_lost=params.get("_max_lost", 0) if checked else None,
+        extra_files=files,
+        rayleigh_limit=RAYLEIGH_LIMIT,
+        timeout_s=timeout_s,
+    )
+    if params.get("_vtk_every_s"):
+        vtk.write_series(case_dir / vtk.FOLDER, script)
+    if planes is not None:
+        params = {**params, "_planes": json.loads(Path(planes).read_text())}
+    try:
+        columns, side = _parsed(stage, stage.parse(case, case_dir, params, result))
+    finally:
+        for name in set(stage.outputs) - set(stage.kept):
+            (case_dir / name).unlink(missing_ok=True)
+    row = {**wildcards, **columns, **result.record(), "job_cpu_time_s": liggghts.job_cpu_s()}
+    _write_rows(stage, case_dir, table, fidelity, row, side, wildcards)
+    return row
+
+
+def _parsed(stage: Stage, parsed) -> tuple[dict, dict]:
+    """A parse's (columns, side tables), every declared side table present."""
+    columns, side = parsed if stage.side_tables else (parsed, {})
+    missing = set(stage.side_tables) - set(side)
+    if missing:
+        raise ValueError(f"stage {stage.name}: parse gave no {', '.join(sorted(missing))}")
+    return columns, side
+
+
+def _write_rows(stage, case_dir: Path, table, fidelity, row, side, wildcards) -> None:
+    """The side tables (each with the case's wildcards), then the case table: it is the one a
+    finished case is known by, so it comes last."""
+    import pandas as pd
+
+    from sievedem.core.io import write_table
+
+    for name in stage.side_tables:
+        write_table(side[name].assign(**wildcards), case_dir / name, fidelity)
+    write_table(pd.DataFrame([row]), table, fidelity)
+
+
+def job_case(job, stage: Stage) -> dict:
+    """A case rule's script job: its inputs (the template, each mesh by its stem, the clump
+    files, the rig's planes), params (`case`, `case_dir`, `fidelity`), first output, log and
+    runtime, run through `run_case`."""
+    files = {name: job.input[name.split(".")[0]] for name in stage.meshes}
+    files |= {Path(path).name: path for path in job.input.get("clumps", [])}
+    return run_case(
+        stage,
+        wildcards=dict(job.wildcards),
+        params=job.params.case,
+        template=job.input.template,
+        files=files,
+        case_dir=job.params.case_dir,
+        table=job.output[0],
+        log=job.log[0],
+        fidelity=job.params.fidelity,
+        timeout_s=60 * job.resources.runtime,
+        planes=job.input.get("planes"),
+    )
