@@ -65,5 +65,5 @@ def test_the_clogging_page_and_figure_are_written(tmp_path):
 
 def test_the_clogging_study_reads_its_cube_further():
     study = studies.Study("extruded_clogging", "d", "m", {})
-    assert "clogging.csv" in studies.outputs(study, ("comparison.csv",))
-    assert studies.outputs(studies.Study("other", "d", "m", {}), ("c.csv",)) == ("c.csv",)
+    assert "clogging.csv" in studies.outputs(study) and "comparison.csv" in studies.outputs(study)
+    assert studies.outputs(studies.Study("other", "d", "m", {})) == studies.COMPARED

@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from sievedem import studies
 from sievedem.core import thesis
 from sievedem.outputs import cost
 
@@ -111,16 +112,19 @@ def study_inputs(repo, name):
 
 def test_a_study_with_a_rule_of_its_own_is_priced_by_the_cases_that_rule_reads(repo):
     study, baseline, table10, variants = study_inputs(repo, "deflector_orientation")
-    added = cost.added(variants, baseline, table10, (), repo, study.computed_by)
+    added = cost.added(variants, baseline, table10, (), repo, study.module)
     # iron ore's single drops on one sieve, 5 seeds x 2 settings, less the baseline's seed 0
     assert len(added) == 9 and set(added.stage) == {"tube"}
     assert added.case.str.startswith("iron_ore_square_single_e0.2_mu0.7_r").all()
-    none = cost.added(variants, baseline, table10, (), repo, "irregular_probability")
+    none = cost.added(
+        variants, baseline, table10, (), repo, studies.module_of("irregular_probability")
+    )
     assert none.empty
     # the region: types x sieves x the checkerboard's 41 pairs and Table 10's where it is not
     # one of them, one seed, less the cases the baseline's search already runs
-    region = cost.added([baseline], baseline, table10, (), repo, "calibration_region")
-    firsts = cost.region_plan(baseline, table10)
+    region_module = studies.module_of("calibration_region")
+    region = cost.added([baseline], baseline, table10, (), repo, region_module)
+    firsts = region_module.cases(baseline, table10)
     assert len(firsts) == 4 * (41 + 41 + 42 + 42)
     assert set(region.stage) == {"calibration"} and 0 < len(region) < len(firsts)
     assert region.case.str.contains("_batch_").all() and region.case.is_unique

@@ -27,7 +27,7 @@ def write(tmp_path, name, text):
     (folder / f"{name}.yaml").write_text(text)
 
 
-GOOD = "description: d\nmotivation: m\nconfig:\n  space: {sieve_speed_m_s: 2.0}\n"
+GOOD = "description: d\nmotivation: m\nkind: compare\nconfig:\n  space: {sieve_speed_m_s: 2.0}\n"
 
 
 @pytest.mark.parametrize(
@@ -35,12 +35,13 @@ GOOD = "description: d\nmotivation: m\nconfig:\n  space: {sieve_speed_m_s: 2.0}\
     [
         (
             GOOD + "colour: red\n",
-            "unknown key colour: allowed keys are computed_by, config, description",
+            "unknown key colour: allowed keys are config, description, kind, motivation",
         ),
         ("description: d\nconfig: {}\n", "motivation is missing: it is required"),
         (GOOD + "sweep: {key: space.sieve_speed_m_s}\n", "sweep must be {key: a.dotted.key"),
         (GOOD + "stages: [tube]\n", "stages ['tube'] not allowed"),
-        (GOOD + "computed_by: magic\n", "computed_by 'magic' not allowed: one of irregular"),
+        (GOOD.replace("compare", "magic"), "kind 'magic' not allowed: one of compare, computed"),
+        (GOOD.replace("compare", "computed"), "a computed study needs its module"),
         ("description: d\n  motivation: m\n", "config/studies/bad.yaml line 2"),
     ],
 )
@@ -59,14 +60,20 @@ def test_a_study_overlay_is_validated_as_the_baseline(tmp_path, repo, baseline):
     assert [v.config["space"]["sieve_speed_m_s"] for v in found] == [1.0, 3.0]
     assert found[0].config["preliminary"] == baseline["preliminary"]  # the rest is the baseline's
     write(
-        tmp_path, "bad", "description: d\nmotivation: m\nconfig:\n  space: {sieve_speed_m_s: -1}\n"
+        tmp_path,
+        "bad",
+        "description: d\nmotivation: m\nkind: compare\nconfig:\n  space: {sieve_speed_m_s: -1}\n",
     )
     with pytest.raises(studies.StudyError, match=r"^config/studies/bad.yaml: config error: space"):
         studies.variants(studies.load("bad", tmp_path), baseline, repo / SCHEMA)
-    write(tmp_path, "typo", "description: d\nmotivation: m\nconfig:\n  space: {sieve_sped: 1}\n")
+    write(
+        tmp_path,
+        "typo",
+        "description: d\nmotivation: m\nkind: compare\nconfig:\n  space: {sieve_sped: 1}\n",
+    )
     with pytest.raises(studies.StudyError, match="unknown key space.sieve_sped"):
         studies.variants(studies.load("typo", tmp_path), baseline, repo / SCHEMA)
-    geo = "description: d\nmotivation: m\nconfig:\n  geometry: {sieve_box: {counting_gap_mm: 2}}\n"
+    geo = GOOD.split("config:")[0] + "config:\n  geometry: {sieve_box: {counting_gap_mm: 2}}\n"
     write(tmp_path, "geo", geo)
     with pytest.raises(studies.StudyError, match="cannot change geometry"):
         studies.variants(studies.load("geo", tmp_path), baseline, repo / SCHEMA)
@@ -110,7 +117,7 @@ def test_the_comparison_rows_are_the_cells_of_the_study():
 def test_a_study_of_one_space_key_plans_only_its_space_cases(smoke_run):
     study = smoke_run / "config/studies/faster_plate.yaml"
     study.write_text(
-        "description: The plate sweeps faster.\nmotivation: test\nconfig:\n"
+        "description: The plate sweeps faster.\nmotivation: test\nkind: compare\nconfig:\n"
         "  space: {sieve_speed_m_s: 2.0}\n"
     )
     try:

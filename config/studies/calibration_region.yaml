@@ -7,5 +7,5 @@ motivation: >-
   is Table 10's pair among them? Every other pair of the calibration grid and Table 10's run
   the batch release with calibration.region's seeds (config/README.md), more where the first
   verdict is uncertain.
-computed_by: calibration_region
+kind: computed
 config: {}

@@ -6,7 +6,7 @@ motivation: >-
   orientation in which the particle impacts the deflector plate is important". Iron ore at
   Table 10's pair (0.2, 0.7), single drops (no body meets another), square sieve (the flight
   before the sieve does not depend on it), 5 seeds of 204 bodies per setting.
-computed_by: deflector_orientation
+kind: computed
 sweep:
   key: tube.insertion_orientation
   values: [random, template]

@@ -1,4 +1,5 @@
 description: The passed % between 30 and 60 deg every 5 deg, at 600 and 1800 particles, 3 seeds.
+kind: compare
 motivation: >-
   Section 4.2 finds a dip in the passed % between 30 and 60 deg that it does not explain: is it
   larger than the spread between seeds?

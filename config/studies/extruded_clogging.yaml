@@ -1,4 +1,5 @@
 description: Flat against extruded sieves at 60, 75 and 90 deg, all shapes and particle counts; the particles lodged in apertures at the end, and what they cost in passed and retained %.
+kind: compare
 motivation: >-
   Section 5.2, third recommendation: the extruded sieves may clog ("the extruded sieve designs
   made it extremely difficult for particles to pass back", Section 4.2). How many particles are

@@ -4,7 +4,7 @@ motivation: >-
   probability of irregular particles, which Table 20 bounds only by the clumps' min and max
   bounding spheres. Random positions and orientations of each clump against one aperture of
   each space-case sieve, at normal incidence and at the space case's approximately 81.5 deg.
-computed_by: irregular_probability
+kind: computed
 config:
   irregular_probability:
     samples: 20000

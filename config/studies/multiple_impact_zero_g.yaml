@@ -1,4 +1,5 @@
 description: The sieve box in zero gravity for 8, 16 and 32 strokes, on the square and rectangular flat sieves at 200 particles.
+kind: compare
 motivation: >-
   Section 5.2 (fourth recommendation): investigate multiple-impact sieving in zero gravity
   further. Section 5: the sieve box reached "up to 91% efficiency in only eight strokes". Does

@@ -1,4 +1,5 @@
 description: A lunar regolith simulant (density 2900 kg/m^3, Poisson's ratio 0.5, friction 0.633, restitution 0.3) in place of the preliminary spheres' material and the space case's iron ore's; 3 seeds.
+kind: compare
 motivation: >-
   Section 5.2, seventh recommendation: "Different materials should be analysed". One mineral
   other than the thesis's four, a lunar regolith simulant, with its sources in config/README.md

@@ -1,4 +1,5 @@
 description: The sieve box's particle count read as the count of each of the four sizes (four times as many particles), at 600.
+kind: compare
 motivation: >-
   Section 4.2: "The simulations with 600 and 1800 particles showed that the sieve box was so full
   that the particles formed a bed that was 3 - 5 particles high". From 600 particles in all the

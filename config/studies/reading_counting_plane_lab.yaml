@@ -1,4 +1,5 @@
 description: The sieve box's counting plane at a height fixed in the lab instead of moving with the box.
+kind: compare
 motivation: >-
   Section 2.2: "A surface (later referred to as the counting plane) positioned on the other side
   of the mesh will count the number of particles which pass through the mesh"; it does not say

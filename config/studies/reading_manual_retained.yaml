@@ -1,4 +1,5 @@
 description: The sieve box's retained count as our first reading (the undersize below the counting plane) against the baseline's manual count (every undersize particle below the sieve's plane).
+kind: compare
 motivation: >-
   Section 2.2: "In order not to count the particles which pass back through the sieve a manual
   count will be done once the simulation has ended." Our retained is the undersize below the

@@ -1,4 +1,5 @@
 description: The space case's former reading, the plate waiting until the whole stream is in, against the baseline's meeting in the middle.
+kind: compare
 motivation: >-
   Section 2.5.2: the particles are inserted "while the moving sieve plate approached the
   particles", and "the sieves met the particles in the middle of the sieving area". The

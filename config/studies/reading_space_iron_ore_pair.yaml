@@ -1,4 +1,5 @@
 description: The space case's iron ore at our calibrated restitution and friction (0.9, 0.8) instead of Table 10's (0.2, 0.7).
+kind: compare
 motivation: >-
   Table 21's iron ore used Table 10's pair, e 0.2 and mu 0.7, which our calibration against
   the tube experiment rejects (p = 0.0014, docs/calibration.md); it selects e 0.9, mu 0.8 (a

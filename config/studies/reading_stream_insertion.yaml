@@ -1,4 +1,5 @@
 description: The sieve box's particles inserted as a stream over one or four strokes instead of all at once.
+kind: compare
 motivation: >-
   Section 2.2: the particles are "randomly inserted in the top half of the box (via the insertion
   plane which uses a defined input velocity)". We insert all at once; does a stream through a

@@ -1,4 +1,5 @@
 description: The sieve box's stroke read as 20 mm along each axis it uses, not 28.3 mm along the stroke at every angle.
+kind: compare
 motivation: >-
   Section 2.2.1: "the amplitude of the stroke was tested to be 28.3 mm (20 mm in the x- and
   y-directions)". We stroke 28.3 mm at every angle; read per axis it is 20 mm at 0 and 90 deg

@@ -1,4 +1,5 @@
 description: The space case with every body entering at 200 rad/s about the chamber's width (y) instead of not turning; 3 seeds.
+kind: compare
 motivation: >-
   Section 5.2 (first and second recommendations): give the bodies random orientations and an
   angular velocity before they reach the sieve; the thesis found LIGGGHTS could not give

@@ -1,4 +1,5 @@
 description: The space case with 100, 200, 400 and 800 bodies per run through the same chamber, on the square sieve.
+kind: compare
 motivation: >-
   Section 5.2 (fifth recommendation): the tonnage the zero-g sieve chamber can screen. With more
   bodies in the same stream (space.insertion_window_s), does the screened % hold, and how does

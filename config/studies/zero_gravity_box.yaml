@@ -1,4 +1,5 @@
 description: The sieve box under gravity from zero to the Earth's, on the square and rectangular flat sieves.
+kind: compare
 motivation: >-
   Does multiple-impact sieving in the sieve box work as well in zero gravity as in the Moon's,
   Mars's and the Earth's gravity (Section 5.2: "multiple impact sieving in zero gravity"), or

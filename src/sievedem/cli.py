@@ -88,7 +88,8 @@ def plan_study(path: str, root: str = ".") -> str:
     variants = [v.config for v in studies.variants(study, baseline, schema)]
     table10 = thesis.table10_parameters(root / "resources/thesis/table10_best_parameters.csv")
     stages = study.stages or tuple(studies.QUANTITIES)
-    added = cost.added(variants, baseline, table10, stages, root, study.computed_by)
+    computed = study.module if study.kind == "computed" else None
+    added = cost.added(variants, baseline, table10, stages, root, computed)
     added["predicted_cpu_s"] = cost.price(added, pd.read_csv(root / "resources/cost_model.csv"))
     table = cost.stage_table(added, None, cores=2)
     head = (

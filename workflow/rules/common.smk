@@ -6,16 +6,13 @@ import functools
 import os
 
 from sievedem import studies
-from sievedem.geometry import iron_ore
-from sievedem.stages import calibration, drop_test, preliminary, space
-from sievedem.studies import deflector_orientation
 from sievedem.core import theory, thesis
-from sievedem.outputs import archive
-from sievedem.stages import calibration_check, tube
-from sievedem.stages.calibration_check import HELDOUT_REPLICATE_BASE
-from sievedem.core.preset import preset
 from sievedem.core.naming import canonical
+from sievedem.core.preset import preset
+from sievedem.geometry import iron_ore
+from sievedem.outputs import archive
 from sievedem.run.plan import HASH_LENGTH, Plan
+from sievedem.stages import calibration, drop_test, preliminary, registry, space, tube
 
 PRESET = preset(config)
 FIDELITY = PRESET["fidelity"]
@@ -112,24 +109,52 @@ CAL_ROUNDS = {m: calibration.n_rounds(m, *CAL_AXES.values(), CAL["confirm"]) for
 CAL_DIR = "results/calibration/{method}/{particle_type}"
 
 
+class WorkflowAnswers:
+    """The checkpoints' answers a stage's list of cases asks (sievedem.run.stage.Answers): the
+    calibration's plans and its best pairs, as its checkpoints wrote them."""
+
+    table10 = TABLE10
+
+    def search_runs(self, cfg):
+        return {
+            pt: [run for m in CAL_METHODS for run in search_runs(m, pt, CAL_ROUNDS[m])]
+            for pt in CAL_TYPES
+        }
+
+    def calibrated(self, cfg):
+        best = checkpoints.calibration_best.get().output[0]
+        pairs = calibration.calibrated_pairs(best, CAL["method"])
+        return pairs, calibration.calibrated_replicates(best, CAL["method"])
+
+    def space_pairs(self, cfg):
+        calibrated = None
+        if cfg["space"]["parameters"] == "calibrated":
+            calibrated = self.calibrated(cfg)[0]
+        return space.parameter_pairs(cfg["space"]["parameters"], TABLE10, calibrated)
+
+
+ANSWERS = WorkflowAnswers()
+
+
+def stage_cases(stage, cfg=config):
+    """The case tables of every case the stage lists for `cfg` (`Stage.cases`)."""
+    return [case_path(stage, wc, cfg=cfg) for _, wc in stage.planned(cfg, ANSWERS)]
+
+
+def tube_paths(wildcards_list):
+    return [case_path(tube.STAGE, wc) for wc in wildcards_list]
+
+
 def preliminary_cases(cfg=config):
-    grid = preliminary.case_grid(cfg["preliminary"], preset(cfg)["replicates"])
-    return [case_path(preliminary.STAGE, c, cfg=cfg) for c in grid]
+    return stage_cases(preliminary.STAGE, cfg)
 
 
-def tube_cases(pairs, releases, replicates=None, first=0):
-    """Case tables for {particle_type: (restitution, friction)} on every sieve and replicate
-    (the preset's replicates unless `replicates` says otherwise, numbered from `first`)."""
-    return [
-        case_path(
-            tube.STAGE,
-            dict(particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=i),
-        )
-        for pt, (e, mu) in pairs.items()
-        for s in TUBE_SIEVES
-        for r in releases
-        for i in range(first, first + (replicates or PRESET["replicates"]))
-    ]
+def space_cases(cfg=config):
+    return stage_cases(space.STAGE, cfg)
+
+
+def drop_test_cases():
+    return stage_cases(drop_test.STAGE)
 
 
 def calibration_plans(method, particle_type, rounds):
@@ -142,121 +167,42 @@ def calibration_plans(method, particle_type, rounds):
     ]
 
 
-def calibration_cases(method, particle_type, rounds):
-    """The batch cases the plans of a search's first `rounds` rounds ask for."""
+def search_runs(method, particle_type, rounds):
+    """The batch runs ((e, mu), replicates) the plans of a search's first `rounds` rounds ask."""
     plans = calibration_plans(method, particle_type, rounds)
     if not plans:
         return []
     pairs = calibration.read_plans(plans)
     return [
-        path
+        ((calibration.wildcard(e), calibration.wildcard(mu)), range(int(n)))
         for e, mu, n in zip(pairs.restitution, pairs.friction, pairs.replicates, strict=True)
-        for path in tube_cases(
-            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))},
-            ["batch"],
-            replicates=int(n),
-        )
     ]
+
+
+def calibration_cases(method, particle_type, rounds):
+    """The batch cases the plans of a search's first `rounds` rounds ask for."""
+    runs = search_runs(method, particle_type, rounds)
+    return tube_paths(tube.search_cases(config, particle_type, runs))
 
 
 def calibrated_cases():
-    """Both releases at each calibrated pair (calibration.method's, from calibration_best):
-    the batch on the seeds the objective pooled there, single drops on the preset's."""
-    best = checkpoints.calibration_best.get().output[0]
-    pairs = calibration.calibrated_pairs(best, CAL["method"])
-    seeds = calibration.calibrated_replicates(best, CAL["method"])
-    return tube_cases(pairs, ["single"]) + [
-        path
-        for pt, pair in pairs.items()
-        for path in tube_cases({pt: pair}, ["batch"], replicates=seeds[pt])
-    ]
+    """Both releases at each calibrated pair (calibration.method's, from calibration_best)."""
+    return tube_paths(tube.calibrated_cases(config, *ANSWERS.calibrated(config)))
 
 
 def heldout_cases():
-    """Both releases at each selected pair on fresh seeds (never the search's or the
-    selection's): the held-out check of the calibration."""
-    best = checkpoints.calibration_best.get().output[0]
-    pairs = calibration.calibrated_pairs(best, CAL["method"])
-    return tube_cases(pairs, tube.RELEASES, CAL["heldout_seeds"], HELDOUT_REPLICATE_BASE)
-
-
-def region_cases(particle_type, pairs, seeds, first=0):
-    """The batch cases of `pairs` ((restitution, friction) floats) for the region."""
-    return [
-        path
-        for e, mu in pairs
-        for path in tube_cases(
-            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))},
-            ["batch"],
-            seeds,
-            first,
-        )
-    ]
-
-
-def region_calibration():
-    """The calibration section as study calibration_region's config has it (its overlay on
-    the baseline's)."""
-    return study_config("calibration_region")["calibration"]
-
-
-def region_first_cases(particle_type):
-    """The region's first round: the checkerboard of the grid and Table 10's pair."""
-    settings = region_calibration()
-    pairs = calibration_check.first_round_pairs(
-        settings, PRESET["calibration_points"], TABLE10[particle_type]
-    )
-    return region_cases(particle_type, pairs, settings["region"]["seeds"])
-
-
-def region_extra_cases(particle_type):
-    """The region's second round: more seeds at the pairs whose first verdict was uncertain."""
-    first = checkpoints.calibration_region_first.get(particle_type=particle_type).output[0]
-    region = region_calibration()["region"]
-    pairs = calibration_check.uncertain_pairs(first, *region["uncertain_p"])
-    return region_cases(particle_type, pairs, region["extra_seeds"], region["seeds"])
-
-
-def region_cases_all(particle_type):
-    """Both rounds of the region's cases for one particle type."""
-    return region_first_cases(particle_type) + region_extra_cases(particle_type)
-
-
-def space_pairs(cfg=config):
-    """Restitution and friction per particle type, as `space.parameters` says (calibrated:
-    the baseline's calibration)."""
-    calibrated = None
-    if cfg["space"]["parameters"] == "calibrated":
-        best = checkpoints.calibration_best.get().output[0]
-        calibrated = calibration.calibrated_pairs(best, CAL["method"])
-    return space.parameter_pairs(cfg["space"]["parameters"], TABLE10, calibrated)
+    """Both releases at each selected pair on fresh seeds: the calibration's held-out check."""
+    return tube_paths(tube.heldout_cases(config, ANSWERS.calibrated(config)[0]))
 
 
 def space_wildcards(particle_type, sieve, replicate=0, cfg=config):
-    restitution, friction = space_pairs(cfg)[particle_type]
-    return {
-        "particle_type": particle_type,
-        "sieve": sieve,
-        "restitution": restitution,
-        "friction": friction,
-        "replicate": str(replicate),
-    }
-
-
-def space_cases(cfg=config):
-    return [
-        case_path(space.STAGE, space_wildcards(pt, s, i, cfg), cfg=cfg)
-        for pt in space.PARTICLE_TYPES
-        for s in cfg["space"]["sieves"]
-        for i in range(preset(cfg)["replicates"])
-    ]
-
-
-def drop_test_cases():
-    return [
-        case_path(drop_test.STAGE, {"particle_type": pt})
-        for pt in config["drop_test"]["particle_types"]
-    ]
+    """The space case of one particle type, sieve and replicate, as the stage lists it."""
+    return next(
+        wc
+        for _, wc in space.STAGE.planned(cfg, ANSWERS)
+        if (wc["particle_type"], wc["sieve"], wc["replicate"])
+        == (particle_type, sieve, str(replicate))
+    )
 
 
 # --- the cubes a study makes too: their inputs and params under a config ---------------------
@@ -307,20 +253,15 @@ CUBE_RULES = {
 
 
 def case_tables(wildcards):
-    """Every LIGGGHTS case's one-row table (the archive keeps them: `sievedem rerun`)."""
-    tables = preliminary_cases() + tube_cases(TABLE10, tube.RELEASES) + calibrated_cases()
-    tables += space_cases() + drop_test_cases()
-    for method in CAL_METHODS:
-        for pt in CAL_TYPES:
-            tables += calibration_cases(method, pt, CAL_ROUNDS[method])
-    return sorted(set(tables))
+    """Every LIGGGHTS case's one-row table, as each stage lists them (the archive keeps them:
+    `sievedem rerun`)."""
+    return sorted({t for stage in registry.stages() for t in stage_cases(stage)})
 
 
 # --- studies (config/studies/, workflow/rules/studies.smk) -------------------------------------
 
 STUDY_SCHEMA = in_workflow("workflow/schemas/config.schema.yaml")
 STUDY_FILES = {n: in_workflow(f"config/studies/{n}.yaml") for n in studies.names(ROOT)}
-STUDY_OUTPUTS = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
 
 
 @functools.cache
@@ -337,7 +278,7 @@ def study_variants(name):
 def study_stages(name):
     """The stages the study names, or those whose cases it changes: each gets a study cube."""
     study, variants = study_variants(name)
-    if study.computed_by:  # its own rule reads its cases: no study cube
+    if study.kind == "computed":  # its module reads what it needs: no study cube
         return []
     if study.stages:
         return list(study.stages)
@@ -358,21 +299,49 @@ def study_cube_inputs(name, stage):
     return found
 
 
-def study_iron_ore_drops(name):
-    """A study's iron-ore single drops (sievedem.studies.deflector_orientation.drop_cases) per variant
-    (`variant<i>`): their flight tables."""
-    return {
-        f"variant{i}": [
-            case_path(tube.STAGE, wc, tube.FLIGHT, v.config)
-            for wc in deflector_orientation.drop_cases(v.config, TABLE10)
-        ]
-        for i, v in enumerate(study_variants(name)[1])
-    }
-
-
 def study_outputs(name):
-    """The files of one study: a comparison's (STUDY_OUTPUTS) or its own rule's."""
-    return studies.outputs(study_variants(name)[0], STUDY_OUTPUTS)
+    """The files one study makes: a comparison's, or its module's (in results/studies/<name>/,
+    or elsewhere in results/ where its module says so)."""
+    return [study_file(name, f) for f in studies.outputs(study_variants(name)[0])]
+
+
+def study_file(name, file):
+    """A study's file: in results/studies/<name>/ unless its module names a path in results/."""
+    return file if file.startswith("results/") else f"results/studies/{name}/{file}"
+
+
+class StudyContext:
+    """What a study's module may ask of the workflow (sievedem.studies): its configs, the paths
+    of cases, cubes and the thesis's data, and its own rounds (checkpoints)."""
+
+    def __init__(self, name):
+        self.name = name
+        self.study, self.variants = study_variants(name)
+        self.config = config
+        self.study_config = self.variants[0].config
+        self.table10 = TABLE10
+
+    case_path = staticmethod(case_path)
+    thesis_data = staticmethod(thesis_data)
+
+    def cube(self, stage):
+        return f"results/studies/{self.name}/cubes/{stage}.nc"
+
+    def round(self, part, k):
+        """Round k's table for `part`, once that checkpoint has run."""
+        done = checkpoints.study_round.get(study=self.name, part=part, round=str(k))
+        return done.output[0]
+
+
+def study_module(name):
+    """The module named after a study (sievedem.studies.<name>), or None."""
+    return study_variants(name)[0].module
+
+
+def own_rule_studies():
+    """The studies whose module has a rule of its own: computed ones, and compared ones read
+    further."""
+    return [n for n in STUDY_FILES if studies.module_of(n) is not None]
 
 
 def study_config(name):
@@ -396,23 +365,6 @@ def study_selected():
     return names
 
 
-# what an archive keeps, beside its outputs, of a study made by a rule of its own (by its
-# computed_by): the tables that rule reads, so that its cases rerun from the archive
-COMPUTED_ARCHIVED = {
-    # the region's table (at the path issue 29 named) and its case tables
-    "calibration_region": lambda name: [
-        REGION_TABLE,
-        *(c for pt in CAL_TYPES for c in region_cases_all(pt)),
-    ],
-    # the drops' case tables, beside their flight tables
-    "deflector_orientation": lambda name: [
-        os.path.join(os.path.dirname(f), tube.STAGE.table)
-        for fs in study_iron_ore_drops(name).values()
-        for f in fs
-    ],
-}
-
-
 def study_archive_files():
     """What an archive keeps of every study (those `--config studies=a,b` names, or all): its
     file, outputs, cubes and case tables."""
@@ -420,8 +372,9 @@ def study_archive_files():
     for name in study_selected():
         path = STUDY_FILES[name]
         study, variants = study_variants(name)
-        files += [path, *(f"results/studies/{name}/{f}" for f in study_outputs(name))]
-        files += COMPUTED_ARCHIVED.get(study.computed_by, lambda n: [])(name)
+        files += [path, *study_outputs(name)]
+        if hasattr(study.module, "archived"):  # the case tables its module reads
+            files += study.module.archived(StudyContext(name))
         for stage in study_stages(name):
             files.append(f"results/studies/{name}/cubes/{stage}.nc")
             files += [c for v in variants for c in STAGE_CASES[stage](v.config)]

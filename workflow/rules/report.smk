@@ -55,23 +55,6 @@ if FROM_ARCHIVE:
         script:
             "../scripts/report.py"
 
-    if REGION_TABLE in archive.sievedem_members(FROM_ARCHIVE):
-
-        rule unpack_table:
-            """A table made from case tables, not from a cube, taken from the archive."""
-            localrule: True
-            input:
-                FROM_ARCHIVE,
-            output:
-                REGION_TABLE,
-            log:
-                "results/logs/report/unpack_calibration_region.log",
-            params:
-                action="unpack",
-            script:
-                "../scripts/report.py"
-
-        ruleorder: unpack_table > calibration_region_table
     ruleorder: unpack_cube > drop_test_cube
     ruleorder: unpack_cube > preliminary_cube
     ruleorder: unpack_cube > preliminary_snapshot

@@ -24,27 +24,6 @@ if FROM_ARCHIVE:
     ruleorder: unpack_study_file > study_cube
     ruleorder: unpack_study_file > study_added_cost
 
-    if "deflector_orientation" in archive.study_names(FROM_ARCHIVE):
-
-        rule unpack_case_study_file:
-            """A study made from case files no archive keeps (flight tables): its own files."""
-            localrule: True
-            input:
-                FROM_ARCHIVE,
-            output:
-                "results/studies/deflector_orientation/{file}",
-            log:
-                "results/logs/studies/deflector_orientation/unpack_{file}.log",
-            wildcard_constraints:
-                file=r"orientation\.csv|orientation\.png|summary\.md",
-            params:
-                action="unpack",
-            script:
-                "../scripts/report.py"
-
-        ruleorder: unpack_case_study_file > deflector_orientation
-        ruleorder: unpack_case_study_file > study_comparison
-
 
 rule study_cube:
     """results/studies/<study>/cubes/<stage>.nc: the study's cases, every sweep value."""
@@ -128,97 +107,86 @@ rule studies:
     """Every study in config/studies/ (or those --config studies=a,b names)."""
     localrule: True
     input:
-        lambda wc: [f"results/studies/{n}/{f}" for n in study_selected() for f in study_outputs(n)],
+        lambda wc: [f for n in study_selected() for f in study_outputs(n)],
 
 
-rule irregular_probability:
-    """Each iron-ore clump's Monte Carlo chance through a space-case aperture (no LIGGGHTS)."""
+checkpoint study_round:
+    """One round of a study run in rounds (its module's ROUNDS): a table the next round reads."""
     localrule: True
     input:
-        study=STUDY_FILES.get("irregular_probability", []),
-        space="results/cubes/space.nc",
+        unpack(
+            lambda wc: study_module(wc.study).round_inputs(
+                StudyContext(wc.study), wc.part, int(wc.round)
+            )
+        ),
     output:
-        table="results/studies/irregular_probability/probabilities.csv",
-        figure="results/studies/irregular_probability/probabilities.png",
-        summary="results/studies/irregular_probability/summary.md",
+        "results/studies/{study}/rounds/{part}_round{round}.csv",
     log:
-        "results/logs/studies/irregular_probability/probabilities.log",
-    benchmark:
-        "results/benchmarks/studies/irregular_probability.tsv"
+        "results/logs/studies/{study}/{part}_round{round}.log",
     params:
-        action="irregular_probability",
-        iron_ore=lambda wc: study_config("irregular_probability")["geometry"]["iron_ore"],
-        space_sieves=config["geometry"]["space_sieves"],
-        monte_carlo=lambda wc: study_config("irregular_probability")["irregular_probability"],
-        dpi=config["figures"]["dpi"],
+        action="study_round",
+        settings=lambda wc: study_module(wc.study).round_params(StudyContext(wc.study)),
         fidelity=FIDELITY,
     script:
         "../scripts/study.py"
 
 
-rule extruded_clogging:
-    """The particles lodged in apertures at the end, flat against extruded (its study's cube)."""
-    localrule: True
-    input:
-        study=STUDY_FILES.get("extruded_clogging", []),
-        cube="results/studies/extruded_clogging/cubes/preliminary.nc",
-    output:
-        table="results/studies/extruded_clogging/clogging.csv",
-        figure="results/studies/extruded_clogging/clogging.png",
-        summary="results/studies/extruded_clogging/clogging.md",
-    log:
-        "results/logs/studies/extruded_clogging/clogging.log",
-    params:
-        action="extruded_clogging",
-        dpi=config["figures"]["dpi"],
-        fidelity=FIDELITY,
-    script:
-        "../scripts/study.py"
+def archived_study(name):
+    """Whether the study's own files come from the archive named by from_archive (its module
+    may read case files no archive keeps)."""
+    return bool(FROM_ARCHIVE) and name in archive.study_names(FROM_ARCHIVE)
 
 
-rule deflector_orientation:
-    """Iron ore's orientation at the tube's deflector against its flight angle, per setting."""
-    localrule: True
-    input:
-        unpack(lambda wc: study_iron_ore_drops("deflector_orientation")),
-        study=STUDY_FILES.get("deflector_orientation", []),
-    output:
-        table="results/studies/deflector_orientation/orientation.csv",
-        figure="results/studies/deflector_orientation/orientation.png",
-        summary="results/studies/deflector_orientation/summary.md",
-    log:
-        "results/logs/studies/deflector_orientation/orientation.log",
-    params:
-        action="deflector_orientation",
-        settings=lambda wc: [
-            v.config["tube"]["insertion_orientation"]
-            for v in study_variants("deflector_orientation")[1]
-        ],
-        dpi=config["figures"]["dpi"],
-        fidelity=FIDELITY,
-    script:
-        "../scripts/study.py"
+# a study's own rule, one per study with a module (the same pattern for each): its module's
+# inputs and params under the study's configs, and its outputs; with from_archive, the files
+# the archive holds
+for _name in [n for n in own_rule_studies() if archived_study(n)]:
+
+    rule:
+        """A study's own files (its module's outputs) from the archive named by from_archive."""
+        name:
+            f"unpack_study_{_name}"
+        localrule: True
+        input:
+            FROM_ARCHIVE,
+        output:
+            [study_file(_name, f) for f in studies.module_of(_name).OUTPUTS.values()],
+        log:
+            f"results/logs/studies/{_name}/unpack.log",
+        params:
+            action="unpack",
+        script:
+            "../scripts/report.py"
 
 
-rule calibration_region:
-    """The restitution-friction pairs the tube experiment allows: extent, figure and page."""
-    localrule: True
-    input:
-        study=STUDY_FILES.get("calibration_region", []),
-        region=REGION_TABLE,
-        cube="results/cubes/calibration.nc",
-        table10=thesis_data("table10_best_parameters"),
-    output:
-        table="results/studies/calibration_region/region_extent.csv",
-        figure="results/studies/calibration_region/region.png",
-        summary="results/studies/calibration_region/summary.md",
-    log:
-        "results/logs/studies/calibration_region/region.log",
-    params:
-        action="calibration_region",
-        ranges={a: CAL[f"{a}_range"] for a in ("restitution", "friction")},
-        method=CAL["method"],
-        dpi=config["figures"]["dpi"],
-        fidelity=FIDELITY,
-    script:
-        "../scripts/study.py"
+for _name in [n for n in own_rule_studies() if not archived_study(n)]:
+    _module = studies.module_of(_name)
+
+    rule:
+        """A study's own outputs, made by its module (sievedem.studies.<name>.make)."""
+        name:
+            f"study_{_name}"
+        localrule: True
+        input:
+            unpack(lambda wc, n=_name: study_module(n).inputs(StudyContext(n))),
+            study=STUDY_FILES[_name],
+        output:
+            **{
+                key: (
+                    reported(study_file(_name, f), *_module.REPORTED[key])
+                    if key in getattr(_module, "REPORTED", {})
+                    else study_file(_name, f)
+                )
+                for key, f in _module.OUTPUTS.items()
+            },
+        log:
+            f"results/logs/studies/{_name}/own.log",
+        benchmark:
+            f"results/benchmarks/studies/{_name}.tsv"
+        params:
+            action="own_outputs",
+            settings=lambda wc, n=_name: study_module(n).params(StudyContext(n)),
+            dpi=config["figures"]["dpi"],
+            fidelity=FIDELITY,
+        script:
+            "../scripts/study.py"

@@ -2,7 +2,6 @@
 # calibration of restitution and friction against it (sievedem.stages.calibration).
 import os
 
-REGION_TABLE = "results/tables/calibration_region.csv"  # study calibration_region's table
 TUBE_OUTPUTS = [
     "results/cubes/tube.nc",
     "results/tables/table18_tube_dem.csv",
@@ -177,7 +176,7 @@ rule tube_cube:
     """results/cubes/tube.nc: DEM at Table 10's and the calibrated pairs, beside the experiment."""
     localrule: True
     input:
-        cases_thesis=unless_archived(tube_cases(TABLE10, tube.RELEASES)),
+        cases_thesis=unless_archived(tube_paths(tube.thesis_cases(config, TABLE10))),
         cases_calibrated=unless_archived(lambda wc: calibrated_cases()),
         cases_heldout=unless_archived(lambda wc: heldout_cases()),
         table13=thesis_data("table13_single_drop"),
@@ -213,52 +212,6 @@ rule calibration_heldout:
     params:
         action="calibration_heldout",
         seeds=CAL["heldout_seeds"],
-        fidelity=FIDELITY,
-    script:
-        "../scripts/tube.py"
-
-
-checkpoint calibration_region_first:
-    """The region's first round: every pair's verdict on its first seeds."""
-    localrule: True
-    input:
-        cases=lambda wc: region_first_cases(wc.particle_type),
-        table13=thesis_data("table13_single_drop"),
-        drops=thesis_data("table14_17_batch_drops"),
-    output:
-        "results/calibration/region/{particle_type}_first.csv",
-    log:
-        "results/logs/calibration/region_{particle_type}_first.log",
-    wildcard_constraints:
-        particle_type="|".join(tube.PARTICLE_TYPES),
-    params:
-        action="calibration_region",
-        tube=slice_of("tube"),
-        sieves=TUBE_SIEVES,
-        fidelity=FIDELITY,
-    script:
-        "../scripts/tube.py"
-
-
-rule calibration_region_table:
-    """results/tables/calibration_region.csv: the pairs the experiment allows (a study's)."""
-    localrule: True
-    input:
-        cases=unless_archived(lambda wc: [c for pt in CAL_TYPES for c in region_cases_all(pt)]),
-        table13=thesis_data("table13_single_drop"),
-        drops=thesis_data("table14_17_batch_drops"),
-    output:
-        reported(
-            REGION_TABLE,
-            "calibration_region",
-            "5 Vertical tube and calibration",
-        ),
-    log:
-        "results/logs/calibration/region.log",
-    params:
-        action="calibration_region",
-        tube=slice_of("tube"),
-        sieves=TUBE_SIEVES,
         fidelity=FIDELITY,
     script:
         "../scripts/tube.py"

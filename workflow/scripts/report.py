@@ -37,7 +37,8 @@ def make_archive():
 def unpack():
     from sievedem.outputs import archive
 
-    archive.extract(job.input[0], job.output[0], job.output[0])  # the member of the same name
+    for path in job.output:  # each the member of the same name
+        archive.extract(job.input[0], path, path)
 
 
 def study_cost():

@@ -72,72 +72,22 @@ def study_cost():
     io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
 
 
-def irregular_probability():
-    import xarray as xr
-
+def study_round():
     from sievedem import studies
-    from sievedem.studies import irregular_probability as ip
+
+    module = studies.module_of(job.wildcards.study)
+    table = module.round_table(job.input, job.params.settings)
+    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
+
+
+def own_outputs():
+    """A study's own rule: its module's `make`, with its inputs, params and outputs by key."""
+    from sievedem import studies
 
     study = studies.load_file(job.input.study)
-    table = ip.probability_table(
-        job.params.iron_ore, job.params.space_sieves, job.params.monte_carlo
-    )
-    mix = ip.with_dem(ip.pooled(table), xr.load_dataset(job.input.space))
-    io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
-    with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(ip.summary(study, mix) + "\n")
-    with io.atomic_path(job.output.figure) as tmp:
-        ip.figure(table, mix, tmp, job.params.dpi)
-
-
-def extruded_clogging():
-    import xarray as xr
-
-    from sievedem import studies
-    from sievedem.studies import extruded_clogging
-
-    study = studies.load_file(job.input.study)
-    cells = extruded_clogging.table(xr.load_dataset(job.input.cube))
-    io.write_table(cells, job.output.table, job.params.fidelity, job.log[0])
-    with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(extruded_clogging.summary(study, cells) + "\n")
-    with io.atomic_path(job.output.figure) as tmp:
-        extruded_clogging.figure(cells, tmp, job.params.dpi)
-
-
-def deflector_orientation():
-    from sievedem import studies
-    from sievedem.studies import deflector_orientation
-
-    study = studies.load_file(job.input.study)
-    flights = {setting: job.input[f"variant{i}"] for i, setting in enumerate(job.params.settings)}
-    table = deflector_orientation.bodies(flights)
-    io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
-    with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(deflector_orientation.summary(study, table) + "\n")
-    with io.atomic_path(job.output.figure) as tmp:
-        deflector_orientation.figure(table, tmp, job.params.dpi)
-
-
-def calibration_region():
-    import pandas as pd
-    import xarray as xr
-
-    from sievedem import studies
-    from sievedem.core import plotting, thesis
-    from sievedem.stages import calibration_check, tube_figures
-
-    study = studies.load_file(job.input.study)
-    region = pd.read_csv(job.input.region)
-    table10 = thesis.table10_parameters(job.input.table10)
-    extent = calibration_check.region_extent(region, table10, job.params.ranges)
-    io.write_table(extent, job.output.table, job.params.fidelity, job.log[0])
-    head = studies.summary_head(study, "the region the tube experiment allows")
-    with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(calibration_check.region_summary(head, extent) + "\n")
-    plotting.configure({"dpi": job.params.dpi})
-    with xr.open_dataset(job.input.cube) as ds:
-        tube_figures.region_figure(ds, region, job.params.method, table10, job.output.figure)
+    params = {**job.params.settings, "dpi": job.params.dpi}
+    outputs = dict(job.output.items())
+    study.module.make(study, job.input, params, outputs, job.params.fidelity, job.log[0])
 
 
 io.script_action(
@@ -146,9 +96,7 @@ io.script_action(
         study_cube,
         study_comparison,
         study_cost,
-        irregular_probability,
-        extruded_clogging,
-        deflector_orientation,
-        calibration_region,
+        study_round,
+        own_outputs,
     ],
 )

@@ -86,19 +86,6 @@ def calibration_heldout():
     io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
 
 
-def calibration_region():
-    import pandas as pd
-
-    from sievedem.stages import calibration_check
-
-    runs = pd.concat([pd.read_csv(p) for p in job.input.cases], ignore_index=True)
-    if "lost_spheres" not in runs:
-        runs["lost_spheres"] = 0
-    counts = thesis.experiment_counts(job.input.table13, job.input.drops, job.params.tube)
-    table = calibration_check.region_table(runs, counts, job.params.sieves)
-    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
-
-
 def tables():
     import xarray as xr
 
@@ -131,7 +118,6 @@ io.script_action(
         calibration_best,
         calibration_figure,
         calibration_heldout,
-        calibration_region,
         tables,
         figures,
     ],

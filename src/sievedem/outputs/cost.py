@@ -13,11 +13,12 @@ and misses a job's last seconds, so it reads about half of a 20-45 s case.
 from __future__ import annotations
 
 import math
-from itertools import product
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from sievedem.core.preset import preset as preset_of
 
 STAGES = ("drop_test", "preliminary", "tube", "calibration", "space")
 COLUMNS = [
@@ -180,30 +181,60 @@ def _row(stage: str, p: pd.DataFrame, m: pd.DataFrame | None, cores: int) -> dic
 # --- the plan of a config -----------------------------------------------------------------------
 
 
-def plan(config: dict, table10: dict[str, tuple[str, str]], root=".") -> pd.DataFrame:
-    """Every LIGGGHTS case a config asks for, with its family, steps, bodies and folder. The
-    adaptive calibration's rounds depend on its results: it is planned at its most (every
-    neighbour new), and the runs at the calibrated pairs as many as at Table 10's."""
-    from sievedem.core.preset import preset as preset_of
-    from sievedem.stages import drop_test, preliminary, space, tube
+class PlannedAnswers:
+    """The checkpoints' answers before any run (`sievedem.run.stage.Answers`): the calibration
+    at its most (every neighbour new; priced at Table 10's pairs, which cost the same), its
+    calibrated pairs as many runs as at Table 10's, and `calibrated` space pairs at Table
+    10's."""
 
-    preset = preset_of(config)
+    def __init__(self, table10: dict[str, tuple[str, str]]):
+        self.table10 = table10
+
+    def search_runs(self, config: dict) -> dict:
+        from sievedem.stages import calibration
+
+        preset = preset_of(config)
+        cal, replicates = config["calibration"], preset["replicates"]
+        axes = list(calibration.grid_axes(cal, preset["calibration_points"]).values())
+        methods = calibration.METHODS if preset["calibration_compare_methods"] else [cal["method"]]
+        pairs = max(calibration.most_pairs(m, *axes) for m in methods)
+        extra = cal["confirm"]["pairs"] * max(0, cal["confirm"]["replicates"] - replicates)
+        return {
+            pt: [(self.table10[pt], range(replicates))] * pairs
+            + [(self.table10[pt], [replicates])] * extra
+            for pt in preset["calibration_particle_types"]
+        }
+
+    def calibrated(self, config: dict) -> tuple[dict, dict]:
+        preset = preset_of(config)
+        types = preset["calibration_particle_types"]
+        return {pt: self.table10[pt] for pt in types}, {pt: preset["replicates"] for pt in types}
+
+    def space_pairs(self, config: dict) -> dict:
+        from sievedem.stages import space
+
+        source = config["space"]["parameters"]
+        if source == "calibrated":
+            return dict(self.table10)
+        return space.parameter_pairs(source, self.table10, None)
+
+
+def plan(config: dict, table10: dict[str, tuple[str, str]], root=".") -> pd.DataFrame:
+    """Every LIGGGHTS case a config asks for, as each stage lists them (`Stage.cases`), with
+    its family, steps, bodies and folder; the checkpoints answered by `PlannedAnswers`."""
+    from sievedem.stages import registry
+
+    answers = PlannedAnswers(table10)
     cases = [
-        ("drop_test", drop_test.STAGE, {"particle_type": pt})
-        for pt in config["drop_test"]["particle_types"]
+        (part, stage, wc)
+        for stage in registry.stages()
+        for part, wc in stage.planned(config, answers)
     ]
-    cases += [
-        ("preliminary", preliminary.STAGE, wc)
-        for wc in preliminary.case_grid(config["preliminary"], preset["replicates"])
-    ]
-    cases += [(name, tube.STAGE, wc) for name, wc in tube_plan(config, preset, table10)]
-    cases += [(name, space.STAGE, wc) for name, wc in space_plan(config, preset, table10)]
     return case_rows(config, cases, root)
 
 
 def case_rows(config: dict, cases, root=".") -> pd.DataFrame:
     """`plan`'s table of (stage in the cost table, stage, wildcards) cases under `config`."""
-    from sievedem.core.preset import preset as preset_of
     from sievedem.run.plan import case_wildcards
 
     preset = preset_of(config)
@@ -225,132 +256,30 @@ def case_rows(config: dict, cases, root=".") -> pd.DataFrame:
 
 
 def added(
-    variants: list[dict], baseline: dict, table10: dict, stages, root=".", computed_by=None
+    variants: list[dict], baseline: dict, table10: dict, stages, root=".", computed=None
 ) -> pd.DataFrame:
     """The cases of `stages` that the configs `variants` ask for and `baseline` does not: what
-    a study adds (once each, however many of its variants share it). A study made by a rule of
-    its own (`computed_by`) adds the cases that rule reads."""
-    from sievedem.stages import tube
-    from sievedem.studies import deflector_orientation
+    a study adds (once each, however many of its variants share it). A computed study (its
+    module `computed`) adds the cases its module says it reads (`cases`), if any."""
+    from sievedem.stages import registry
 
     known = set(plan(baseline, table10, root).case)
-    reads = {  # the tube cases each such rule reads, as (stage in the cost table, wildcards)
-        "deflector_orientation": lambda v: [
-            ("tube", wc) for wc in deflector_orientation.drop_cases(v, table10)
-        ],
-        "calibration_region": lambda v: region_plan(v, table10),
-    }
-    if computed_by in reads:
-        found = pd.concat(
-            [
-                case_rows(v, [(name, tube.STAGE, wc) for name, wc in reads[computed_by](v)], root)
-                for v in variants
-            ],
-            ignore_index=True,
-        )
-    elif computed_by:  # no LIGGGHTS
-        return pd.DataFrame(columns=["stage", "family", "steps", "bodies", "case"])
+    if computed is not None:
+        reads = getattr(computed, "cases", lambda config, table10: [])
+        parts = [
+            case_rows(
+                v, [(part, registry.stage(st), wc) for part, st, wc in reads(v, table10)], root
+            )
+            for v in variants
+        ]
+        found = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+        if found.empty:  # no LIGGGHTS
+            return pd.DataFrame(columns=["stage", "family", "steps", "bodies", "case"])
     else:
         found = pd.concat([plan(v, table10, root) for v in variants], ignore_index=True)
         found = found[found.stage.isin(stages)]
     found = found[~found.case.isin(known)]
     return found.drop_duplicates("case").reset_index(drop=True)
-
-
-def tube_plan(config: dict, preset: dict, table10: dict) -> list[tuple[str, dict]]:
-    """The tube's and the calibration's cases, as (stage in the cost table, wildcards)."""
-    from sievedem.stages import calibration, calibration_check, tube
-
-    def case(pt, sieve, release, pair, replicate):
-        e, mu = pair
-        return {
-            "particle_type": pt,
-            "sieve": sieve,
-            "release": release,
-            "restitution": e,
-            "friction": mu,
-            "replicate": str(replicate),
-        }
-
-    sieves, replicates = config["tube"]["sieves"], range(preset["replicates"])
-    calibrated = preset["calibration_particle_types"]
-    out = []
-    for pt, pair in table10.items():
-        for sieve, release, r in product(sieves, tube.RELEASES, replicates):
-            copies = 2 if pt in calibrated else 1  # the calibrated pair's runs as many again
-            out += [("tube", case(pt, sieve, release, pair, r))] * copies
-    cal = config["calibration"]
-    axes = list(calibration.grid_axes(cal, preset["calibration_points"]).values())
-    methods = calibration.METHODS if preset["calibration_compare_methods"] else [cal["method"]]
-    pairs = max(calibration.most_pairs(m, *axes) for m in methods)
-    confirm = cal["confirm"]
-    extra = confirm["pairs"] * max(0, confirm["replicates"] - len(replicates))  # more seeds
-    for pt in calibrated:
-        for r in [*list(replicates) * pairs, *[len(replicates)] * extra]:
-            out += [("calibration", case(pt, s, "batch", table10[pt], r)) for s in sieves]
-        # the held-out check: both releases at the selected pair (priced at Table 10's)
-        for sieve, release, r in product(sieves, tube.RELEASES, range(cal["heldout_seeds"])):
-            r += calibration_check.HELDOUT_REPLICATE_BASE
-            out.append(("calibration", case(pt, sieve, release, table10[pt], r)))
-    return out
-
-
-def region_plan(config: dict, table10: dict) -> list[tuple[str, dict]]:
-    """Study calibration_region's first round (batch drops at every other grid pair and Table
-    10's, on every sieve); its second (more seeds where p is uncertain) depends on the first's
-    results and is not priced: the region costs at least this."""
-    from sievedem.core.preset import preset as preset_of
-    from sievedem.stages import calibration, calibration_check
-
-    preset = preset_of(config)
-    seeds = config["calibration"]["region"]["seeds"]
-    return [
-        (
-            "calibration",
-            {
-                "particle_type": pt,
-                "sieve": s,
-                "release": "batch",
-                "restitution": calibration.wildcard(e),
-                "friction": calibration.wildcard(mu),
-                "replicate": str(r),
-            },
-        )
-        for pt in preset["calibration_particle_types"]
-        for e, mu in calibration_check.first_round_pairs(
-            config["calibration"], preset["calibration_points"], table10[pt]
-        )
-        for s in config["tube"]["sieves"]
-        for r in range(seeds)
-    ]
-
-
-def space_plan(config: dict, preset: dict, table10: dict) -> list[tuple[str, dict]]:
-    """The space case's cases, as (stage in the cost table, wildcards): at the pairs
-    `space.parameters` gives (`calibrated` ones are unknown before the calibration runs: priced
-    at Table 10's, which cost the same)."""
-    from sievedem.stages import space
-
-    source = config["space"]["parameters"]
-    if source == "calibrated":
-        pairs = dict(table10)
-    else:
-        pairs = space.parameter_pairs(source, table10, None)
-    return [
-        (
-            "space",
-            {
-                "particle_type": pt,
-                "sieve": s,
-                "restitution": pairs[pt][0],
-                "friction": pairs[pt][1],
-                "replicate": str(r),
-            },
-        )
-        for pt in space.PARTICLE_TYPES
-        for s in config["space"]["sieves"]
-        for r in range(preset["replicates"])
-    ]
 
 
 def outside_liggghts(measured: pd.DataFrame, cores: int = 2) -> float:

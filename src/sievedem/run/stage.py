@@ -13,7 +13,7 @@ import string
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 # a stage's case_params: (config, preset, wildcards) -> the template's parameters (SI), with
 # the parser's own keys starting with `_`
@@ -21,6 +21,27 @@ CaseParams = Callable[[dict, dict, dict], dict]
 # a stage's parse: (case name, case folder, params, run result) -> the row's own columns, or
 # (columns, {side table file name: DataFrame}) for a stage with side tables
 Parse = Callable[[str, Path, dict, Any], Any]
+# a stage's cases: (config, answers) -> every case the config asks for, as (part, wildcards):
+# `part` names the cost table's row (a stage may run the cases of two parts, as the tube runs
+# the calibration's); `answers` tells what the checkpoints before it chose (`Answers`)
+Cases = Callable[[dict, "Answers"], list[tuple[str, dict]]]
+
+
+class Answers(Protocol):
+    """What a stage's list of cases depends on beyond its config: the thesis's pairs and what
+    the calibration's checkpoints chose. The workflow answers from its checkpoints; the cost
+    model answers before any run, at the most a search can ask (`sievedem.outputs.cost`)."""
+
+    table10: dict[str, tuple[str, str]]  # particle_type -> (restitution, friction) wildcards
+
+    def search_runs(self, config: dict) -> dict[str, list[tuple[tuple[str, str], Any]]]:
+        """particle_type -> the calibration search's batch runs: ((e, mu), replicates)."""
+
+    def calibrated(self, config: dict) -> tuple[dict, dict[str, int]]:
+        """The calibrated pairs {particle_type: (e, mu)} and the seeds pooled at each."""
+
+    def space_pairs(self, config: dict) -> dict[str, tuple]:
+        """{particle_type: (restitution, friction)} the space case runs at."""
 
 
 @dataclass(frozen=True)
@@ -101,6 +122,11 @@ class Stage:
     table: str = "case.csv"  # the case's one-row table in its folder
     cube: CubeSpec | None = None
     checks: tuple[Check, ...] = ()  # what a case row must agree with, beyond its script
+    cases: Cases | None = None  # the one list of its cases (None: a stage only a sweep runs)
+
+    def planned(self, config: dict, answers: Answers) -> list[tuple[str, dict]]:
+        """Every case `config` asks of this stage, as (part, wildcards)."""
+        return self.cases(config, answers) if self.cases else []
 
     @property
     def wildcards(self) -> tuple[str, ...]:

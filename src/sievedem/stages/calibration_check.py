@@ -21,6 +21,12 @@ HELDOUT_REPLICATE_BASE = 1000
 REGION_ALPHA = 0.05  # a pair is consistent with the experiment when p > this
 
 
+def heldout_seeds(config: dict) -> range:
+    """The held-out check's replicate numbers (calibration.heldout_seeds of them)."""
+    n = config["calibration"]["heldout_seeds"]
+    return range(HELDOUT_REPLICATE_BASE, HELDOUT_REPLICATE_BASE + n)
+
+
 def region_pairs(axis_e: list, axis_mu: list, also=()) -> list[tuple[float, float]]:
     """Every other pair of the grid (a checkerboard: its corners and centre among them, about
     half of the pairs), and the pairs in `also` (Table 10's) if on the grid or not."""

@@ -103,8 +103,16 @@ CUBE = CubeSpec(
         )
     },
 )
+
+
+def cases(config: dict, answers) -> list[tuple[str, dict]]:
+    """One drop per particle type."""
+    return [("drop_test", {"particle_type": pt}) for pt in config["drop_test"]["particle_types"]]
+
+
 STAGE = Stage(
     name="drop_test",
+    cases=cases,
     label="{particle_type}",
     template="drop_test.liggghts",
     case_params=rule_params,

@@ -635,8 +635,19 @@ CHECKS = (
     share_check("passed_pct", "passed_count", "undersize_fed"),
     share_check("retained_pct", "retained_count", "undersize_fed"),
 )
+
+
+def cases(config: dict, answers) -> list[tuple[str, dict]]:
+    """The grid: every sieve, particle count, stroke angle and replicate."""
+    from sievedem.core.preset import preset
+
+    grid = case_grid(config["preliminary"], preset(config)["replicates"])
+    return [("preliminary", wc) for wc in grid]
+
+
 STAGE = Stage(
     name="preliminary",
+    cases=cases,
     label="{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}",
     template="preliminary.liggghts",
     case_params=rule_params,

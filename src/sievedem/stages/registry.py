@@ -32,3 +32,8 @@ def stage(name: str) -> Stage:
     if not isinstance(found, Stage):
         raise ValueError(f"{name!r} is not a Stage declaration")
     return found
+
+
+def stages() -> list[Stage]:
+    """Every declared stage, in the order of the data flow."""
+    return [stage(name) for name in DECLARED]

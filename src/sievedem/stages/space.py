@@ -426,8 +426,31 @@ def cube_coords(section: dict) -> dict:
     return {"particle_type": list(PARTICLE_TYPES), "sieve": list(section["sieves"])}
 
 
+def cases(config: dict, answers) -> list[tuple[str, dict]]:
+    """Every particle type on every sieve and replicate, at the pairs `space.parameters` gives."""
+    from sievedem.core.preset import preset
+
+    pairs = answers.space_pairs(config)
+    return [
+        (
+            "space",
+            {
+                "particle_type": pt,
+                "sieve": s,
+                "restitution": pairs[pt][0],
+                "friction": pairs[pt][1],
+                "replicate": str(r),
+            },
+        )
+        for pt in PARTICLE_TYPES
+        for s in config["space"]["sieves"]
+        for r in range(preset(config)["replicates"])
+    ]
+
+
 STAGE = Stage(
     name="space",
+    cases=cases,
     label="{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}",
     template="space.liggghts",
     case_params=rule_params,

@@ -499,8 +499,70 @@ def counted(row) -> int:
     return row["passed_end_count"] if row["counting"] == "end" else row["passed_first_count"]
 
 
+def wildcards(pairs: dict, sieves, releases, replicates) -> list[dict]:
+    """The cases of {particle_type: (restitution, friction)} on `sieves`, `releases` and seeds
+    `replicates` (numbers)."""
+    return [
+        dict(particle_type=pt, sieve=s, release=r, restitution=e, friction=mu, replicate=str(i))
+        for pt, (e, mu) in pairs.items()
+        for s in sieves
+        for r in releases
+        for i in replicates
+    ]
+
+
+def thesis_cases(config: dict, table10: dict) -> list[dict]:
+    """Both releases at Table 10's pairs, every sieve and seed."""
+    from sievedem.core.preset import preset
+
+    seeds = range(preset(config)["replicates"])
+    return wildcards(table10, config["tube"]["sieves"], RELEASES, seeds)
+
+
+def calibrated_cases(config: dict, pairs: dict, pooled: dict[str, int]) -> list[dict]:
+    """Both releases at the calibrated pairs: single drops on the preset's seeds, the batch on
+    the seeds the calibration's objective pooled there."""
+    from sievedem.core.preset import preset
+
+    sieves, seeds = config["tube"]["sieves"], range(preset(config)["replicates"])
+    out = wildcards(pairs, sieves, ["single"], seeds)
+    for pt, pair in pairs.items():
+        out += wildcards({pt: pair}, sieves, ["batch"], range(pooled[pt]))
+    return out
+
+
+def search_cases(config: dict, particle_type: str, runs) -> list[dict]:
+    """The calibration search's batch drops: `runs` of ((e, mu), replicates)."""
+    sieves = config["tube"]["sieves"]
+    return [
+        wc
+        for pair, replicates in runs
+        for wc in wildcards({particle_type: pair}, sieves, ["batch"], replicates)
+    ]
+
+
+def heldout_cases(config: dict, pairs: dict) -> list[dict]:
+    """Both releases at the selected pairs on fresh seeds: the calibration's held-out check."""
+    from sievedem.stages.calibration_check import heldout_seeds
+
+    return wildcards(pairs, config["tube"]["sieves"], RELEASES, heldout_seeds(config))
+
+
+def cases(config: dict, answers) -> list[tuple[str, dict]]:
+    """Every tube case: both releases at Table 10's pairs; the calibration's (its search's
+    batch runs, both releases at its calibrated pairs, and its held-out seeds there)."""
+    pairs, pooled = answers.calibrated(config)
+    out = [("tube", wc) for wc in thesis_cases(config, answers.table10)]
+    out += [("tube", wc) for wc in calibrated_cases(config, pairs, pooled)]
+    for pt, runs in answers.search_runs(config).items():
+        out += [("calibration", wc) for wc in search_cases(config, pt, runs)]
+    out += [("calibration", wc) for wc in heldout_cases(config, pairs)]
+    return out
+
+
 STAGE = Stage(
     name="tube",
+    cases=cases,
     label="{particle_type}_{sieve}_{release}_e{restitution}_mu{friction}_r{replicate}",
     template="tube.liggghts",
     case_params=rule_params,

@@ -1,11 +1,23 @@
 """Studies: named variants of the study (`config/studies/<name>.yaml`), each an overlay on the
-baseline config and, optionally, a sweep of one key; their cubes compared with the baseline's
-cell by cell, as counts (docs/studies.md)."""
+baseline config and, optionally, a sweep of one key, and each of a kind (docs/studies.md):
+
+- `compare`: its cubes compared with the baseline's cell by cell, as counts; a module named
+  after the study (`sievedem.studies.<name>`), if there is one, reads its cubes further;
+- `computed`: made by the module named after the study, from what it reads (cubes, case
+  tables, rounds of cases of its own), instead of a comparison.
+
+A study's module declares `OUTPUTS` (its files in results/studies/<name>/, by key), `inputs`,
+`params` and `make` (its rule, `workflow/rules/studies.smk`) and, as it needs them, `TABLES`
+(files it writes elsewhere), `cases` (the LIGGGHTS cases it reads, for the cost model),
+`archived` (what an archive keeps so that they rerun) and `rounds` (checkpoints of its own
+cases, each read by the next)."""
 
 from __future__ import annotations
 
 import copy
+import importlib
 import json
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,17 +28,11 @@ import yaml
 from sievedem.config import ConfigError, file_problem, validate_config
 
 STUDY_DIR = "config/studies"
-KEYS = {"description", "motivation", "config", "sweep", "stages", "computed_by"}
-REQUIRED = ("description", "motivation", "config")
-# studies made by one rule of their own instead of a comparison of cubes, and its files
-COMPUTED = {
-    "irregular_probability": ("probabilities.csv", "probabilities.png", "summary.md"),  # no DEM
-    "deflector_orientation": ("orientation.csv", "orientation.png", "summary.md"),  # tube cases
-    # tube cases; its table is results/tables/calibration_region.csv (the name issue 29 gave)
-    "calibration_region": ("region_extent.csv", "region.png", "summary.md"),
-}
-# compared studies whose cube a rule of their own also reads, and the files it writes
-READ_FURTHER = {"extruded_clogging": ("clogging.csv", "clogging.png", "clogging.md")}
+KEYS = {"description", "motivation", "kind", "config", "sweep", "stages"}
+REQUIRED = ("description", "motivation", "kind", "config")
+KINDS = ("compare", "computed")
+# the files a comparison writes in results/studies/<name>/
+COMPARED = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
 # the stages a study can compare, and the percentages compared in each (counts k of n)
 QUANTITIES = {"preliminary": ("passed_pct", "retained_pct"), "space": ("screened_pct",)}
 
@@ -45,7 +51,12 @@ class Study:
     sweep_values: tuple = ()
     path: str = ""
     stages: tuple[str, ...] = ()  # the stages it compares (none given: those it changes)
-    computed_by: str | None = None  # a rule of COMPUTED instead of a comparison of cubes
+    kind: str = "compare"
+
+    @property
+    def module(self):
+        """The module named after the study (`sievedem.studies.<name>`), or None."""
+        return module_of(self.name)
 
     @property
     def sweep_dim(self) -> str | None:
@@ -106,16 +117,19 @@ def load_file(path, where: str | None = None) -> Study:
             f"study error: {where}: stages {unknown_stages} not allowed: "
             f"a study compares {', '.join(QUANTITIES)}"
         )
-    computed_by = data.get("computed_by")
-    if computed_by is not None and computed_by not in COMPUTED:
+    kind = data["kind"]
+    if kind not in KINDS:
         raise StudyError(
-            f"study error: {where}: computed_by {computed_by!r} not allowed: "
-            f"one of {', '.join(COMPUTED)}"
+            f"study error: {where}: kind {kind!r} not allowed: one of {', '.join(KINDS)}"
+        )
+    if kind == "computed" and module_of(name) is None:
+        raise StudyError(
+            f"study error: {where}: a computed study needs its module sievedem.studies.{name}"
         )
     return Study(
         name=name,
         stages=stages,
-        computed_by=computed_by,
+        kind=kind,
         description=str(data["description"]).strip(),
         motivation=str(data["motivation"]).strip(),
         overlay=data["config"] or {},
@@ -131,11 +145,21 @@ def summary_head(study: Study, title: str = "") -> list[str]:
     return [heading, "", study.description, "", study.motivation, ""]
 
 
-def outputs(study: Study, compared: tuple[str, ...]) -> tuple[str, ...]:
-    """The files a study writes in results/studies/<name>/: its rule's, or a comparison's."""
-    if study.computed_by:
-        return COMPUTED[study.computed_by]
-    return (*compared, *READ_FURTHER.get(study.name, ()))
+def module_of(name: str):
+    """The module named after study `name` (`sievedem.studies.<name>`), or None."""
+    if (
+        not re.fullmatch(r"[a-z][a-z0-9_]*", name)
+        or not (Path(__file__).parent / f"{name}.py").is_file()
+    ):
+        return None
+    return importlib.import_module(f"sievedem.studies.{name}")
+
+
+def outputs(study: Study) -> tuple[str, ...]:
+    """The files a study writes in results/studies/<name>/: a comparison's (with what its
+    module reads further), or its module's."""
+    own = tuple(study.module.OUTPUTS.values()) if study.module else ()
+    return own if study.kind == "computed" else (*COMPARED, *own)
 
 
 def merged(baseline: dict, overlay: Mapping) -> dict:

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 FACE_BINS_DEG = (0.0, 30.0, 60.0, 90.0)  # face to the deflector: flat on, oblique, edge on
 SLIDING_DEG = 10.0  # a flight this flat ran along the deflector ("would slide along its surface")
 COLUMNS = ("flight_angle_deg", "long_axis_tilt_deg", "face_to_deflector_deg")
+OUTPUTS = {"table": "orientation.csv", "figure": "orientation.png", "summary": "summary.md"}
 
 
 def drop_cases(config: dict, table10: dict) -> list[dict]:
@@ -35,6 +36,53 @@ def drop_cases(config: dict, table10: dict) -> list[dict]:
         for sieve in config["tube"]["sieves"]
         for r in range(preset(config)["replicates"])
     ]
+
+
+def cases(config: dict, table10: dict) -> list[tuple[str, str, dict]]:
+    """The LIGGGHTS cases the study reads under one of its configs, as (part, stage, wildcards)."""
+    return [("tube", "tube", wc) for wc in drop_cases(config, table10)]
+
+
+def inputs(ctx) -> dict:
+    """Each variant's flight tables (`variant<i>`)."""
+    from sievedem.stages import tube
+
+    return {
+        f"variant{i}": [
+            ctx.case_path(tube.STAGE, wc, tube.FLIGHT, v.config)
+            for wc in drop_cases(v.config, ctx.table10)
+        ]
+        for i, v in enumerate(ctx.variants)
+    }
+
+
+def params(ctx) -> dict:
+    return {"settings": [v.config["tube"]["insertion_orientation"] for v in ctx.variants]}
+
+
+def archived(ctx) -> list[str]:
+    """The drops' case tables, beside their flight tables (so that they rerun)."""
+    import os
+
+    from sievedem.stages import tube
+
+    return [
+        os.path.join(os.path.dirname(f), tube.STAGE.table)
+        for files in inputs(ctx).values()
+        for f in files
+    ]
+
+
+def make(study, inputs, params, outputs, fidelity, log) -> None:
+    from sievedem.core import io
+
+    flights = {setting: inputs[f"variant{i}"] for i, setting in enumerate(params["settings"])}
+    table = bodies(flights)
+    io.write_table(table, outputs["table"], fidelity, log)
+    with io.atomic_path(outputs["summary"]) as tmp:
+        tmp.write_text(summary(study, table) + "\n")
+    with io.atomic_path(outputs["figure"]) as tmp:
+        figure(table, tmp, params["dpi"])
 
 
 def bodies(flights: dict[str, list[str]]) -> pd.DataFrame:

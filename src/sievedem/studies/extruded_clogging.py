@@ -16,6 +16,29 @@ COUNTS = ("lodged_count", "lodged_oversize_count", "undersize_fed_count", "inser
 CONFIG_COLOURS = {"flat": "tab:blue", "extruded": "tab:orange"}
 SHAPE_MARKERS = {"square": "s", "rectangular": "D", "circular": "o", "oval": "^"}
 
+OUTPUTS = {"table": "clogging.csv", "figure": "clogging.png", "summary": "clogging.md"}
+
+
+def inputs(ctx) -> dict:
+    return {"cube": ctx.cube("preliminary")}
+
+
+def params(ctx) -> dict:
+    return {}
+
+
+def make(study, inputs, params, outputs, fidelity, log) -> None:
+    import xarray as xr
+
+    from sievedem.core import io
+
+    cells = table(xr.load_dataset(inputs["cube"]))
+    io.write_table(cells, outputs["table"], fidelity, log)
+    with io.atomic_path(outputs["summary"]) as tmp:
+        tmp.write_text(summary(study, cells) + "\n")
+    with io.atomic_path(outputs["figure"]) as tmp:
+        figure(cells, tmp, params["dpi"])
+
 
 def table(ds) -> pd.DataFrame:
     """One row per cell, replicates summed: the particles lodged at the end (of them oversize,

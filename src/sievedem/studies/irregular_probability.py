@@ -24,6 +24,35 @@ if TYPE_CHECKING:
 
 OVAL_BOUNDARY_POINTS = 48  # a disc is inside the ellipse if these points of its rim are
 
+OUTPUTS = {"table": "probabilities.csv", "figure": "probabilities.png", "summary": "summary.md"}
+
+
+def inputs(ctx) -> dict:
+    return {"space": "results/cubes/space.nc"}
+
+
+def params(ctx) -> dict:
+    config = ctx.study_config
+    return {
+        "iron_ore": config["geometry"]["iron_ore"],
+        "space_sieves": config["geometry"]["space_sieves"],
+        "monte_carlo": config["irregular_probability"],
+    }
+
+
+def make(study, inputs, params, outputs, fidelity, log) -> None:
+    import xarray as xr
+
+    from sievedem.core import io
+
+    table = probability_table(params["iron_ore"], params["space_sieves"], params["monte_carlo"])
+    mix = with_dem(pooled(table), xr.load_dataset(inputs["space"]))
+    io.write_table(table, outputs["table"], fidelity, log)
+    with io.atomic_path(outputs["summary"]) as tmp:
+        tmp.write_text(summary(study, mix) + "\n")
+    with io.atomic_path(outputs["figure"]) as tmp:
+        figure(table, mix, tmp, params["dpi"])
+
 
 def aperture_half_sizes(shape: str, cut_mm: float, aspect: float, long_axis: str) -> tuple:
     """Half the aperture's extent along the plate's x and y (mm)."""
