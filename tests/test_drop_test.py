@@ -72,3 +72,34 @@ def test_measured_restitution_matches_the_set_value(repo, config, tmp_path, part
     assert row["job_cpu_time_s"] >= row["cpu_time_s"] > 0
     written = pd.read_csv(tmp_path / "rebound.csv")
     assert written.fidelity.item() == "smoke"
+
+
+@pytest.mark.liggghts
+def test_a_drop_test_case_shows_as_a_series_pyvista_reads(repo, config, tmp_path):
+    """A rig with no mesh (the drop test's plane is a wall): `show` dumps its particle alone."""
+    import pyvista
+
+    from sievedem import cli, show
+
+    params = drop_test.case_params(
+        config["particle_types"]["yellow_pellet"], config["drop_test"], config["materials"]
+    )
+    folder = tmp_path / "results/sims/drop_test/yellow_pellet_h000000000000"
+    stage.run_case(
+        drop_test.STAGE,
+        wildcards={"particle_type": "yellow_pellet"},
+        params=params,
+        template=repo / "workflow/templates/drop_test.liggghts",
+        files={},
+        case_dir=folder,
+        table=folder / drop_test.STAGE.table,
+        log=tmp_path / "liggghts.log",
+        fidelity="smoke",
+    )
+    assert "particle_type = yellow_pellet" in show.describe(folder)
+    out = tmp_path / "pv"
+    assert cli.main(["show", str(folder), str(out), "--every-s", "0.05"]) == 0
+    reader = pyvista.get_reader(out / show.VTK_FOLDER / "particles.pvd")  # a time series
+    assert len(reader.time_values) == 5 and not list((out / show.VTK_FOLDER).glob("meshes*"))
+    reader.set_active_time_value(reader.time_values[-1])
+    assert reader.read()[0].n_points == 1  # the one pellet

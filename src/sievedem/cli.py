@@ -27,7 +27,7 @@ def main(argv: list[str] | None = None) -> int:
     again.add_argument("--workdir", help="run in this folder, kept (default: a temporary one)")
     again.add_argument("--keep", action="store_true", help="keep the temporary folder")
     priced = sub.add_parser("plan", help="the cases a study adds and their predicted cost")
-    priced.add_argument("study", help="a study file, e.g. config/studies/dip_30_60.yaml")
+    priced.add_argument("study", help="a study file, config/studies/<name>.yaml")
     shown = sub.add_parser("show", help="one case folder: its numbers, how to run it by hand")
     shown.add_argument(
         "case", help="a case folder, or STAGE/LABEL, e.g. space/iron_ore_square_e0.2_mu0.7_r0"

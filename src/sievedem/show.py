@@ -54,14 +54,19 @@ def from_archive(archive_path, stage_case: str, out: Path) -> Path:
 
 def describe(folder: Path) -> str:
     """What the case is and how to run it by hand."""
+    from sievedem.stages import registry
+
     lines = [f"case folder: {folder}"]
-    table = folder / CASE_TABLE
+    try:  # results/sims/<stage>/<case>: the stage's own table
+        table = folder / registry.stage(folder.parent.name).table
+    except ValueError:
+        table = folder / CASE_TABLE
     if table.is_file():
         with table.open() as handle:
             row = next(csv.DictReader(line for line in handle if not line.startswith("#")))
         lines += [f"  {key} = {value}" for key, value in row.items() if not value.startswith("[")]
     else:
-        lines.append("  (no case.csv: the case has not finished)")
+        lines.append(f"  (no {table.name}: the case has not finished)")
     script = (folder / liggghts.INPUT_NAME).read_text()
     needed = sorted(set(re.findall(r"\bfile\s+(\S+)", script)) - {"passed.txt"})
     missing = [n for n in needed if not (folder / n).is_file()]
@@ -91,7 +96,7 @@ def paraview(folder: Path, out: Path, every_s: float, movie: bool = False) -> st
     (out / liggghts.INPUT_NAME).write_text(dumped)
     _, wall, _ = liggghts.launch(str(folder), out, "liggghts", out / "stdout.txt", None)
     post = out / VTK_FOLDER
-    frames = vtk.write_series(post, script)
+    frames = vtk.write_series(post, dumped)
     timestep = vtk.timestep_s(script)
     if movie:
         from sievedem.geometry import render
@@ -103,6 +108,6 @@ def paraview(folder: Path, out: Path, every_s: float, movie: bool = False) -> st
     return (
         f"ran {folder.name} again in {out} ({wall:.0f} s): {frames} frames every {every} steps "
         f"({every * timestep:g} s){frames_note}\n"
-        f"open in ParaView: paraview {post}/particles.pvd {post}/meshes.pvd (time series in "
-        "seconds). Show the particles as Glyph: Sphere, scaled by radius, scale factor 2."
+        f"open in ParaView: paraview {' '.join(str(p) for p in sorted(post.glob('*.pvd')))} (time "
+        "series in seconds). Show the particles as Glyph: Sphere, scaled by radius, scale factor 2."
     )

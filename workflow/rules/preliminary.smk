@@ -122,18 +122,19 @@ rule preliminary_snapshot:
     """The particles of Figure 22's case at its end, as a small cube."""
     localrule: True
     input:
-        final_dump=unless_archived(case_path(preliminary.STAGE, RENDER_CASE, "final.dump")),
+        dump=unless_archived(case_path(preliminary.STAGE, RENDER_CASE, "final.dump")),
     output:
         "results/cubes/preliminary_snapshot.nc",
     log:
         "results/logs/preliminary/snapshot.log",
     params:
         action="snapshot",
+        stage=preliminary.STAGE.name,
         case=canonical(preliminary.rule_params(config, PRESET, RENDER_CASE)),
         wildcards=RENDER_CASE,
         fidelity=FIDELITY,
     script:
-        "../scripts/preliminary.py"
+        "../scripts/snapshot.py"
 
 
 rule preliminary_tables:
@@ -193,12 +194,13 @@ rule preliminary_snapshot_figure:
     input:
         snapshot="results/cubes/preliminary_snapshot.nc",
         sieve=f"{GEO}/preliminary/sieve_{RENDER_CASE['shape']}_{RENDER_CASE['sieve_config']}.stl",
-        box=f"{GEO}/preliminary/box.stl",
+        walls=f"{GEO}/preliminary/box.stl",
     output:
         reported("results/figures/fig22_snapshot.png", "fig22_snapshot", "4 Preliminary grid"),
     log:
         "results/logs/preliminary/snapshot_figure.log",
     params:
         action="snapshot_figure",
+        stage=preliminary.STAGE.name,
     script:
-        "../scripts/preliminary.py"
+        "../scripts/snapshot.py"

@@ -58,7 +58,7 @@ rule space_snapshot:
     """The iron ore's bodies as the plate meets them, on one sieve, as a small cube."""
     localrule: True
     input:
-        impact_dump=unless_archived(
+        dump=unless_archived(
             lambda wc: case_path(space.STAGE, space_wildcards("iron_ore", wc.sieve), "impact.dump")
         ),
     output:
@@ -67,13 +67,14 @@ rule space_snapshot:
         "results/logs/space/snapshot_{sieve}.log",
     params:
         action="snapshot",
+        stage=space.STAGE.name,
         case=lambda wc: canonical(
             space.rule_params(config, PRESET, space_wildcards("iron_ore", wc.sieve))
         ),
         wildcards=lambda wc: space_wildcards("iron_ore", wc.sieve),
         fidelity=FIDELITY,
     script:
-        "../scripts/space.py"
+        "../scripts/snapshot.py"
 
 
 rule space_table:
@@ -113,12 +114,13 @@ rule space_snapshot_figure:
     input:
         snapshot="results/cubes/space_snapshot_{sieve}.nc",
         sieve=f"{GEO}/space/sieve_{{sieve}}_flat.stl",
-        chamber=f"{GEO}/space/chamber.stl",
+        walls=f"{GEO}/space/chamber.stl",
     output:
         reported("results/figures/space_snapshot_{sieve}.png", "space_snapshot", "6 Space case"),
     log:
         "results/logs/space/snapshot_figure_{sieve}.log",
     params:
         action="snapshot_figure",
+        stage=space.STAGE.name,
     script:
-        "../scripts/space.py"
+        "../scripts/snapshot.py"

@@ -47,22 +47,4 @@ def insertion_sweep():
     preliminary_figures.insertion_sweep_figure(speeds, cases, job.params.target, job.output.figure)
 
 
-def snapshot():
-    from sievedem.run import cube
-
-    params = job.params
-    cube.write(
-        preliminary.snapshot(job.input.final_dump, params.case, params.wildcards, params.fidelity),
-        job.output[0],
-    )
-
-
-def snapshot_figure():
-    from sievedem.stages import preliminary_figures
-
-    preliminary_figures.snapshot_figure(
-        job.input.snapshot, job.input.sieve, job.input.box, job.output[0]
-    )
-
-
-io.script_action(job, [tables, figures, insertion_sweep, snapshot, snapshot_figure])
+io.script_action(job, [tables, figures, insertion_sweep])

@@ -24,22 +24,4 @@ def figure():
         space_figures.efficiency_figure(ds, job.output[0])
 
 
-def snapshot():
-    from sievedem.run import cube
-
-    params = job.params
-    cube.write(
-        space.snapshot(job.input.impact_dump, params.case, params.wildcards, params.fidelity),
-        job.output[0],
-    )
-
-
-def snapshot_figure():
-    from sievedem.stages import space_figures
-
-    space_figures.snapshot_figure(
-        job.input.snapshot, job.input.sieve, job.input.chamber, job.output[0]
-    )
-
-
-io.script_action(job, [snapshot, table, figure, snapshot_figure])
+io.script_action(job, [table, figure])

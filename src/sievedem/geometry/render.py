@@ -163,3 +163,15 @@ def movie(post: Path, path, title: str, timestep_s: float, max_frames: int = 120
             tmp, format="GIF", save_all=True, append_images=images[1:], duration=100, loop=0
         )
     return len(images)
+
+
+def snapshot_spheres(ds, offset_attr: str):
+    """A snapshot cube's spheres (x, y, z and radius, m) and its rig's offset (m, from the
+    attribute `offset_attr`)."""
+    import json
+
+    import numpy as np
+
+    offset = np.array(json.loads(ds.attrs[offset_attr]))
+    radius_m = ds.diameter_mm.values * 5e-4
+    return np.column_stack([ds.x.values, ds.y.values, ds.z.values, radius_m]), offset

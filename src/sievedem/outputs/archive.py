@@ -79,13 +79,21 @@ def top_folder(path) -> str:
 
 
 def case_companions(files, root=".") -> list[str]:
-    """Beside every case table (`results/sims/<stage>/<case>/case.csv`) the case's rendered
+    """Beside every case table (`results/sims/<stage>/<case>/<its table>`) the case's rendered
     `in.liggghts` and its `log.liggghts`, where they exist: a case reruns by hand from the
     archive alone (its meshes are remade by the geometry rules)."""
+    from sievedem.stages import registry
+
     root = Path(root)
+    tables = {s.name: s.table for s in registry.stages()}
     found = []
     for f in map(str, files):
-        if f.startswith("results/sims/") and f.endswith("/case.csv"):
+        parts = Path(f).parts  # results, sims, <stage>, <case>, <its table>
+        if (
+            len(parts) == 5
+            and parts[:2] == ("results", "sims")
+            and tables.get(parts[2]) == parts[4]
+        ):
             for name in ("in.liggghts", "log.liggghts"):
                 companion = str(Path(f).with_name(name))
                 if (root / companion).is_file():

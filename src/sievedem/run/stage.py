@@ -75,6 +75,11 @@ class Var:
     compute: Callable[[Any], Any] | None = None
 
 
+def counts(dims: tuple[str, ...], long_names: Mapping[str, str]) -> dict[str, Var]:
+    """Count variables (units "1") each read from the case column of its own name."""
+    return {name: Var(dims, "1", text, column=name) for name, text in long_names.items()}
+
+
 @dataclass(frozen=True)
 class CubeSpec:
     """A stage's cube: title, coordinates, variables (in order: a `compute` may read those
@@ -123,6 +128,10 @@ class Stage:
     cube: CubeSpec | None = None
     checks: tuple[Check, ...] = ()  # what a case row must agree with, beyond its script
     cases: Cases | None = None  # the one list of its cases (None: a stage only a sweep runs)
+    # a case's particles at one moment: (dump, params, wildcards, fidelity) -> a small cube,
+    # drawn by `snapshot_figure` of the module `figures` (snapshot, sieve STL, walls STL, png)
+    snapshot: Callable[[Any, dict, dict, str], Any] | None = None
+    figures: str | None = None
 
     def planned(self, config: dict, answers: Answers) -> list[tuple[str, dict]]:
         """Every case `config` asks of this stage, as (part, wildcards)."""

@@ -34,13 +34,14 @@ def with_vtk(script: str, every_s: float) -> tuple[str, int]:
     every = max(1, math.floor(every_s / timestep_s(script)))
     meshes = " ".join(MESH_FIX.findall(script))
     match = FIRST_RUN.search(script)
-    if not match or not meshes:
-        raise VtkError("the input script has no run command or no mesh to dump")
+    if not match:
+        raise VtkError("the input script has no run command")
     dumps = [
         f"dump sievedem_particles all custom/vtk {every} {FOLDER}/particles_*.vtk "
-        "id type radius x y z vx vy vz",
-        f"dump sievedem_meshes all mesh/vtk {every} {FOLDER}/meshes_*.vtk id {meshes}",
+        "id type radius x y z vx vy vz"
     ]
+    if meshes:  # a rig of walls only (the drop test's plane) has particles alone
+        dumps.append(f"dump sievedem_meshes all mesh/vtk {every} {FOLDER}/meshes_*.vtk id {meshes}")
     return script[: match.start()] + "\n".join(dumps) + "\n" + script[match.start() :], every
 
 
@@ -60,5 +61,6 @@ def series(post: Path, part: str, timestep: float) -> int:
 
 
 def write_series(post: Path, script: str) -> int:
-    """Both parts' series files; the number of particle frames."""
-    return [series(post, part, timestep_s(script)) for part in PARTS][0]
+    """The series file of each part the script dumps; the number of particle frames."""
+    parts = [p for p in PARTS if f"{FOLDER}/{p}_*.vtk" in script]
+    return [series(post, part, timestep_s(script)) for part in parts][0]

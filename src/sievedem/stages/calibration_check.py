@@ -64,7 +64,7 @@ def consistency(dem: list[tuple[int, int]], experiment: list[tuple[int, int]]):
 
 
 def region_table(runs: pd.DataFrame, experiment: dict, sieves: list) -> pd.DataFrame:
-    """`calibration_region.csv`: per particle type and pair, the runs (cases pooled), chi2 and
+    """The region study's table: per particle type and pair, the runs (cases pooled), chi2 and
     p against the experiment's batch counts on every sieve, and whether it is consistent."""
     import pandas as pd
 
@@ -102,7 +102,7 @@ def uncertain_pairs(region_csv, low: float, high: float) -> list[tuple[float, fl
 
 
 def region_extent(region: pd.DataFrame, table10: dict, ranges: dict) -> pd.DataFrame:
-    """Per particle type, what `region` (calibration_region.csv) says: pairs tested and
+    """Per particle type, what `region` (the region study's table) says: pairs tested and
     consistent, the consistent pairs' span of restitution and friction, whether each is
     identified (its consistent span narrower than `ranges`' tested one: the experiment rules
     some values out), and Table 10's pair's p and verdict (`table10`: type -> (e, mu))."""
@@ -132,7 +132,7 @@ def region_extent(region: pd.DataFrame, table10: dict, ranges: dict) -> pd.DataF
 
 
 def region_summary(head: list[str], extent: pd.DataFrame) -> str:
-    """The calibration_region study's page: per particle type the region's extent, whether
+    """The region study's page: per particle type the region's extent, whether
     restitution and friction are identified, and Table 10's pair inside or outside it."""
     lines = [
         *head,

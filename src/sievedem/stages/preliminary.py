@@ -16,7 +16,7 @@ import numpy as np
 from sievedem.core.naming import wildcard
 from sievedem.core.seeds import SIEVE_BOX_SEED_BASE, prime_seeds, replicate_seeds
 from sievedem.run import dumps
-from sievedem.run.stage import Coord, CubeSpec, Stage, Var, share_check, sum_check
+from sievedem.run.stage import Coord, CubeSpec, Stage, Var, counts, share_check, sum_check
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
     import pandas as pd  # (see HEAVY_MODULES in tests/test_config.py)
@@ -575,24 +575,16 @@ CUBE = CubeSpec(
             "(squeezed through; preliminary.max_oversize_below_pct)",
             column="oversize_below_count",
         ),
-        "lodged_count": Var(
+        **counts(
             RUN,
-            "1",
-            "particles in an aperture at the end (bottom below the sieve's top, centre above "
-            "the counting plane)",
-            column="lodged_count",
-        ),
-        "lodged_oversize_count": Var(
-            RUN,
-            "1",
-            "oversize particles in an aperture at the end (pegged: they can never pass)",
-            column="lodged_oversize_count",
-        ),
-        "lost_count": Var(
-            RUN,
-            "1",
-            "particles lost from the domain (pinched through a wall; preliminary.max_lost_pct)",
-            column="lost_count",
+            {
+                "lodged_count": "particles in an aperture at the end (bottom below the sieve's "
+                "top, centre above the counting plane)",
+                "lodged_oversize_count": "oversize particles in an aperture at the end (pegged: "
+                "they can never pass)",
+                "lost_count": "particles lost from the domain (pinched through a wall; "
+                "preliminary.max_lost_pct)",
+            },
         ),
         "wall_time_s": Var(RUN, "s", "LIGGGHTS wall time", column="wall_time_s"),
         "steps_per_s": Var(
@@ -648,6 +640,8 @@ def cases(config: dict, answers) -> list[tuple[str, dict]]:
 STAGE = Stage(
     name="preliminary",
     cases=cases,
+    snapshot=snapshot,
+    figures="sievedem.stages.preliminary_figures",
     label="{shape}_{sieve_config}_n{n_particles}_a{stroke_angle_deg}_r{replicate}",
     template="preliminary.liggghts",
     case_params=rule_params,

@@ -260,17 +260,13 @@ SIZE_COLOURS = ("#1b9e77", "#7570b3", "#d95f02", "#e7298a")  # four sizes, told 
 def snapshot_figure(snapshot_nc, sieve_stl, box_stl, path) -> None:
     """Figure 22: the particles at the end of the run, one colour per diameter, in the box,
     with a legend for every part and a 100 mm scale along the box's bottom edge."""
-    import json
 
     import trimesh
 
     from sievedem.geometry import render
 
     with xr.open_dataset(snapshot_nc) as ds:
-        offset = np.array(json.loads(ds.attrs["box_offset_m"]))
-        spheres = np.column_stack(
-            [ds.x.values, ds.y.values, ds.z.values, ds.diameter_mm.values * 5e-4]
-        )
+        spheres, offset = render.snapshot_spheres(ds, "box_offset_m")
         title = (
             f"Figure 22: {ds.attrs['case']} at t = {ds.attrs['time_s']:.3f} s "
             f"(preset '{ds.attrs['fidelity']}')"

@@ -21,7 +21,7 @@ from sievedem.core.theory import sieve_theory_pct
 from sievedem.geometry import particles
 from sievedem.geometry.particles import PARTICLE_TYPES
 from sievedem.run import dumps
-from sievedem.run.stage import Check, Coord, CubeSpec, Stage, Var, share_check
+from sievedem.run.stage import Check, Coord, CubeSpec, Stage, Var, counts, share_check
 
 FINAL, IMPACT = "final.dump", "impact.dump"
 DOMAIN_MARGIN_MM = 5.0  # the domain reaches this far beyond the chamber's walls
@@ -332,12 +332,12 @@ CUBE = CubeSpec(
         "input_sha256": Var(
             RUN, "1", "SHA-256 of the rendered input script", column="input_sha256", pool="sha256"
         ),
-        "counted": Var(DIMS, "1", "bodies swept past the counting plane", column="counted"),
-        "stray_count": Var(
+        **counts(
             DIMS,
-            "1",
-            "bodies neither through nor swept along (space.allow_invalid_cases)",
-            column="stray_count",
+            {
+                "counted": "bodies swept past the counting plane",
+                "stray_count": "bodies neither through nor swept along (space.allow_invalid_cases)",
+            },
         ),
         "inserted": Var(DIMS, "1", "bodies inserted", column="n_inserted"),
         "screened_by_difference_pct": Var(
@@ -451,6 +451,8 @@ def cases(config: dict, answers) -> list[tuple[str, dict]]:
 STAGE = Stage(
     name="space",
     cases=cases,
+    snapshot=snapshot,
+    figures="sievedem.stages.space_figures",
     label="{particle_type}_{sieve}_e{restitution}_mu{friction}_r{replicate}",
     template="space.liggghts",
     case_params=rule_params,

@@ -81,17 +81,13 @@ def efficiency_figure(ds: xr.Dataset, path) -> None:
 
 def snapshot_figure(snapshot_nc, sieve_stl, chamber_stl, path) -> None:
     """The iron ore as the plate meets the stream, the plate moved to where it is then."""
-    import json
 
     import trimesh
 
     from sievedem.geometry import render
 
     with xr.open_dataset(snapshot_nc) as ds:
-        offset = np.array(json.loads(ds.attrs["sieve_offset_m"]))
-        spheres = np.column_stack(
-            [ds.x.values, ds.y.values, ds.z.values, ds.diameter_mm.values * 5e-4]
-        )
+        spheres, offset = render.snapshot_spheres(ds, "sieve_offset_m")
         title = (
             f"{ds.attrs['case']}: the sieve meets the stream, t = {ds.attrs['time_s']:.3f} s "
             f"(preset '{ds.attrs['fidelity']}'; cf. Figures 52, 53)"

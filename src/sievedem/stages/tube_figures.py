@@ -22,7 +22,7 @@ def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path, ta
     """Per sieve, the simulated efficiency over restitution x friction on one colour scale
     (grey: not run), the experiment's value marked on the colour bar, `method`'s best pair
     starred and Table 10's pair (`table10`, (e, mu)) as a white square; a last panel shows the
-    objective (Eq. 7 max). The region the experiment allows is study calibration_region's."""
+    objective (Eq. 7 max). The region the experiment allows is the region study's."""
     sel = ds.sel(particle_type=particle_type)
     sieves = list(ds.sieve.values)
     fig, axes = plt.subplots(1, len(sieves) + 1, figsize=(3.8 * (len(sieves) + 1), 3.8))
@@ -61,7 +61,7 @@ def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path, ta
 
 def region_figure(ds: xr.Dataset, region, method: str, table10: dict, path) -> None:
     """Per calibrated particle type, the pairs tested for the region (`region`:
-    calibration_region.csv) coloured by their p against the experiment (filled: consistent,
+    the region study's table) coloured by their p against the experiment (filled: consistent,
     p > 0.05; white line: the region's edge), over the calibration's objective (grey: not
     searched), with the selected pair (fitted) and Table 10's (`table10`: type -> (e, mu))."""
     from matplotlib.colors import LogNorm
