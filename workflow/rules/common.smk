@@ -379,3 +379,9 @@ def study_archive_files():
             files.append(f"results/studies/{name}/cubes/{stage}.nc")
             files += [c for v in variants for c in STAGE_CASES[stage](v.config)]
     return sorted(set(files))
+
+
+def archived_study(name):
+    """Whether the study's own files come from the archive named by from_archive (its module
+    may read case files no archive keeps)."""
+    return bool(FROM_ARCHIVE) and name in archive.study_names(FROM_ARCHIVE)

@@ -131,12 +131,6 @@ checkpoint study_round:
         "../scripts/study.py"
 
 
-def archived_study(name):
-    """Whether the study's own files come from the archive named by from_archive (its module
-    may read case files no archive keeps)."""
-    return bool(FROM_ARCHIVE) and name in archive.study_names(FROM_ARCHIVE)
-
-
 # a study's own rule, one per study with a module (the same pattern for each): its module's
 # inputs and params under the study's configs, and its outputs; with from_archive, the files
 # the archive holds
