@@ -172,7 +172,7 @@ space:
 
 # The chance of each iron-ore clump through one space-case aperture by Monte Carlo on its
 # geometry (Section 5.2, sixth recommendation; no LIGGGHTS): study irregular_probability.
-irregular_probability:
+passing_monte_carlo:
   samples: 20000                   # our choice: random meetings per clump, sieve and angle
   approach_angles_deg: [90.0, 81.5]  # normal, and Section 2.5's "approximately 81.5 deg"
   seed: 20261218                   # our choice: the Monte Carlo's random seed

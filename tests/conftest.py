@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -10,6 +11,9 @@ from pathlib import Path
 import pytest
 
 from sievedem import rerun
+from sievedem.geometry import iron_ore, plates, rigs
+from sievedem.run import dumps, stage
+from sievedem.stages import space
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
@@ -99,3 +103,51 @@ ONE_MATERIAL = [
     "pair_style gran model hertz tangential history",
     "pair_coeff * *",
 ]
+
+
+def run_space_case(
+    cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet", extra_params=None
+):
+    """One smoke-sized case against `sieve_mesh` (already placed in the chamber)."""
+    geo = cfg["geometry"]
+    chamber = rigs.zero_g_chamber(geo["zero_g_chamber"])
+    files = {}
+    for part, mesh in (
+        ("chamber", chamber["chamber"]),
+        ("insertion_face", chamber["insertion_face"]),
+        ("sieve", sieve_mesh),
+    ):
+        plates.save_stl(mesh, tmp_path / f"{part}.stl", part)
+        files[f"{part}.stl"] = tmp_path / f"{part}.stl"
+    if particle_type == "iron_ore":
+        ore = geo["iron_ore"]
+        for number, template in enumerate(ore["templates"], start=1):
+            spheres = iron_ore.template_spheres(template, ore["edge_sphere_mm"])
+            for scale in ore["scales"]:
+                name_ = iron_ore.multisphere_name(number, scale)
+                iron_ore.write_multisphere(spheres, scale, tmp_path / name_)
+                files[name_] = tmp_path / name_
+    planes = tmp_path / "planes.json"
+    planes.write_text(json.dumps(rigs.chamber_planes(geo["zero_g_chamber"])))
+    preset = dict(cfg["presets"]["smoke"], fidelity="smoke")
+    wc = {
+        "particle_type": particle_type,
+        "sieve": name,
+        "restitution": "0.6",
+        "friction": "0.3",
+        "replicate": "0",
+    }
+    params = space.rule_params(cfg, preset, wc) | (extra_params or {})
+    row = stage.run_case(
+        space.STAGE,
+        wildcards=wc,
+        params=params,
+        template="workflow/templates/space.liggghts",
+        files=files,
+        case_dir=tmp_path / "case",
+        table=tmp_path / "case.csv",
+        log=tmp_path / "log.txt",
+        fidelity="smoke",
+        planes=planes,
+    )
+    return row, params, dumps.read_bodies(tmp_path / "case" / space.FINAL)

@@ -178,6 +178,10 @@ BAD_CONFIGS = [
         {"fidelity": "demo", "presets": {"demo": {"stroke_angles_deg": [0, 40]}}},
         ["presets.demo.stroke_angles_deg = [0, 40]", "[40] not in preliminary.stroke_angles_deg"],
     ),
+    (
+        {"irregular_probability": {"seed": 1}},
+        ["unknown key irregular_probability", "passing_monte_carlo"],
+    ),
 ]
 
 

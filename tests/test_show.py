@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
+from conftest import run_space_case
 from sievedem import cli, show
 from sievedem.geometry import plates
 from sievedem.run import plan, vtk
@@ -23,11 +24,9 @@ def square_space_sieve(repo):
 
 @pytest.mark.liggghts
 def test_a_case_folder_runs_by_hand_and_again_with_vtk_output(repo, tmp_path, monkeypatch, capsys):
-    from test_space import run_case
-
     monkeypatch.chdir(repo)
     cfg, mesh = square_space_sieve(repo)
-    row, _, _ = run_case(cfg, tmp_path, mesh, "square")
+    row, _, _ = run_space_case(cfg, tmp_path, mesh, "square")
     folder = tmp_path / "case"
     (folder / "case.csv").write_text(
         f"# provenance\nparticle_type,screened_count\nsteel_pellet,{row['screened_count']}\n"
@@ -63,12 +62,10 @@ def test_a_missing_case_is_named(tmp_path):
 
 @pytest.mark.liggghts
 def test_vtk_output_in_the_case_folder_changes_no_count(repo, tmp_path, monkeypatch):
-    from test_space import run_case
-
     monkeypatch.chdir(repo)
     cfg, mesh = square_space_sieve(repo)
-    plain, _, _ = run_case(cfg, tmp_path / "plain", mesh, "square")
-    dumped, _, _ = run_case(
+    plain, _, _ = run_space_case(cfg, tmp_path / "plain", mesh, "square")
+    dumped, _, _ = run_space_case(
         cfg, tmp_path / "vtk", mesh, "square", extra_params={"_vtk_every_s": 0.5}
     )
     for column in ("screened_count", "counted", "stray_count", "n_inserted"):

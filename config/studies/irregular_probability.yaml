@@ -6,5 +6,5 @@ motivation: >-
   each space-case sieve, at normal incidence and at the space case's approximately 81.5 deg.
 kind: computed
 config:
-  irregular_probability:
+  passing_monte_carlo:
     samples: 20000

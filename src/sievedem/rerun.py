@@ -21,6 +21,7 @@ from sievedem.outputs import archive
 
 REPO = Path(__file__).resolve().parents[2]
 WORKFLOW_PARTS = ("Snakefile", "workflow", "config", "resources", "profiles")
+SCHEMA = "workflow/schemas/config.schema.yaml"
 # what may differ between two runs of the same input: timing and the machine
 # timings, and the folder's name hash (over the template's text too: a template edit that
 # renders the same in.liggghts, compared by input_sha256, renames the folder, not the result)
@@ -80,7 +81,9 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
     work = Path(workdir) if workdir else scratch / "wf"
     try:
         copy_workflow(work)
-        config = archive.load_config(archive_path, members[archive.CONFIG])
+        config, left_out = todays_keys(
+            archive.load_config(archive_path, members[archive.CONFIG]), work
+        )
         (work / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
         write_archived_studies(work, members)
         # where today's code puts this case: its folder is named by today's input hash
@@ -108,7 +111,13 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
         if scratch is not None and not keep:
             shutil.rmtree(scratch, ignore_errors=True)
     where = work if keep or workdir else f"{work} (removed; --keep keeps it)"
-    return compare(old, new, stage_case, where)
+    identical, report = compare(old, new, stage_case, where)
+    if left_out:
+        unknown = ", ".join(left_out)
+        report = (
+            f"the archive's config keys today's schema does not know, left out: {unknown}\n{report}"
+        )
+    return identical, report
 
 
 def write_archived_studies(work: Path, members: dict) -> None:
@@ -119,7 +128,26 @@ def write_archived_studies(work: Path, members: dict) -> None:
         path.unlink()
     for name, data in members.items():
         if name.startswith("config/studies/") and name.endswith(".yaml") and name.count("/") == 2:
-            (studies_dir / Path(name).name).write_bytes(data)
+            (studies_dir / Path(name).name).write_bytes(study_under_todays_keys(data, work))
+
+
+def todays_keys(mapping: dict, work: Path) -> tuple[dict, list[str]]:
+    """`mapping` without the top-level keys today's schema does not know (a key renamed or
+    removed since the archive), and their names: a case rerun from it shows by its input hash
+    whether a left-out key mattered."""
+    schema = yaml.safe_load((work / SCHEMA).read_text())
+    known = {key: value for key, value in mapping.items() if key in schema["properties"]}
+    return known, sorted(set(mapping) - set(known))
+
+
+def study_under_todays_keys(study_file: bytes, work: Path) -> bytes:
+    """An archived study file whose overlay holds only keys today's schema knows."""
+    study = yaml.safe_load(study_file)
+    overlay = study.get("config") if isinstance(study, dict) else None
+    if not isinstance(overlay, dict) or not todays_keys(overlay, work)[1]:
+        return study_file
+    kept = todays_keys(overlay, work)[0]
+    return yaml.safe_dump({**study, "config": kept}, sort_keys=False).encode()
 
 
 def study_renders(config: dict, work: Path, stage, wildcards: dict) -> bool:
@@ -146,7 +174,7 @@ def validated_config(work: Path, config: dict) -> dict:
 
     from sievedem.config import validate_config
 
-    return validate_config(copy.deepcopy(config), work / "workflow/schemas/config.schema.yaml")
+    return validate_config(copy.deepcopy(config), work / SCHEMA)
 
 
 # Snakemake's lines that say how the case is getting on

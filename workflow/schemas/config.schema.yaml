@@ -496,7 +496,7 @@ properties:
       fill_time_s: {$ref: "#/definitions/positive"}
       neighbor_skin_mm: {$ref: "#/definitions/length_mm"}
 
-  irregular_probability:
+  passing_monte_carlo:
     type: object
     additionalProperties: false
     required: [samples, approach_angles_deg, seed]

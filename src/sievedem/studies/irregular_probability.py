@@ -36,7 +36,7 @@ def params(ctx) -> dict:
     return {
         "iron_ore": config["geometry"]["iron_ore"],
         "space_sieves": config["geometry"]["space_sieves"],
-        "monte_carlo": config["irregular_probability"],
+        "monte_carlo": config["passing_monte_carlo"],
     }
 
 

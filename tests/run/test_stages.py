@@ -80,7 +80,7 @@ def test_a_case_job_starts_without_heavy_imports(repo, stage):
 
 @pytest.mark.liggghts
 def test_a_rig_is_a_stage_a_template_and_a_rules_file(tmp_path):
-    """The toy rig of tests/toy_rig (one sphere in free fall), added to a copy of the workflow
+    """The toy rig of tests/run/toy_rig (one sphere in free fall), added to a copy of the workflow
     as docs/layout.md says a rig is added, runs through the one case script and the one cube
     script: its cube holds what LIGGGHTS simulated, the free fall g t^2 / 2."""
     import xarray as xr

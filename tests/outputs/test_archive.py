@@ -8,6 +8,7 @@ import tarfile
 import numpy as np
 import pytest
 import xarray as xr
+import yaml
 
 from sievedem.outputs import archive
 from sievedem.run import cube
@@ -47,6 +48,17 @@ def test_a_fresh_archive_verifies_and_holds_its_config(tmp_path):
     assert (
         members[archive.PLATFORM].startswith(b"python 3.") and b"\nos " in members[archive.PLATFORM]
     )
+
+
+def test_a_key_renamed_since_the_archive_is_left_out_of_its_rerun_by_name(repo):
+    from sievedem.rerun import study_under_todays_keys, todays_keys
+
+    old = {"fidelity": "smoke", "irregular_probability": {"seed": 1}}
+    assert todays_keys(old, repo) == ({"fidelity": "smoke"}, ["irregular_probability"])
+    study = b"kind: computed\nconfig:\n  irregular_probability:\n    samples: 500\n"
+    assert yaml.safe_load(study_under_todays_keys(study, repo))["config"] == {}
+    untouched = b"kind: compare  # a comment stays\nconfig: {space: {sieve_speed_m_s: 2}}\n"
+    assert study_under_todays_keys(untouched, repo) == untouched
 
 
 def test_an_archive_extracts_into_one_folder_named_like_it(tmp_path):

@@ -1,14 +1,13 @@
 """The zero-g space case: its timeline, its parameters and tiny real runs."""
 
-import json
-
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
+from conftest import run_space_case
 from sievedem.geometry import iron_ore, plates, rigs
-from sievedem.run import dumps, stage
+from sievedem.run import dumps
 from sievedem.stages import space
 
 
@@ -34,7 +33,6 @@ def test_a_fill_too_short_to_clear_the_duct_is_found(cfg):
 
 
 def test_the_largest_iron_ore_body_is_the_largest_clump_at_its_largest_scale(cfg):
-    from sievedem.geometry import iron_ore
 
     ore = cfg["geometry"]["iron_ore"]
     exact = max(
@@ -64,52 +62,6 @@ def test_a_mapping_gives_the_types_it_names_their_own_pair():
     assert pairs == {"yellow_pellet": ("0.7", "0.1"), "iron_ore": (0.9, 0.8)}
 
 
-def run_case(cfg, tmp_path, sieve_mesh, name, particle_type="steel_pellet", extra_params=None):
-    """One smoke-sized case against `sieve_mesh` (already placed in the chamber)."""
-    geo = cfg["geometry"]
-    chamber = rigs.zero_g_chamber(geo["zero_g_chamber"])
-    files = {}
-    for part, mesh in (
-        ("chamber", chamber["chamber"]),
-        ("insertion_face", chamber["insertion_face"]),
-        ("sieve", sieve_mesh),
-    ):
-        plates.save_stl(mesh, tmp_path / f"{part}.stl", part)
-        files[f"{part}.stl"] = tmp_path / f"{part}.stl"
-    if particle_type == "iron_ore":
-        ore = geo["iron_ore"]
-        for number, template in enumerate(ore["templates"], start=1):
-            spheres = iron_ore.template_spheres(template, ore["edge_sphere_mm"])
-            for scale in ore["scales"]:
-                name_ = iron_ore.multisphere_name(number, scale)
-                iron_ore.write_multisphere(spheres, scale, tmp_path / name_)
-                files[name_] = tmp_path / name_
-    planes = tmp_path / "planes.json"
-    planes.write_text(json.dumps(rigs.chamber_planes(geo["zero_g_chamber"])))
-    preset = dict(cfg["presets"]["smoke"], fidelity="smoke")
-    wc = {
-        "particle_type": particle_type,
-        "sieve": name,
-        "restitution": "0.6",
-        "friction": "0.3",
-        "replicate": "0",
-    }
-    params = space.rule_params(cfg, preset, wc) | (extra_params or {})
-    row = stage.run_case(
-        space.STAGE,
-        wildcards=wc,
-        params=params,
-        template="workflow/templates/space.liggghts",
-        files=files,
-        case_dir=tmp_path / "case",
-        table=tmp_path / "case.csv",
-        log=tmp_path / "log.txt",
-        fidelity="smoke",
-        planes=planes,
-    )
-    return row, params, dumps.read_bodies(tmp_path / "case" / space.FINAL)
-
-
 @pytest.mark.liggghts
 def test_a_tiny_space_case_adds_up(cfg, tmp_path, repo, monkeypatch):
     monkeypatch.chdir(repo)
@@ -117,7 +69,7 @@ def test_a_tiny_space_case_adds_up(cfg, tmp_path, repo, monkeypatch):
     mesh, _ = plates.build_sieve(plates.sieve_spec(geo, "space", "rectangular", "flat"))
     place = plates.sieve_placement(geo, "space")
     mesh = plates.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
-    row, params, _ = run_case(cfg, tmp_path, mesh, "rectangular")
+    row, params, _ = run_space_case(cfg, tmp_path, mesh, "rectangular")
     assert row["n_inserted"] == params["n_particles"] > 0  # nothing lost, all inserted
     assert row["stray_count"] == 0  # every body either went through or was swept along
     assert row["screened_count"] + row["counted"] == row["n_inserted"]
@@ -165,7 +117,7 @@ def test_a_plate_without_apertures_screens_nothing_and_reaches_the_counting_plan
     ch = cfg["geometry"]["zero_g_chamber"]
     h = ch["cross_section_mm"] / 2e3
     blank = plates.rectangle([ch["sieve_start_mm"] * 1e-3, 0, 0], [0, h, 0], [0, 0, h])
-    row, params, final = run_case(cfg, tmp_path, blank, "blank")
+    row, params, final = run_space_case(cfg, tmp_path, blank, "blank")
     assert row["screened_count"] == 0 and row["counted"] == row["n_inserted"]
     # the plate swept every body beyond the counting plane (those it struck run ahead of it)
     assert final.x.min() > rigs.chamber_planes(ch)["counting_x_m"]
@@ -178,7 +130,6 @@ def test_liggghts_spins_inserted_pellets_but_not_inserted_clumps(cfg, tmp_path, 
     but a clump's body starts with zero angular momentum (multisphere.cpp, add_body) and so
     turns at 0 until something hits it. Asked for 30 rad/s about y, bodies that touched nothing
     by the plate's impact (still at the insertion velocity) turn at 30 and 0 rad/s."""
-    from sievedem.run import dumps
 
     monkeypatch.chdir(repo)
     geo = cfg["geometry"]
@@ -189,7 +140,7 @@ def test_liggghts_spins_inserted_pellets_but_not_inserted_clumps(cfg, tmp_path, 
     for particle_type, expected in (("steel_pellet", 30.0), ("iron_ore", 0.0)):
         folder = tmp_path / particle_type
         folder.mkdir()
-        run_case(spun, folder, mesh, "square", particle_type=particle_type)
+        run_space_case(spun, folder, mesh, "square", particle_type=particle_type)
         _, velocity, spin = space.body_motion(dumps.read_dump(folder / "case" / space.IMPACT))
         untouched = np.all(np.abs(velocity - [0.0, 0.0, 0.15]) < 1e-6, axis=1)
         assert untouched.sum() >= 2, particle_type

@@ -46,7 +46,7 @@ def test_an_oblique_approach_narrows_the_shadow_of_nothing_for_a_sphere():
 def test_the_iron_ore_table_has_every_clump_sieve_and_angle(repo):
     config = yaml.safe_load((repo / "config/config.yaml").read_text())
     geo = config["geometry"]
-    mc = dict(config["irregular_probability"], samples=2000)
+    mc = dict(config["passing_monte_carlo"], samples=2000)
     table = ip.probability_table(geo["iron_ore"], geo["space_sieves"], mc)
     n = len(geo["iron_ore"]["templates"]) * len(geo["iron_ore"]["scales"])
     assert len(table) == n * 4 * len(mc["approach_angles_deg"])
