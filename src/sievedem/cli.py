@@ -46,7 +46,11 @@ def main(argv: list[str] | None = None) -> int:
             from sievedem import show
 
             if args.archive:
-                folder = show.from_archive(args.archive, args.case, Path(args.dir or "."))
+                if not args.dir:
+                    raise ValueError(
+                        "show --archive ARCHIVE CASE needs DIR: the case is made there"
+                    )
+                folder = show.from_archive(args.archive, args.case, Path(args.dir))
             else:
                 folder = show.find_case(args.case)
             print(show.describe(folder))
@@ -113,7 +117,7 @@ def _run(args) -> int:
     for line in lines:
         print(line)
     if not lines:
-        print("the archives are identical: config, cubes, coordinates and values")
+        print("the archives are identical: config, cubes (coordinates and values), tables, inputs")
     return 1 if lines else 0
 
 

@@ -5,6 +5,8 @@ ParaView (and a .pvd series of each), outside results/ so that no finished case 
 from __future__ import annotations
 
 import csv
+import math
+import os
 import re
 import shutil
 from pathlib import Path
@@ -15,6 +17,9 @@ SIMS = "results/sims"
 CASE_TABLE = "case.csv"
 VTK_FOLDER = vtk.FOLDER  # where the ParaView run writes its .vtk files, inside DIR
 MOVIE = "movie.gif"
+MARK = ".sievedem-show"  # in a DIR show made: its in.liggghts is a rerun's, not a case's
+MAX_FRAMES = 2000  # of each part: above it, a larger --every-s (a frame is 0.1-10 MB)
+RUN = re.compile(r"^run\s+(\d+)", re.M)
 
 
 class ShowError(ValueError):
@@ -22,10 +27,13 @@ class ShowError(ValueError):
 
 
 def find_case(ref: str, root: str | Path = ".") -> Path:
-    """A case folder from a path, or from `STAGE/LABEL` (with or without its `_h<hash>`)."""
+    """A case folder from a path, or from `STAGE/LABEL` (with or without its `_h<hash>`); of
+    several folders with one label (a study's beside the baseline's), the baseline's."""
     path = Path(ref)
     if (path / liggghts.INPUT_NAME).is_file():
         return path
+    if path.is_dir():
+        raise ShowError(f"{ref} is a folder with no {liggghts.INPUT_NAME}: not a case folder")
     stage, _, label = ref.strip("/").partition("/")
     sims = Path(root) / SIMS / stage
     found = sorted(sims.glob(f"{label}_h*")) if "_h" not in label else [sims / label]
@@ -35,7 +43,47 @@ def find_case(ref: str, root: str | Path = ".") -> Path:
     if not found:
         raise ShowError(f"no case {ref}: no folder {sims}/{label}_h* with an {liggghts.INPUT_NAME}")
     names = ", ".join(f.name for f in found)
-    raise ShowError(f"case {ref} is ambiguous: {names} (give the folder with its _h<hash>)")
+    baseline = baseline_folder(stage, found, Path(root))
+    if baseline is None:
+        raise ShowError(
+            f"case {ref} is ambiguous: {names}, none of them the baseline config's input today "
+            "(give the folder with its _h<hash>)"
+        )
+    others = ", ".join(f.name for f in found if f != baseline)
+    print(f"{ref}: the baseline's folder {baseline.name} (a study's beside it: {others})")
+    return baseline
+
+
+def baseline_folder(stage_name: str, found: list[Path], root: Path) -> Path | None:
+    """Which of `found` (the folders of one label) the baseline config in `root` renders today,
+    at any of its fidelities; None if none (or the config cannot say)."""
+    import yaml
+
+    from sievedem.config import validate_config
+    from sievedem.core.naming import wildcard
+    from sievedem.run.plan import Plan
+    from sievedem.stages import registry
+
+    tables = [f / registry.stage(stage_name).table for f in found]
+    tables = [t for t in tables if t.is_file()]
+    if not tables:
+        return None
+    with tables[0].open() as handle:
+        row = next(csv.DictReader(line for line in handle if not line.startswith("#")))
+    try:
+        stage = registry.stage(stage_name)
+        config = yaml.safe_load((root / "config/config.yaml").read_text())
+        wildcards = {key: wildcard(row[key]) for key in stage.wildcards}
+        for fidelity in config["presets"]:
+            checked = validate_config(
+                dict(config, fidelity=fidelity), root / "workflow/schemas/config.schema.yaml"
+            )
+            folder = (root / Plan(checked, root).path(stage, wildcards)).parent
+            if folder in found:
+                return folder
+    except (ValueError, OSError, KeyError):  # a config or mesh that cannot say: ambiguous
+        return None
+    return None
 
 
 def from_archive(archive_path, stage_case: str, out: Path) -> Path:
@@ -79,21 +127,85 @@ def describe(folder: Path) -> str:
     return "\n".join(lines)
 
 
+def out_problem(folder: Path, out: Path) -> str | None:
+    """Why `out` cannot take a rerun of `folder` with VTK output, or None: it must be a folder
+    of its own, outside any results/ and any case folder (whose files are hard links of the
+    workflow's meshes), and writable."""
+    where = out.resolve()
+    if where.exists() and not where.is_dir():
+        return f"{out} is a file, not a folder"
+    for parent in (where, *where.parents):
+        if (parent / liggghts.INPUT_NAME).is_file() and not (parent / MARK).is_file():
+            return f"{out} is inside the case folder {parent}: give a folder of its own"
+        if parent.name == "results" and (parent / SIMS.split("/")[1]).is_dir():
+            return f"{out} is inside the workflow's {parent}: give a folder outside results/"
+    existing = next((p for p in (where, *where.parents) if p.exists()), None)
+    if existing is not None and not os.access(existing, os.W_OK | os.X_OK):
+        return f"{out}: cannot write in {existing}"
+    return None
+
+
+def frames_problem(script: str, every_s: float) -> tuple[str | None, int, int]:
+    """Why `every_s` cannot be the frame interval of `script` (None if it can), the interval in
+    steps and the number of frames it writes of each part."""
+    if not math.isfinite(every_s) or every_s <= 0:
+        return f"--every-s {every_s}: must be a positive number of simulated seconds", 0, 0
+    steps, timestep = sum(int(n) for n in RUN.findall(script)), vtk.timestep_s(script)
+    every = vtk.interval_steps(every_s, timestep)
+    frames = steps // every + 1
+    if frames > MAX_FRAMES:
+        least = math.ceil(steps / (MAX_FRAMES - 1)) * timestep
+        return (
+            f"--every-s {every_s:g} writes {frames} frames of each part over {steps} steps, "
+            f"above {MAX_FRAMES}: give --every-s {least:.6g} or more",
+            every,
+            frames,
+        )
+    return None, every, frames
+
+
+def clear_series(post: Path) -> None:
+    """A previous `show` into the same DIR leaves no frame in the new series."""
+    for part in vtk.PARTS:
+        for old in [*post.glob(f"{part}_[0-9]*.vtk"), post / f"{part}.pvd"]:
+            old.unlink(missing_ok=True)
+
+
+def copy_new(source: Path, dest: Path) -> None:
+    """`source` copied to `dest` as a new file: a `dest` that is a hard link of another file is
+    replaced, never written through."""
+    partial = dest.with_name(f".{dest.name}.partial")
+    shutil.copyfile(source, partial)
+    os.replace(partial, dest)
+
+
 def paraview(folder: Path, out: Path, every_s: float, movie: bool = False) -> str:
     """Run the case again in `out` with VTK output every `every_s` simulated seconds (and, with
     `movie`, an animated GIF of it, `out/movie.gif`)."""
     script = (folder / liggghts.INPUT_NAME).read_text()
     try:
+        problem, every, frames = frames_problem(script, every_s)
+        problem = out_problem(folder, out) or problem
+        if problem:
+            raise ShowError(problem)
         dumped, every = vtk.with_vtk(script, every_s)
     except vtk.VtkError as error:
         raise ShowError(f"{folder}: {error}") from error
-    out.mkdir(parents=True, exist_ok=True)
-    (out / VTK_FOLDER).mkdir(exist_ok=True)
-    for name in set(re.findall(r"\bfile\s+(\S+)", script)) - {"passed.txt"}:
-        if not (folder / name).is_file():
-            raise ShowError(f"{folder} has no {name}: rerun the case to make its folder runnable")
-        shutil.copyfile(folder / name, out / name)
-    (out / liggghts.INPUT_NAME).write_text(dumped)
+    needed = set(re.findall(r"\bfile\s+(\S+)", script)) - {"passed.txt"}
+    missing = sorted(name for name in needed if not (folder / name).is_file())
+    if missing:
+        raise ShowError(f"{folder} has no {missing[0]}: rerun the case to make its folder runnable")
+    print(f"writing {frames} frames of each part (every {every} steps) into {out}")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / MARK).write_text(f"sievedem show {folder}\n")
+        (out / VTK_FOLDER).mkdir(exist_ok=True)
+        clear_series(out / VTK_FOLDER)
+        for name in needed:
+            copy_new(folder / name, out / name)
+        (out / liggghts.INPUT_NAME).write_text(dumped)
+    except OSError as error:
+        raise ShowError(f"cannot write in {out}: {error.strerror or error}") from error
     _, wall, _ = liggghts.launch(str(folder), out, "liggghts", out / "stdout.txt", None)
     post = out / VTK_FOLDER
     frames = vtk.write_series(post, dumped)

@@ -14,7 +14,9 @@ from sievedem.outputs import archive
 from sievedem.run import cube
 
 
-def make(tmp_path, name, passed, angles=(0.0, 45.0), fidelity="smoke", config=None):
+def make(
+    tmp_path, name, passed, angles=(0.0, 45.0), fidelity="smoke", config=None, table="a,b\n1,2\n"
+):
     root = tmp_path / name
     (root / "results/cubes").mkdir(parents=True)
     (root / "results/tables").mkdir(parents=True)
@@ -24,7 +26,7 @@ def make(tmp_path, name, passed, angles=(0.0, 45.0), fidelity="smoke", config=No
         attrs={"fidelity": fidelity, "config_sha256": fidelity * 3},
     )
     cube.write(ds, root / "results/cubes/x.nc")
-    (root / "results/tables/x.csv").write_text("a,b\n1,2\n")
+    (root / "results/tables/x.csv").write_text(table)
     path = tmp_path / f"{name}.tar.gz"
     files = ["results/cubes/x.nc", "results/tables/x.csv"]
     archive.create(path, files, config or {"fidelity": fidelity}, root=root)
@@ -258,6 +260,58 @@ def test_a_member_not_in_the_manifest_and_a_config_of_aliases_are_refused(tmp_pa
     for args in (["verify", str(laughs)], ["diff", str(laughs), str(laughs)]):
         proc = cli(*args)
         assert proc.returncode == 1 and "config.yaml uses YAML aliases" in proc.stderr, proc
+
+
+def changed_since_manifest(tmp_path):
+    """An archive whose x.csv has one digit changed, its manifest not."""
+    path = make(tmp_path, "a", [10.0, 20.0])
+    with tarfile.open(path, "r:gz") as tar:
+        members = [(m, tar.extractfile(m).read()) for m in tar.getmembers() if m.isfile()]
+    with tarfile.open(path, "w:gz") as tar:
+        for info, data in members:
+            data = b"a,b\n1,3\n" if info.name.endswith("x.csv") else data
+            tar.addfile(info, io.BytesIO(data))
+    return path
+
+
+def test_an_archive_changed_since_its_manifest_is_refused_by_whatever_reads_it(tmp_path):
+    from sievedem import rerun
+
+    path = changed_since_manifest(tmp_path)
+    why = "results/tables/x.csv does not match its checksum in MANIFEST.sha256"
+    for read in (
+        lambda: archive.extract(path, "results/tables/x.csv", tmp_path / "x.csv"),
+        lambda: archive.config_of(path),
+        lambda: archive.diff(path, path),
+        lambda: rerun.rerun(path, "tube/any_case"),
+    ):
+        with pytest.raises(archive.ArchiveError, match=why):
+            read()
+    assert not (tmp_path / "x.csv").exists()
+    archive.extract(path, "results/cubes/x.nc", tmp_path / "x.nc")  # an intact member is read
+    proc = subprocess.run(
+        [sys.executable, "-m", "sievedem.cli", "rerun", str(path), "tube/any_case"],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 1 and why in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_an_archive_too_large_unpacked_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    path = tampered(
+        tmp_path, "big", [member(f"results/tables/t{i}.csv", b"x" * 900) for i in range(3)]
+    )
+    monkeypatch.setattr(archive, "MAX_TOTAL_BYTES", 2000)
+    with pytest.raises(archive.ArchiveError, match="bytes unpacked, above the 2000"):
+        archive.verify(path)
+
+
+def test_diff_finds_an_archive_that_differs_in_a_table_only(tmp_path):
+    a = make(tmp_path, "a", [10.0, 20.0])
+    b = make(tmp_path, "b", [10.0, 20.0], table="a,b\n1,2.5\n")
+    assert archive.diff(a, b) == ["results/tables/x.csv b: differs in 1 rows"]
+    proc = cli("diff", str(a), str(b))
+    assert proc.returncode == 1 and "identical" not in proc.stdout
 
 
 def test_a_member_above_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch):

@@ -3,6 +3,7 @@ and a SHA-256 manifest; verified and compared without unpacking by hand."""
 
 from __future__ import annotations
 
+import functools
 import gzip
 import hashlib
 import io
@@ -22,6 +23,7 @@ PLATFORM = "environment/platform.txt"  # the Python version and the operating sy
 CONFIG = "config.yaml"
 # refused before it is read: an archive of the whole thesis study is 6 MB, its largest cube 2 MB
 MAX_MEMBER_BYTES = 256 * 2**20
+MAX_TOTAL_BYTES = 2**30  # unpacked, all members together (the thesis archive holds 67 MB)
 MAX_CONFIG_BYTES = 2**20
 
 
@@ -137,12 +139,18 @@ class ArchiveError(ValueError):
 
 def read_members(path) -> dict[str, bytes]:
     """Every file in the archive by its name inside the top folder (archives made before
-    there was one: by their name); ArchiveError (one line) if it cannot be read."""
+    there was one: by their name); ArchiveError (one line) if it cannot be read. The last
+    archive read is kept while its file is unchanged (the workflow asks it several times)."""
     p = Path(path)
     if not p.exists():
         raise ArchiveError(path, "no such file")
     if p.is_dir():
         raise ArchiveError(path, "a directory, not a .tar.gz file")
+    return dict(_read_members(*path_key(p), str(path)))
+
+
+@functools.lru_cache(maxsize=1)
+def _read_members(p: str, _mtime_ns: int, _size: int, path: str) -> dict[str, bytes]:
     try:
         with tarfile.open(p, "r:gz") as tar:
             members = tar.getmembers()
@@ -150,10 +158,15 @@ def read_members(path) -> dict[str, bytes]:
                 why = unsafe(member)
                 if why:
                     raise ArchiveError(path, f"member {member.name!r} refused: {why}")
+            total = sum(m.size for m in members if m.isfile())
+            if total > MAX_TOTAL_BYTES:
+                raise ArchiveError(
+                    path, f"{total} bytes unpacked, above the {MAX_TOTAL_BYTES} an archive may hold"
+                )
             files = {m.name: tar.extractfile(m).read() for m in members if m.isfile()}
             return _inside_top_folder(files)
     except (tarfile.ReadError, gzip.BadGzipFile) as exc:
-        why = "not a gzip file" if _not_gzip(p) else f"not a tar archive: {exc}"
+        why = "not a gzip file" if _not_gzip(Path(p)) else f"not a tar archive: {exc}"
         raise ArchiveError(path, why) from exc
     except (EOFError, zlib.error, tarfile.TarError, OSError) as exc:
         raise ArchiveError(path, f"truncated or damaged: {type(exc).__name__}") from exc
@@ -190,17 +203,43 @@ def _not_gzip(path: Path) -> bool:
         return f.read(2) != b"\x1f\x8b"
 
 
-def sievedem_members(path) -> dict[str, bytes]:
-    """`read_members`, refusing an archive without its config or manifest (not ours), or with
-    a file its manifest does not list."""
+def sievedem_members(path, checked: bool = True) -> dict[str, bytes]:
+    """`read_members`, refusing an archive without its config or manifest (not ours), with a
+    file its manifest does not list, and (`checked`: whatever reads it but `verify`, which
+    lists every problem) with a member missing or whose SHA-256 is not the manifest's."""
     members = read_members(path)
     missing = [name for name in (CONFIG, MANIFEST) if name not in members]
     if missing:
         raise ArchiveError(path, f"no {' or '.join(missing)} in it")
-    unlisted = sorted(set(members) - set(manifest(members)) - {MANIFEST})
+    listed = manifest(members)
+    unlisted = sorted(set(members) - set(listed) - {MANIFEST})
     if unlisted:
         raise ArchiveError(path, f"member {unlisted[0]!r} refused: not listed in {MANIFEST}")
+    if checked and _CHECKED.get("of") != path_key(path):
+        check_sums(path, members, listed)
+        _CHECKED["of"] = path_key(path)  # the cached read's sums, checked once
     return members
+
+
+_CHECKED: dict[str, tuple] = {}
+
+
+def path_key(path) -> tuple:
+    """An archive file as the cache knows it: where it is, when it changed, its size."""
+    stat = Path(path).stat()
+    return str(Path(path).resolve()), stat.st_mtime_ns, stat.st_size
+
+
+def check_sums(path, members: dict[str, bytes], names) -> None:
+    """ArchiveError naming the first of `names` that is missing or not the manifest's bytes."""
+    listed = manifest(members)
+    for name in sorted(names):
+        if name not in members:
+            raise ArchiveError(path, f"{name} is listed in {MANIFEST} but missing")
+        if sha256(members[name]) != listed.get(name):
+            raise ArchiveError(
+                path, f"{name} does not match its checksum in {MANIFEST} (changed since)"
+            )
 
 
 def manifest(members: dict[str, bytes]) -> dict[str, str]:
@@ -233,7 +272,7 @@ def verify(path) -> list[str]:
     file missing from or not listed in the manifest, a cube that does not open."""
     import xarray as xr
 
-    members = sievedem_members(path)
+    members = sievedem_members(path, checked=False)
     listed = manifest(members)
     members.pop(MANIFEST)
     load_config(path, members[CONFIG])
@@ -266,9 +305,10 @@ def config_of(path) -> dict:
 
 def extract(path, name: str, dest) -> None:
     """One member of the archive to `dest` (atomically)."""
-    members = sievedem_members(path)
+    members = sievedem_members(path, checked=False)  # the one member read is checked
     if name not in members:
         raise ArchiveError(path, f"no {name} in it")
+    check_sums(path, members, [name])
     data = members[name]
     with atomic_path(dest) as tmp:
         Path(tmp).write_bytes(data)
@@ -290,11 +330,13 @@ def cube_names(path) -> list[str]:
 
 def diff(a, b) -> list[str]:
     """Where two archives differ: their configs, each cube's fidelity and config checksum, its
-    coordinates, and its variables value by value (how many differ and by how much)."""
+    coordinates, and its variables value by value (how many differ and by how much), then the
+    tables column by column and the case inputs."""
     import xarray as xr
 
     ma, mb = sievedem_members(a), sievedem_members(b)
     lines = []
+    tables = _table_lines(ma, mb, a, b)
     config_a, config_b = load_config(a, ma[CONFIG]), load_config(b, mb[CONFIG])
     lines += [f"{CONFIG}: {key} differs" for key in _differing_keys(config_a, config_b)]
     cubes_a = {n for n in ma if n.endswith(".nc")}
@@ -318,6 +360,53 @@ def diff(a, b) -> list[str]:
                 for var in sorted(set(da.data_vars) | set(db.data_vars)):
                     line = _compare(name, "", var, da, db, a, b)
                     lines += [line] if line else []
+    return lines + tables
+
+
+def _table_lines(ma: dict, mb: dict, a, b) -> list[str]:
+    """Where the archives' tables (CSV, their provenance comments aside) and case inputs
+    differ: per table, or per stage for the case folders' (results/sims/<stage>/*/...), the
+    columns that differ and in how many tables or rows."""
+    import pandas as pd
+
+    def group(name: str) -> str:
+        parts = name.split("/")
+        return "/".join([*parts[:3], "*", *parts[4:]]) if name.startswith("results/sims/") else name
+
+    def rows(data: bytes):
+        text = b"".join(x for x in data.splitlines(keepends=True) if not x.startswith(b"#"))
+        return pd.read_csv(io.BytesIO(text), dtype=str, keep_default_na=False)
+
+    kept = {n for n in set(ma) | set(mb) if n.endswith(".csv") or n.endswith("/in.liggghts")}
+    alone: dict[tuple[str, str], int] = {}
+    for name in kept - (set(ma) & set(mb)):
+        key = (group(name), str(a if name in ma else b))
+        alone[key] = alone.get(key, 0) + 1
+    lines = [
+        f"{name}: only in {where}" + (f" ({n} case folders)" if "/*/" in name else "")
+        for (name, where), n in sorted(alone.items())
+    ]
+    found: dict[str, dict[str, int]] = {}
+    for name in sorted(n for n in kept & set(ma) & set(mb) if ma[n] != mb[n]):
+        differing = found.setdefault(group(name), {})
+        if not name.endswith(".csv"):
+            differing["(input script)"] = differing.get("(input script)", 0) + 1
+            continue
+        try:
+            ta, tb = rows(ma[name]), rows(mb[name])
+        except (ValueError, pd.errors.ParserError):
+            differing["(not a table)"] = differing.get("(not a table)", 0) + 1
+            continue
+        if list(ta.columns) != list(tb.columns) or len(ta) != len(tb):
+            key = f"(shape {len(ta)}x{len(ta.columns)} vs {len(tb)}x{len(tb.columns)})"
+            differing[key] = differing.get(key, 0) + 1
+            continue
+        for column in ta.columns:
+            count = int((ta[column] != tb[column]).sum())
+            differing[column] = differing.get(column, 0) + count
+    for name, columns in found.items():
+        unit = "case folders" if "/*/" in name else "rows"
+        lines += [f"{name} {c}: differs in {n} {unit}" for c, n in columns.items() if n]
     return lines
 
 

@@ -27,11 +27,16 @@ def timestep_s(script: str) -> float:
     return float(match.group(1))
 
 
+def interval_steps(every_s: float, timestep: float) -> int:
+    """Steps between frames `every_s` apart (at least one; 2e-5 s at 1e-5 s is 2 steps)."""
+    return max(1, math.floor(every_s / timestep * (1 + 1e-9)))
+
+
 def with_vtk(script: str, every_s: float) -> tuple[str, int]:
     """The script with VTK dumps of the particles (id, type, radius, position, velocity) and
     of every mesh every `every_s` simulated seconds, before its first run; and that interval
     in steps."""
-    every = max(1, math.floor(every_s / timestep_s(script)))
+    every = interval_steps(every_s, timestep_s(script))
     meshes = " ".join(MESH_FIX.findall(script))
     match = FIRST_RUN.search(script)
     if not match:
