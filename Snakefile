@@ -43,9 +43,19 @@ except ConfigError as error:
 include: "workflow/rules/common.smk"
 
 
+# every study file checked before any job (by the main process; a job's own process runs a
+# study's rule only once it was checked): one line each for those that cannot be used, whose
+# targets then match no rule, so the other studies and the baseline run
+STUDY_PROBLEMS = study_problems() if workflow.is_main_process else {}
+for _line in STUDY_PROBLEMS.values():
+    print(_line, file=sys.stderr)
+USABLE_STUDIES = [n for n in STUDY_FILES if n not in STUDY_PROBLEMS]
+
+
 # every case folder's input hash (sievedem.run.plan)
 wildcard_constraints:
     case_hash=f"[0-9a-f]{{{HASH_LENGTH}}}",
+    study="|".join(USABLE_STUDIES) or "(?!)",
 
 
 include: "workflow/rules/theory.smk"

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from sievedem.outputs import archive
 
@@ -41,22 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.command == "show":
-            from pathlib import Path
-
-            from sievedem import show
-
-            if args.archive:
-                if not args.dir:
-                    raise ValueError(
-                        "show --archive ARCHIVE CASE needs DIR: the case is made there"
-                    )
-                folder = show.from_archive(args.archive, args.case, Path(args.dir))
-            else:
-                folder = show.find_case(args.case)
-            print(show.describe(folder))
-            if args.dir:
-                print(show.paraview(folder, Path(args.dir), args.every_s, args.movie))
-            return 0
+            return _show(args)
         if args.command == "plan":
             print(plan_study(args.study))
             return 0
@@ -72,11 +58,24 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
+def _show(args) -> int:
+    from sievedem import show
+
+    if args.archive:
+        if not args.dir:
+            raise ValueError("show --archive ARCHIVE CASE needs DIR: the case is made there")
+        folder = show.from_archive(args.archive, args.case, Path(args.dir))
+    else:
+        folder = show.find_case(args.case)
+    print(show.describe(folder))
+    if args.dir:
+        print(show.paraview(folder, Path(args.dir), args.every_s, args.movie))
+    return 0
+
+
 def plan_study(path: str, root: str = ".") -> str:
     """What `sievedem plan STUDY` prints: the cases the study adds to the baseline (the
     workflow in `root`), per stage, with their predicted CPU-h and wall minutes at -j2."""
-    from pathlib import Path
-
     import pandas as pd
     import yaml
 
@@ -84,15 +83,23 @@ def plan_study(path: str, root: str = ".") -> str:
     from sievedem.config import validate_config
     from sievedem.core import thesis
     from sievedem.outputs import cost
+    from sievedem.run.plan import same_cases
+    from sievedem.stages import registry
 
-    root = Path(root)
+    root = workflow_root(Path(path), Path(root))
     schema = root / "workflow/schemas/config.schema.yaml"
     baseline = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()), schema)
     study = studies.load_file(path)
-    variants = [v.config for v in studies.variants(study, baseline, schema)]
     table10 = thesis.table10_parameters(root / "resources/thesis/table10_best_parameters.csv")
-    stages = study.stages or tuple(studies.QUANTITIES)
+    found = studies.variants(study, baseline, schema)
+    answers = cost.PlannedAnswers(table10)
+    stages = studies.compared_stages(
+        study,
+        found,
+        lambda st, cfg: not same_cases(registry.stage(st), cfg, baseline, answers),
+    )
     computed = study.module if study.kind == "computed" else None
+    variants = [v.config for v in found]
     added = cost.added(variants, baseline, table10, stages, root, computed)
     added["predicted_cpu_s"] = cost.price(added, pd.read_csv(root / "resources/cost_model.csv"))
     table = cost.stage_table(added, None, cores=2)
@@ -102,7 +109,26 @@ def plan_study(path: str, root: str = ".") -> str:
         "(resources/cost_model.csv) at -j2"
     )
     columns = ["stage", "jobs", "predicted_cpu_h", "predicted_wall_min"]
-    return head + "\n" + table[columns].to_string(index=False, float_format="%.3f")
+    unseen = added[added.predicted_cpu_s.isna()].family.value_counts()
+    note = "".join(
+        f"\nnot priced: {n} case(s) of family {family}, which resources/cost_model.csv has not "
+        "measured (it is refitted from measured runs)"
+        for family, n in unseen.items()
+    )
+    text = table[columns].to_string(index=False, float_format="%.3f", na_rep="unknown")
+    return head + "\n" + text + note
+
+
+def workflow_root(study: Path, cwd: Path) -> Path:
+    """The workflow a study file belongs to: the one it sits in (config/studies/<name>.yaml),
+    else the one in `cwd`; ValueError if neither has a config."""
+    for root in (study.resolve().parent.parent.parent, cwd):
+        if (root / "config/config.yaml").is_file() and (root / "Snakefile").is_file():
+            return root
+    raise ValueError(
+        f"sievedem plan {study}: no workflow (config/config.yaml and Snakefile) in "
+        f"{cwd.resolve()} or around the study file: run it in the workflow's folder"
+    )
 
 
 def _run(args) -> int:

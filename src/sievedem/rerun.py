@@ -70,6 +70,10 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
     from sievedem.stages import registry
 
     stage, _, case = stage_case.strip("/").partition("/")
+    if workdir is not None and Path(workdir).exists():
+        raise ValueError(
+            f"--workdir {workdir} exists: give a new folder (the workflow is copied there)"
+        )
     members = archive.sievedem_members(archive_path)
     found = archived_tables(members, stage, case)
     if not found:

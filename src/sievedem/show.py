@@ -93,6 +93,8 @@ def from_archive(archive_path, stage_case: str, out: Path) -> Path:
     from sievedem import rerun
 
     work = out / "workflow"
+    if work.exists():
+        raise ShowError(f"{work} exists (a case shown from an archive before): give another DIR")
     identical, report = rerun.rerun(archive_path, stage_case, workdir=work)
     print(report)
     if not identical:

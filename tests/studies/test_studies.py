@@ -43,6 +43,22 @@ GOOD = "description: d\nmotivation: m\nkind: compare\nconfig:\n  space: {sieve_s
         (GOOD.replace("compare", "magic"), "kind 'magic' not allowed: one of compare, computed"),
         (GOOD.replace("compare", "computed"), "a computed study needs its module"),
         ("description: d\n  motivation: m\n", "config/studies/bad.yaml line 2"),
+        (GOOD + "sweep: 5\n", "sweep must be dict, not 5"),
+        (
+            GOOD.replace("config:\n  space: {sieve_speed_m_s: 2.0}", "config: [1, 2]"),
+            "config must be a mapping",
+        ),
+        (GOOD + "stages: preliminary\n", "stages must be list, not 'preliminary'"),
+        (GOOD + "  fidelity: smoke\n", "config.fidelity: a study cannot set it"),
+        (
+            GOOD + "sweep: {key: space.sieve_speed_m_s, values: [2.0, 2.0]}\n",
+            "each value must differ from the others",
+        ),
+        (GOOD + "sweep: {key: space.sieves, values: [[square], [oval]]}\n", "one number or word"),
+        (
+            GOOD + "sweep: {key: preliminary.render_case.shape, values: [square, oval]}\n",
+            "its last part 'shape' is a dimension of the study's cubes",
+        ),
     ],
 )
 def test_a_bad_study_file_is_one_line_naming_it(tmp_path, text, expected):
@@ -50,6 +66,55 @@ def test_a_bad_study_file_is_one_line_naming_it(tmp_path, text, expected):
     with pytest.raises(studies.StudyError) as err:
         studies.load("bad", tmp_path)
     assert len(str(err.value).splitlines()) == 1 and expected in str(err.value), str(err.value)
+
+
+@pytest.mark.parametrize("name", ["..", "two words", "{brace}", "Upper", "x.yml"])
+def test_a_study_file_whose_name_is_no_plain_identifier_is_not_read_and_said(tmp_path, name):
+    folder = tmp_path / studies.STUDY_DIR
+    folder.mkdir(parents=True)
+    file = folder / (name if name.endswith(".yml") else f"{name}.yaml")
+    file.write_text(GOOD)
+    write(tmp_path, "good", GOOD)
+    assert studies.names(tmp_path) == ["good"]
+    assert studies.ignored(tmp_path) == [
+        f"study error: {studies.STUDY_DIR}/{file.name} is not read: {studies.NAME_RULE}"
+    ]
+    with pytest.raises(studies.StudyError, match="a study is config/studies/<name>.yaml"):
+        studies.load_file(file)
+    with pytest.raises(studies.StudyError, match="no study"):
+        studies.load(file.stem, tmp_path)
+
+
+def test_a_sweep_of_a_key_that_holds_a_list_is_refused(tmp_path, repo, baseline):
+    write(tmp_path, "many", GOOD + "sweep: {key: tube.sieves, values: [square, oval]}\n")
+    with pytest.raises(studies.StudyError, match="tube.sieves holds .*not one number or word"):
+        studies.variants(studies.load("many", tmp_path), baseline, repo / SCHEMA)
+
+
+def test_a_broken_study_file_leaves_the_others_usable(tmp_path, repo, baseline):
+    (tmp_path / "workflow/schemas").mkdir(parents=True)
+    (tmp_path / SCHEMA).write_text((repo / SCHEMA).read_text())
+    write(tmp_path, "broken", "description: d\n  motivation: m\n")
+    write(tmp_path, "fast", GOOD)
+    found = studies.all_variants(baseline, tmp_path)
+    assert [c["space"]["sieve_speed_m_s"] for c in found] == [2.0]
+
+
+def test_a_comparison_of_a_stage_the_overlay_does_not_change_is_refused(tmp_path, baseline, repo):
+    write(tmp_path, "fast", GOOD + "stages: [preliminary, space]\n")
+    study = studies.load("fast", tmp_path)
+    variants = studies.variants(study, baseline, repo / SCHEMA)
+    only_space = lambda stage, config: stage == "space"  # noqa: E731
+    with pytest.raises(studies.StudyError, match="changes no preliminary case"):
+        studies.compared_stages(study, variants, only_space)
+    write(
+        tmp_path, "tubes", GOOD.replace("space: {sieve_speed_m_s: 2.0}", "tube: {sieves: [oval]}")
+    )
+    tubes = studies.load("tubes", tmp_path)
+    with pytest.raises(studies.StudyError, match="changes no case of preliminary or space"):
+        studies.compared_stages(
+            tubes, studies.variants(tubes, baseline, repo / SCHEMA), lambda s, c: False
+        )
 
 
 def test_a_study_overlay_is_validated_as_the_baseline(tmp_path, repo, baseline):
@@ -159,3 +224,27 @@ def test_the_workflow_runs_as_a_module_of_another(repo, tmp_path):
     assert (table.fidelity == "smoke").all()  # their config, not this workflow's
     with xr.open_dataset(tmp_path / targets[0]) as ds:
         assert (ds.restitution_measured > 0).all()
+
+
+@pytest.mark.workflow
+def test_a_broken_or_misnamed_study_file_stops_only_its_own_targets(workdir):
+    folder = workdir / studies.STUDY_DIR
+    (folder / "broken.yaml").write_text("description: d\n  motivation: m\n")
+    (folder / "fast.yml").write_text(GOOD)
+    (folder / "tubes_only.yaml").write_text(
+        GOOD.replace("space: {sieve_speed_m_s: 2.0}", "tube: {sieves: [oval]}")
+    )
+    said = [
+        "config/studies/broken.yaml line 2, column 13: not valid YAML",
+        "config/studies/fast.yml is not read",
+        "config/studies/tubes_only.yaml: its config changes no case of preliminary or space",
+    ]
+    for target in ("results/cubes/space.nc", "results/studies/tonnage/comparison.csv"):
+        proc = snakemake(workdir, "-n", target, "--config", "fidelity=smoke")
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        assert all(line in proc.stderr for line in said), proc.stderr[:2000]
+    for name in ("broken", "tubes_only", "nothere", "fast"):
+        proc = snakemake(workdir, "-n", f"results/studies/{name}/comparison.csv")
+        said = proc.stdout + proc.stderr
+        assert proc.returncode == 1 and "Traceback" not in said, said[-2000:]
+        assert f"No rule to produce results/studies/{name}/comparison.csv" in said

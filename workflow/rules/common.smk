@@ -3,6 +3,7 @@
 # (some wait on checkpoints: the calibration's rounds and its best pairs). A stage's rules file
 # uses only names from here and its own.
 import functools
+import sys
 import os
 
 from sievedem import studies
@@ -11,7 +12,7 @@ from sievedem.core.naming import canonical
 from sievedem.core.preset import preset
 from sievedem.geometry import iron_ore
 from sievedem.outputs import archive
-from sievedem.run.plan import HASH_LENGTH, Plan
+from sievedem.run.plan import HASH_LENGTH, Plan, same_cases
 from sievedem.stages import calibration, drop_test, preliminary, registry, space, tube
 
 PRESET = preset(config)
@@ -262,6 +263,8 @@ def case_tables(wildcards):
 
 STUDY_SCHEMA = in_workflow("workflow/schemas/config.schema.yaml")
 STUDY_FILES = {n: in_workflow(f"config/studies/{n}.yaml") for n in studies.names(ROOT)}
+for _line in studies.ignored(ROOT):
+    print(_line, file=sys.stderr)
 
 
 @functools.cache
@@ -277,16 +280,13 @@ def study_variants(name):
 @functools.cache
 def study_stages(name):
     """The stages the study names, or those whose cases it changes: each gets a study cube."""
-    study, variants = study_variants(name)
-    if study.kind == "computed":  # its module reads what it needs: no study cube
-        return []
-    if study.stages:
-        return list(study.stages)
-    return [
-        stage
-        for stage, cases in STAGE_CASES.items()
-        if any(set(cases(v.config)) != set(cases()) for v in variants)
-    ]
+    try:
+        return studies.compared_stages(
+            *study_variants(name),
+            lambda stage, cfg: not same_cases(registry.stage(stage), cfg, config, ANSWERS),
+        )
+    except studies.StudyError as error:
+        raise WorkflowError(str(error))
 
 
 def study_cube_inputs(name, stage):
@@ -385,3 +385,16 @@ def archived_study(name):
     """Whether the study's own files come from the archive named by from_archive (its module
     may read case files no archive keeps)."""
     return bool(FROM_ARCHIVE) and name in archive.study_names(FROM_ARCHIVE)
+
+
+def study_problems():
+    """The study files that cannot be used, by name: one line each (their targets then match
+    no rule, so that the other studies and the baseline run)."""
+    problems = {}
+    for name in STUDY_FILES:
+        try:
+            study_stages(name)
+            study_outputs(name)
+        except WorkflowError as error:
+            problems[name] = str(error)
+    return problems

@@ -57,6 +57,18 @@ def case_wildcards(stage: Stage, config: dict, wildcards: dict, root=".") -> dic
     return labels | {"case_hash": case_hash(stage, config, params, root)}
 
 
+def same_cases(stage: Stage, config: dict, baseline: dict, answers) -> bool:
+    """Whether `config` asks of `stage` the very cases `baseline` does: the same wildcards and
+    the same parameters, so the same folders (with the same geometry; cheaper than hashing)."""
+    if config["geometry"] != baseline["geometry"]:
+        return False
+    ours, theirs = stage.planned(config, answers), stage.planned(baseline, answers)
+    key = lambda planned: sorted(json.dumps(wc, sort_keys=True) for _, wc in planned)  # noqa: E731
+    if key(ours) != key(theirs):
+        return False
+    return all(case_params(stage, config, wc) == case_params(stage, baseline, wc) for _, wc in ours)
+
+
 class Plan:
     """The configs a run's cases may come from: the baseline's, then (loaded only when a case
     is not the baseline's) every study variant's."""

@@ -28,7 +28,10 @@ def stage(name: str) -> Stage:
         module = f"sievedem.stages.{module}"
     else:
         raise ValueError(f"no stage {name!r}: one of {', '.join(DECLARED)}, or module:ATTRIBUTE")
-    found = getattr(importlib.import_module(module), attribute, None)
+    try:
+        found = getattr(importlib.import_module(module), attribute, None)
+    except ImportError as error:
+        raise ValueError(f"no stage {name!r}: {error}") from None
     if not isinstance(found, Stage):
         raise ValueError(f"{name!r} is not a Stage declaration")
     return found

@@ -73,13 +73,56 @@ class Variant:
     config: dict = field(repr=False)
 
 
+NAME = re.compile(r"[a-z][a-z0-9_]*")  # a study's name: its file's stem, a folder, a module
+NAME_RULE = "a study is config/studies/<name>.yaml, <name> of a-z, 0-9 and _ from a letter"
+# keys an overlay may not set: a study runs at the run's fidelity, on the run's archive
+NOT_IN_OVERLAY = ("fidelity", "from_archive", "studies")
+FIELD_TYPES = {
+    "description": str,
+    "motivation": str,
+    "kind": str,
+    "config": dict,
+    "sweep": dict,
+    "stages": list,
+}
+
+
 def names(root=".") -> list[str]:
-    """Every study in `config/studies/`, by name."""
-    return sorted(p.stem for p in (Path(root) / STUDY_DIR).glob("*.yaml"))
+    """Every study in `config/studies/`, by name (files `ignored` names are not studies)."""
+    return sorted(p.stem for p in (Path(root) / STUDY_DIR).glob("*.yaml") if NAME.fullmatch(p.stem))
+
+
+def ignored(root=".") -> list[str]:
+    """One line per file in `config/studies/` that is not read as a study, and why."""
+    folder = Path(root) / STUDY_DIR
+    return [
+        f"study error: {STUDY_DIR}/{p.name} is not read: {NAME_RULE}"
+        for p in sorted(folder.iterdir() if folder.is_dir() else [])
+        if not (p.suffix == ".yaml" and NAME.fullmatch(p.stem))
+    ]
+
+
+def targeted(targets, known) -> tuple[list[str], list[str]]:
+    """The studies a run's target files need (results/studies/<name>/...), and one line per
+    target naming no study there is."""
+    found, problems = [], []
+    for target in targets:
+        parts = Path(str(target)).parts
+        if len(parts) > 2 and parts[:2] == ("results", "studies"):
+            if parts[2] in known:
+                found.append(parts[2])
+            else:
+                problems.append(
+                    f"study error: no study {parts[2]!r} (target {target}): the studies are "
+                    + ", ".join(known)
+                )
+    return sorted(set(found)), problems
 
 
 def load(name: str, root=".") -> Study:
     """The study `name` from its file; StudyError naming the file and the problem."""
+    if not NAME.fullmatch(name):
+        raise StudyError(f"study error: no study {name!r}: {NAME_RULE}")
     path = Path(root) / STUDY_DIR / f"{name}.yaml"
     if not path.is_file():
         known = ", ".join(names(root)) or "none"
@@ -91,6 +134,10 @@ def load_file(path, where: str | None = None) -> Study:
     """A study from its file (named by its stem), `where` the name errors give the file."""
     path = Path(path)
     name, where = path.stem, where or str(path)
+    if path.is_dir():
+        raise StudyError(f"study error: {where} is a folder: give a study file")
+    if path.suffix != ".yaml" or not NAME.fullmatch(name):
+        raise StudyError(f"study error: {where}: {NAME_RULE}")
     problem = file_problem(path)
     if problem:
         raise StudyError(problem.replace(str(path), where))
@@ -105,11 +152,10 @@ def load_file(path, where: str | None = None) -> Study:
                 + [f"{k} is missing: it is required" for k in missing]
             )
         )
+    problems = field_problems(data)
+    if problems:
+        raise StudyError(f"study error: {where}: " + "; ".join(problems))
     sweep = data.get("sweep") or {}
-    if sweep and (set(sweep) != {"key", "values"} or not sweep["values"]):
-        raise StudyError(
-            f"study error: {where}: sweep must be {{key: a.dotted.key, values: [...]}}"
-        )
     stages = tuple(data.get("stages") or ())
     unknown_stages = sorted(set(stages) - set(QUANTITIES))
     if unknown_stages:
@@ -137,6 +183,52 @@ def load_file(path, where: str | None = None) -> Study:
         sweep_values=tuple(sweep.get("values", ())),
         path=where,
     )
+
+
+def field_problems(data: dict) -> list[str]:
+    """What is wrong with a study file's fields (their types, the overlay's keys, the sweep)."""
+    wrong = [
+        f"{key} must be {FIELD_TYPES[key].__name__ if key != 'config' else 'a mapping'}, "
+        f"not {data[key]!r}"
+        for key in FIELD_TYPES
+        if key in data and data[key] is not None and not isinstance(data[key], FIELD_TYPES[key])
+    ]
+    if wrong:
+        return wrong
+    overlay, sweep = data.get("config") or {}, data.get("sweep") or {}
+    problems = [
+        f"config.{key}: a study cannot set it (a study runs at the run's fidelity, "
+        "--config fidelity=...)"
+        for key in NOT_IN_OVERLAY
+        if key in overlay
+    ]
+    if "sweep" in data and (
+        set(sweep) != {"key", "values"}
+        or not isinstance(sweep["key"], str)
+        or not isinstance(sweep["values"], list)
+        or not sweep["values"]
+    ):
+        return [*problems, "sweep must be {key: a.dotted.key, values: [...]}"]
+    values = sweep.get("values", [])
+    if any(isinstance(v, (list, dict)) for v in values):
+        problems.append(f"sweep.values {values}: each value must be one number or word")
+    elif len({json.dumps(v) for v in values}) != len(values):
+        problems.append(f"sweep.values {values}: each value must differ from the others")
+    dim = sweep["key"].rsplit(".", 1)[-1] if sweep else None
+    cube_dims = {d for stage in QUANTITIES for d in cube_dims_of(stage)}
+    if dim in cube_dims:
+        problems.append(
+            f"sweep.key {sweep['key']}: its last part {dim!r} is a dimension of the study's "
+            "cubes already (sweep a key of another name)"
+        )
+    return problems
+
+
+def cube_dims_of(stage: str) -> tuple[str, ...]:
+    """The dimensions of a compared stage's cube."""
+    from sievedem.stages import registry
+
+    return tuple(registry.stage(stage).cube.coords)
 
 
 def summary_head(study: Study, title: str = "") -> list[str]:
@@ -202,6 +294,12 @@ def variants(study: Study, baseline: dict, schema) -> list[Variant]:
                 raise StudyError(
                     f"study error: {study.path}: sweep key {study.sweep_key} is not a config key"
                 ) from None
+            before = key_value(base, study.sweep_key)
+            if isinstance(before, (list, dict)):
+                raise StudyError(
+                    f"study error: {study.path}: sweep key {study.sweep_key} holds "
+                    f"{json.dumps(before)}, not one number or word: a sweep sets one value"
+                )
         try:
             config = validate_config(config, schema)
         except ConfigError as exc:
@@ -213,10 +311,48 @@ def variants(study: Study, baseline: dict, schema) -> list[Variant]:
     return found
 
 
+def key_value(config: dict, dotted: str):
+    """The value at a dotted key (None where a part is missing)."""
+    node = config
+    for part in dotted.split("."):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node
+
+
 def all_variants(baseline: dict, root=".") -> list[dict]:
-    """The configs of every study in `config/studies/` (a `Plan`'s other configs)."""
+    """The configs of every usable study in `config/studies/` (a `Plan`'s other configs): a
+    broken study file is left out here, so that it stops only the targets that name it (its
+    own, which load it and say why)."""
     schema = Path(root) / "workflow/schemas/config.schema.yaml"
-    return [v.config for name in names(root) for v in variants(load(name, root), baseline, schema)]
+    found = []
+    for name in names(root):
+        try:
+            found += [v.config for v in variants(load(name, root), baseline, schema)]
+        except StudyError:
+            continue
+    return found
+
+
+def compared_stages(study: Study, variants: list[Variant], changed) -> list[str]:
+    """The stages a compare study compares (those it names, or those whose cases it changes);
+    `changed(stage, config)` says whether a config's cases of a stage differ from the
+    baseline's. StudyError if a named stage, or every stage, is one it does not change: the
+    comparison would set the baseline beside itself."""
+    if study.kind == "computed":  # its module reads what it needs: no study cube
+        return []
+    moved = [s for s in QUANTITIES if any(changed(s, v.config) for v in variants)]
+    same = [s for s in study.stages if s not in moved]
+    if same:
+        raise StudyError(
+            f"study error: {study.path}: its config changes no {', '.join(same)} case, so the "
+            "comparison would set the baseline beside itself (name the stages it changes)"
+        )
+    if not moved:
+        raise StudyError(
+            f"study error: {study.path}: its config changes no case of "
+            f"{' or '.join(QUANTITIES)}: nothing to compare"
+        )
+    return list(study.stages) or moved
 
 
 def attrs(study: Study) -> dict:

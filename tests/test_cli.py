@@ -1,0 +1,61 @@
+"""`sievedem` commands given what a user may type: one line and exit 1, never a traceback."""
+
+import pytest
+
+from sievedem import cli
+
+ARCHIVE = "published/sievedem-thesis-8f2b40e-20261222.tar.gz"
+
+
+@pytest.mark.parametrize(
+    "argv, why",
+    [
+        (["plan", "config/studies"], "config/studies is a folder: give a study file"),
+        (["plan", "config/studies/nothere.yaml"], "no such file"),
+        (["plan", "config/studies/x.yml"], "a study is config/studies/<name>.yaml"),
+        (["rerun", ARCHIVE, "nomodule:X/c"], "no stage 'nomodule:X': No module named"),
+        (["rerun", ARCHIVE, "drop_test/yellow_pellet", "--workdir", "."], "exists: give a new"),
+        (["show", "space/x", "--archive", ARCHIVE], "needs DIR"),
+    ],
+)
+def test_a_wrong_argument_is_one_line(repo, monkeypatch, capsys, argv, why):
+    monkeypatch.chdir(repo)
+    assert cli.main(argv) == 1
+    err = capsys.readouterr().err.strip()
+    assert why in err and len(err.splitlines()) == 1, err
+
+
+def test_plan_finds_its_workflow_from_the_study_file_or_says_where_it_looked(
+    repo, tmp_path, monkeypatch, capsys
+):
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["plan", str(repo / "config/studies/tonnage.yaml")]) == 0
+    assert "study tonnage" in capsys.readouterr().out
+    (tmp_path / "mine.yaml").write_text(
+        "description: d\nmotivation: m\nkind: compare\nconfig: {}\n"
+    )
+    assert cli.main(["plan", "mine.yaml"]) == 1
+    assert "no workflow (config/config.yaml and Snakefile) in" in capsys.readouterr().err
+
+
+def test_plan_names_a_family_the_cost_model_has_not_measured(repo, tmp_path, monkeypatch):
+    monkeypatch.chdir(repo)
+    study = tmp_path / "config/studies/lab_frame.yaml"
+    study.parent.mkdir(parents=True)
+    study.write_text(
+        "description: d\nmotivation: m\nkind: compare\nconfig:\n  preliminary: {frame: lab}\n"
+    )
+    text = cli.plan_study(str(study))
+    assert "nan" not in text.lower() and "unknown" in text
+    assert "not priced: 84 case(s) of family preliminary:flat:lab" in text
+
+
+def test_plan_refuses_a_study_that_changes_no_compared_case(repo, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(repo)
+    study = tmp_path / "config/studies/tubes_only.yaml"
+    study.parent.mkdir(parents=True)
+    study.write_text(
+        "description: d\nmotivation: m\nkind: compare\nconfig:\n  tube: {sieves: [oval]}\n"
+    )
+    assert cli.main(["plan", str(study)]) == 1
+    assert "changes no case of preliminary or space" in capsys.readouterr().err
