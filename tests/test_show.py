@@ -199,3 +199,10 @@ def test_a_label_a_study_shares_shows_the_baselines_folder_and_names_the_other(s
         assert f"the baseline's folder {baseline.name}" in said and study.name in said
     finally:
         shutil.rmtree(study)
+
+
+def test_show_refuses_a_case_table_that_is_not_as_its_run_wrote_it(tmp_path):
+    folder = case_folder(tmp_path)
+    (folder / "case.csv").write_text("particle_type,screened_count\nsteel_pellet,7\n")
+    with pytest.raises(show.ShowError, match="case space/c_h1: case.csv has no row_sha256"):
+        show.describe(folder)

@@ -25,7 +25,18 @@ SCHEMA = "workflow/schemas/config.schema.yaml"
 # what may differ between two runs of the same input: timing and the machine
 # timings, and the folder's name hash (over the template's text too: a template edit that
 # renders the same in.liggghts, compared by input_sha256, renames the folder, not the result)
-VOLATILE = {"wall_time_s", "cpu_time_s", "job_cpu_time_s", "steps_per_s", "fidelity", "case_hash"}
+# what a rerun need not reproduce: its timing, fidelity label, folder hash, the parser's version
+# (the counts say whether today's parser reads the run alike) and the table's own checksum
+VOLATILE = {
+    "wall_time_s",
+    "cpu_time_s",
+    "job_cpu_time_s",
+    "steps_per_s",
+    "fidelity",
+    "case_hash",
+    "parser_sha256",
+    "row_sha256",
+}
 
 
 def copy_workflow(dest: Path, repo: Path = REPO) -> Path:

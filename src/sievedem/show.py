@@ -112,6 +112,9 @@ def describe(folder: Path) -> str:
     except ValueError:
         table = folder / CASE_TABLE
     if table.is_file():
+        problem = case_problem(folder, table)
+        if problem:
+            raise ShowError(problem)
         with table.open() as handle:
             row = next(csv.DictReader(line for line in handle if not line.startswith("#")))
         lines += [f"  {key} = {value}" for key, value in row.items() if not value.startswith("[")]
@@ -127,6 +130,20 @@ def describe(folder: Path) -> str:
         lines.append(f"run it by hand: cd {folder} && liggghts -in {liggghts.INPUT_NAME}")
     lines.append(f"with ParaView output: sievedem show {folder} DIR")
     return "\n".join(lines)
+
+
+def case_problem(folder: Path, table: Path) -> str | None:
+    """Why a case folder's table cannot be shown as its run's (None if it can): it was edited,
+    or its script was (`run.cube.check_case`); a folder outside results/sims is not checked
+    against a stage."""
+    from sievedem.run.cube import CaseTableError, check_case
+    from sievedem.stages import registry
+
+    try:
+        check_case(registry.stage(folder.parent.name), table)
+    except ValueError as error:  # CaseTableError, or no stage of that name
+        return str(error) if isinstance(error, CaseTableError) else None
+    return None
 
 
 def out_problem(folder: Path, out: Path) -> str | None:

@@ -1,6 +1,7 @@
 """Each stage's case declared once (sievedem.run.stage)."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -111,3 +112,69 @@ def test_a_rig_is_a_stage_a_template_and_a_rules_file(tmp_path):
         assert ds.fall_mm.attrs["units"] == "mm"
         t = ds.fall_time_s.values
         np.testing.assert_allclose(ds.fall_mm.values, 1000 * 9.81 * t**2 / 2, rtol=1e-3)
+    # its parser changed (its module's text): both cases planned again, and the cube after them
+    changed = tmp_path / "changed"
+    changed.mkdir()
+    (changed / "toy_fall.py").write_text((toy / "toy_fall.py").read_text() + "# a new parser\n")
+    env["PYTHONPATH"] = os.pathsep.join([str(changed), os.environ.get("PYTHONPATH", "")])
+    proc = subprocess.run(
+        [SNAKEMAKE, "-n", "results/cubes/toy_fall.nc", "--config", "fidelity=smoke"],
+        cwd=wf,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, re.M))
+    assert jobs.get("toy_case") == "2" and jobs.get("toy_cube") == "1", proc.stdout[-3000:]
+
+
+@pytest.mark.liggghts
+def test_a_new_parser_rereads_a_kept_run_and_an_edited_table_is_refused(
+    repo, tmp_path, monkeypatch
+):
+    """A case table records its parser's version and seals its own text: a new parser re-reads
+    the kept run (LIGGGHTS not started); a cube refuses a table of another parser, or edited."""
+    import yaml
+
+    from conftest import run_space_case
+    from sievedem.geometry import plates
+    from sievedem.outputs import archive
+    from sievedem.run import cube, liggghts
+    from sievedem.stages import space
+
+    monkeypatch.chdir(repo)
+    cfg = yaml.safe_load((repo / "config/config.yaml").read_text())
+    mesh, _ = plates.build_sieve(plates.sieve_spec(cfg["geometry"], "space", "square", "flat"))
+    place = plates.sieve_placement(cfg["geometry"], "space")
+    mesh = plates.placed(mesh, np.asarray(place["rotation"]), place["offset_mm"])
+    row, _, _ = run_space_case(cfg, tmp_path, mesh, "square")
+    assert row["parser_sha256"] == stage.parser_version(space.STAGE)
+    folder = tmp_path / "case"
+    sealed = folder / "case.csv"
+    shutil.copy(tmp_path / "case.csv", sealed)
+    cube.check_case(space.STAGE, sealed)  # as the run wrote it
+
+    with monkeypatch.context() as m:  # a new parser: the kept run read again, no LIGGGHTS
+        m.setattr(stage, "parser_version", lambda _: "new-parser")
+        m.setattr(liggghts, "run_case", lambda *a, **k: pytest.fail("LIGGGHTS ran again"))
+        again, _, _ = run_space_case(cfg, tmp_path, mesh, "square")
+    assert again["parser_sha256"] == "new-parser"
+    for column in ("screened_count", "counted", "n_inserted", "wall_time_s", "input_sha256"):
+        assert again[column] == row[column], column
+    assert "re-parsed from its kept run" in (tmp_path / "log.txt").read_text()
+    shutil.copy(tmp_path / "case.csv", folder / "other.csv")
+    with pytest.raises(cube.CaseTableError, match="parsed by another version of the space"):
+        cube.check_case(space.STAGE, folder / "other.csv")
+
+    text = sealed.read_text()  # a hand edit, however consistent, is found
+    sealed.write_text(text.replace(f",{row['steps']},", f",{row['steps'] + 1},", 1))
+    with pytest.raises(cube.CaseTableError, match="not as its run wrote it"):
+        cube.check_case(space.STAGE, sealed)
+    kept = tmp_path / "results/sims/space/c_h1/case.csv"  # as an archive finds it
+    kept.parent.mkdir(parents=True)
+    shutil.copy(sealed, kept)
+    with pytest.raises(cube.CaseTableError, match="not as its run wrote it"):
+        archive.check_cases(["results/sims/space/c_h1/case.csv"], root=tmp_path)
+    # a stage whose parser reads what the folder does not keep runs again
+    assert stage.kept_run(tube.STAGE, folder, (folder / "in.liggghts").read_text()) is None

@@ -13,6 +13,7 @@ from sievedem.core.preset import preset
 from sievedem.geometry import iron_ore
 from sievedem.outputs import archive
 from sievedem.run.plan import HASH_LENGTH, Plan, same_cases
+from sievedem.run.stage import parser_version
 from sievedem.stages import calibration, drop_test, preliminary, registry, space, tube
 
 PRESET = preset(config)
@@ -90,7 +91,8 @@ def case_path(stage, wildcards, file=None, cfg=None):
 
 def case_params_of(stage):
     """A case rule's `case` param: the parameters of the case its folder's name hashes."""
-    return lambda wc: PLAN.params(stage, dict(wc))
+    version = {"_parser_sha256": parser_version(stage)}  # a new parser re-parses the case
+    return lambda wc: PLAN.params(stage, dict(wc)) | version
 
 
 def case_dir_of(stage):

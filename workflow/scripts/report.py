@@ -26,6 +26,7 @@ def make_archive():
 
     kept = ("results/", "config/studies/")
     files = [f for f in job.input if f.startswith(kept) and not f.startswith("results/geometry/")]
+    archive.check_cases(files)  # an edited case table is refused by name, never archived
     files += archive.case_companions(files) + archive.geometry_files()
     config = {k: v for k, v in job.config.items() if k not in ("from_archive", "studies")}
     archive.create(job.output[0], files, config)

@@ -80,13 +80,11 @@ def top_folder(path) -> str:
     return name[: -len(".tar.gz")] if name.endswith(".tar.gz") else Path(path).stem
 
 
-def case_companions(files, root=".") -> list[str]:
-    """Beside every case table (`results/sims/<stage>/<case>/<its table>`) the case's rendered
-    `in.liggghts` and its `log.liggghts`, where they exist: a case reruns by hand from the
-    archive alone (its meshes are remade by the geometry rules)."""
+def case_tables(files) -> list[tuple[str, str]]:
+    """The case tables among `files` (`results/sims/<stage>/<case>/<its table>`), as (stage,
+    path)."""
     from sievedem.stages import registry
 
-    root = Path(root)
     tables = {s.name: s.table for s in registry.stages()}
     found = []
     for f in map(str, files):
@@ -96,10 +94,31 @@ def case_companions(files, root=".") -> list[str]:
             and parts[:2] == ("results", "sims")
             and tables.get(parts[2]) == parts[4]
         ):
-            for name in ("in.liggghts", "log.liggghts"):
-                companion = str(Path(f).with_name(name))
-                if (root / companion).is_file():
-                    found.append(companion)
+            found.append((parts[2], f))
+    return found
+
+
+def check_cases(files, root=".") -> None:
+    """Every case table among `files` checked as a cube checks it (`run.cube.check_case`: its
+    checksum, parser, counts and script), before an archive keeps it."""
+    from sievedem.run.cube import check_case
+    from sievedem.stages import registry
+
+    for stage, path in case_tables(files):
+        check_case(registry.stage(stage), Path(root) / path)
+
+
+def case_companions(files, root=".") -> list[str]:
+    """Beside every case table (`results/sims/<stage>/<case>/<its table>`) the case's rendered
+    `in.liggghts` and its `log.liggghts`, where they exist: a case reruns by hand from the
+    archive alone (its meshes are remade by the geometry rules)."""
+    root = Path(root)
+    found = []
+    for _, f in case_tables(files):
+        for name in ("in.liggghts", "log.liggghts"):
+            companion = str(Path(f).with_name(name))
+            if (root / companion).is_file():
+                found.append(companion)
     return found
 
 

@@ -180,16 +180,27 @@ class CaseTableError(ValueError):
 
 
 def check_case(stage: Stage, table_path) -> None:
-    """A case table's row agrees with the stage's `checks` and its `script_sha256` with the
-    `in.liggghts` beside it (when the folder holds one: an archive's case tables do not)."""
+    """A case table is as its run wrote it (its checksum), was parsed by today's parser, agrees
+    with the stage's `checks`, and its `script_sha256` with the `in.liggghts` beside it (when the
+    folder holds one: an archive's case tables do not)."""
     import hashlib
     import math
 
     from sievedem.run.liggghts import INPUT_NAME
+    from sievedem.run.stage import parser_version, sealed_problem
 
     path = Path(table_path)
     case = f"{stage.name}/{path.parent.name}"
+    problem = sealed_problem(path)
+    if problem:
+        raise CaseTableError(f"case {case}: {problem}; rerun the case")
     row = pd.read_csv(path).iloc[0].to_dict()
+    if row.get("parser_sha256") != parser_version(stage):
+        raise CaseTableError(
+            f"case {case}: parsed by another version of the {stage.name} parser "
+            f"({row.get('parser_sha256')}, today's {parser_version(stage)}): a cube never mixes "
+            "two; rerun Snakemake, which re-parses it"
+        )
     script = path.with_name(INPUT_NAME)
     if "script_sha256" in row and script.is_file():
         if hashlib.sha256(script.read_bytes()).hexdigest() != row["script_sha256"]:

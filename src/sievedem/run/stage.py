@@ -8,6 +8,9 @@ imports it."""
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import inspect
 import json
 import string
 from collections.abc import Callable, Mapping
@@ -176,6 +179,21 @@ class Stage:
         return f"workflow/templates/{self.template}"
 
 
+RUN_RECORD = "run.json"  # beside a case's table: its LIGGGHTS run, so a new parser re-reads it
+ROW_SHA256 = "row_sha256"  # a case table's last column: the SHA-256 of the rest of its text
+
+
+def parser_version(stage: Stage) -> str:
+    """The version of the code that turns a stage's LIGGGHTS output into its case table: the
+    SHA-256 of its parser's module and of the dump readers (`sievedem.run.dumps`)."""
+    from sievedem.run import dumps
+
+    digest = hashlib.sha256()
+    for source in (inspect.getsourcefile(stage.parse), inspect.getsourcefile(dumps)):
+        digest.update(Path(source).read_bytes())
+    return digest.hexdigest()[:16]
+
+
 def template_params(params: dict) -> dict:
     """A case's params less the parser's own (keys starting with `_`)."""
     return {k: v for k, v in params.items() if not k.startswith("_")}
@@ -216,7 +234,11 @@ def run_case(
     script = liggghts.render(Path(template).read_text(), template_params(params), case)
     if params.get("_vtk_every_s"):
         script, _ = vtk.with_vtk(script, params["_vtk_every_s"])
-    result = liggghts.run_case(
+    result = kept_run(stage, case_dir, script)
+    if result is not None:
+        with open(log, "a") as note:
+            note.write(f"{case}: re-parsed from its kept run ({RUN_RECORD}), LIGGGHTS not rerun\n")
+    result = result or liggghts.run_case(
         case,
         case_dir,
         script,
@@ -229,6 +251,7 @@ def run_case(
         rayleigh_limit=RAYLEIGH_LIMIT,
         timeout_s=timeout_s,
     )
+    (case_dir / RUN_RECORD).write_text(json.dumps(dataclasses.asdict(result), indent=1))
     if params.get("_vtk_every_s"):
         vtk.write_series(case_dir / vtk.FOLDER, script)
     if planes is not None:
@@ -239,8 +262,27 @@ def run_case(
         for name in set(stage.outputs) - set(stage.kept):
             (case_dir / name).unlink(missing_ok=True)
     row = {**wildcards, **columns, **result.record(), "job_cpu_time_s": liggghts.job_cpu_s()}
+    row["parser_sha256"] = parser_version(stage)
     _write_rows(stage, case_dir, table, fidelity, row, side, wildcards)
     return row
+
+
+def kept_run(stage: Stage, case_dir: Path, script: str):
+    """The recorded LIGGGHTS run of `script` in `case_dir`, if the folder keeps everything the
+    parser reads (every output kept, the same script): a new parser then re-reads it and
+    LIGGGHTS is not run again. None otherwise (the case runs)."""
+    from sievedem.run.liggghts import INPUT_NAME, RunResult
+
+    record, kept = case_dir / RUN_RECORD, case_dir / INPUT_NAME
+    if set(stage.outputs) - set(stage.kept) or not (record.is_file() and kept.is_file()):
+        return None
+    if kept.read_text() != script or not all((case_dir / n).is_file() for n in stage.outputs):
+        return None
+    try:
+        result = RunResult(**json.loads(record.read_text()))
+    except (ValueError, TypeError):  # a record of another shape: run again
+        return None
+    return result if result.script_sha256 == hashlib.sha256(script.encode()).hexdigest() else None
 
 
 def _parsed(stage: Stage, parsed) -> tuple[dict, dict]:
@@ -262,6 +304,31 @@ def _write_rows(stage, case_dir: Path, table, fidelity, row, side, wildcards) ->
     for name in stage.side_tables:
         write_table(side[name].assign(**wildcards), case_dir / name, fidelity)
     write_table(pd.DataFrame([row]), table, fidelity)
+    seal(table)
+
+
+def seal(table) -> None:
+    """A case table with its own checksum as its last column (`ROW_SHA256`: of the text before
+    it), so that any later edit of its numbers is found (`sealed_problem`)."""
+    from sievedem.core.io import atomic_path
+
+    header, data = Path(table).read_text().splitlines()
+    digest = hashlib.sha256(f"{header}\n{data}\n".encode()).hexdigest()
+    with atomic_path(table) as tmp:
+        Path(tmp).write_text(f"{header},{ROW_SHA256}\n{data},{digest}\n")
+
+
+def sealed_problem(table) -> str | None:
+    """Why a case table is not as its run wrote it (None if it is): no checksum, or one that is
+    not its text's."""
+    lines = Path(table).read_text().splitlines()
+    if len(lines) != 2 or not lines[0].endswith(f",{ROW_SHA256}"):
+        return f"{Path(table).name} has no {ROW_SHA256} (written before tables were sealed)"
+    header = lines[0].removesuffix(f",{ROW_SHA256}")
+    data, _, digest = lines[1].rpartition(",")
+    if hashlib.sha256(f"{header}\n{data}\n".encode()).hexdigest() != digest:
+        return f"{Path(table).name} is not as its run wrote it ({ROW_SHA256} differs): edited?"
+    return None
 
 
 def job_case(job, stage: Stage) -> dict:
