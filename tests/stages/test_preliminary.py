@@ -501,6 +501,11 @@ def test_a_hand_edited_case_table_or_script_is_refused_by_name(
     check_case(preliminary.STAGE, table)  # as the run wrote it
     edited = pd.read_csv(table).assign(passed_count=row["passed_count"] + 39)
     edited.to_csv(table, index=False)
+    with pytest.raises(CaseTableError, match=f"case preliminary/{name}: case.csv is not as its"):
+        check_case(preliminary.STAGE, table)
+    # sealed again by hand (its checksum remade): the per-stroke counts still say otherwise
+    edited.drop(columns="row_sha256").to_csv(table, index=False, float_format="%.6g")
+    stage.seal(table)
     with pytest.raises(CaseTableError, match=f"case preliminary/{name}: passed_count = "):
         check_case(preliminary.STAGE, table)
     shutil.copy(tmp_path / f"{name}.csv", table)
