@@ -96,3 +96,5 @@ onstart:
     cases = [job for job in workflow.dag.needrun_jobs() if "case_dir" in job.rule.params.keys()]
     if cases and (problem := start_problem()):
         sys.exit(problem)
+    if cases and (problems := runtime_problems()):
+        sys.exit("\n".join(problems))

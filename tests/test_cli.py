@@ -59,3 +59,15 @@ def test_plan_refuses_a_study_that_changes_no_compared_case(repo, tmp_path, monk
     )
     assert cli.main(["plan", str(study)]) == 1
     assert "changes no case of preliminary or space" in capsys.readouterr().err
+
+
+def test_plan_says_which_limit_a_study_s_cases_would_pass(repo, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(repo)
+    study = tmp_path / "config/studies/long_runs.yaml"
+    study.parent.mkdir(parents=True)
+    study.write_text(
+        "description: d\nmotivation: m\nkind: compare\nconfig:\n"
+        "  preliminary: {simulated_time_s: 200.0}\n"
+    )
+    assert cli.main(["plan", str(study)]) == 1
+    assert "case_runtime_min.preliminary = 15 is not enough" in capsys.readouterr().out

@@ -455,3 +455,16 @@ def test_a_broken_config_file_or_liggghts_stops_the_run_in_one_line(workdir):
     assert proc.returncode == 1
     assert "does not answer as LIGGGHTS (exit 0): run ./setup.sh" in proc.stderr
     assert not (workdir / "results/sims").exists()  # no case was started
+
+
+@pytest.mark.parametrize(
+    "override, key",
+    [
+        ({"preliminary": {"particle_counts": [200, 600, 1800, 2000000]}}, "preliminary.particle"),
+        ({"space": {"particle_count": 100000}}, "space.particle_count = 100000"),
+    ],
+)
+def test_a_count_its_rig_cannot_hold_is_one_line_before_any_case(repo, override, key):
+    with pytest.raises(ConfigError) as err:
+        validate_config(merged(repo, override), repo / SCHEMA)
+    assert str(err.value).startswith(f"config error: {key}") and "packed at 0.64" in str(err.value)

@@ -44,8 +44,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "show":
             return _show(args)
         if args.command == "plan":
-            print(plan_study(args.study))
-            return 0
+            text = plan_study(args.study)
+            print(text)
+            return 1 if "\nconfig error: " in text else 0  # a case it would kill
         if args.command == "rerun":
             from sievedem import rerun
 
@@ -102,6 +103,7 @@ def plan_study(path: str, root: str = ".") -> str:
     variants = [v.config for v in found]
     added = cost.added(variants, baseline, table10, stages, root, computed)
     added["predicted_cpu_s"] = cost.price(added, pd.read_csv(root / "resources/cost_model.csv"))
+    too_long = cost.runtime_problems(added, baseline)
     table = cost.stage_table(added, None, cores=2)
     head = (
         f"study {study.name} ({len(variants)} variant(s), fidelity {baseline['fidelity']}): "
@@ -116,7 +118,7 @@ def plan_study(path: str, root: str = ".") -> str:
         for family, n in unseen.items()
     )
     text = table[columns].to_string(index=False, float_format="%.3f", na_rep="unknown")
-    return head + "\n" + text + note
+    return head + "\n" + text + note + "".join(f"\n{line}" for line in too_long)
 
 
 def workflow_root(study: Path, cwd: Path) -> Path:

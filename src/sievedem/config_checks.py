@@ -297,6 +297,51 @@ def fit_problems(config: dict) -> list[str]:
     return found
 
 
+RANDOM_CLOSE_PACKING = 0.64  # the densest a poured bed of spheres gets (Scott and Kilgour 1969)
+
+
+def capacity_problems(config: dict) -> list[str]:
+    """A rig holds its particles: the sieve box's top half the largest grid count of the
+    preliminary mix, the zero-g chamber (up to its counting plane) the space case's bodies, each
+    at most at random close packing (bodies as their enclosing spheres)."""
+    import math
+
+    from sievedem.core.preset import preset
+    from sievedem.stages import space
+
+    geo, scale, found = config["geometry"], preset(config)["particle_count_scale"], []
+    box = geo["sieve_box"]["size_mm"]
+    diameters = config["preliminary"]["particle_diameters_mm"]  # equal numbers of each size
+    sphere_mm3 = sum(math.pi / 6 * d**3 for d in diameters) / len(diameters)
+    room = RANDOM_CLOSE_PACKING * box[0] * box[1] * box[2] / 2
+    count = max(config["preliminary"]["particle_counts"]) * scale
+    if count * sphere_mm3 > room:
+        found.append(
+            _error(
+                "preliminary.particle_counts",
+                config["preliminary"]["particle_counts"],
+                f"{count:.0f} particles of the mix fill {count * sphere_mm3 / room:.3g} times the "
+                f"sieve box's top half packed at {RANDOM_CLOSE_PACKING} "
+                f"(geometry.sieve_box.size_mm {box}): at most {room / sphere_mm3:.0f}",
+            )
+        )
+    chamber = geo["zero_g_chamber"]
+    room = RANDOM_CLOSE_PACKING * chamber["cross_section_mm"] ** 2 * chamber["counting_plane_mm"]
+    body_mm3 = math.pi / 6 * max(space.largest_body_mm(config).values()) ** 3
+    count = config["space"]["particle_count"] * scale
+    if count * body_mm3 > room:
+        found.append(
+            _error(
+                "space.particle_count",
+                config["space"]["particle_count"],
+                f"{count:.0f} bodies fill {count * body_mm3 / room:.3g} times the zero-g "
+                f"chamber up to its counting plane, packed at {RANDOM_CLOSE_PACKING}: at most "
+                f"{room / body_mm3:.0f}",
+            )
+        )
+    return found
+
+
 def problems(config: dict) -> list[str]:
     """Every cross-key problem of a schema-valid config, one line each (a check that needs
     what an earlier one refused is skipped)."""
@@ -304,6 +349,6 @@ def problems(config: dict) -> list[str]:
     if not found:
         found += render_case_problems(config)
     found += [*cut_size_problems(config), *chamber_problems(config), *tube_rig_problems(config)]
-    found += [*timestep_problems(config), *fit_problems(config)]
+    found += [*timestep_problems(config), *(fit_problems(config) or capacity_problems(config))]
     found += insertion_window_problems(config)
     return found or space_timeline_problems(config)

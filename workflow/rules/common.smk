@@ -400,3 +400,16 @@ def study_problems():
         except WorkflowError as error:
             problems[name] = str(error)
     return problems
+
+
+def runtime_problems():
+    """The baseline's cases the cost model predicts beyond their case_runtime_min, one line per
+    stage (run in onstart: it reads pandas, which a dry run never imports)."""
+    import pandas as pd
+
+    from sievedem.outputs import cost
+
+    priced = cost.plan(config, TABLE10, ROOT)
+    model = pd.read_csv(in_workflow("resources/cost_model.csv"))
+    priced["predicted_cpu_s"] = cost.price(priced, model)
+    return cost.runtime_problems(priced, config)

@@ -282,6 +282,23 @@ def added(
     return found.drop_duplicates("case").reset_index(drop=True)
 
 
+def runtime_problems(priced: pd.DataFrame, config: dict) -> list[str]:
+    """One line per stage whose costliest priced case (`predicted_cpu_s`) the cost model puts
+    beyond its `case_runtime_min`, after which the case would be killed."""
+    limits, found = config["case_runtime_min"], []
+    for stage, rows in priced.groupby("stage", sort=False):
+        key = "tube" if stage == "calibration" else stage  # the calibration's are tube cases
+        minutes = rows.predicted_cpu_s / 60
+        if minutes.max() > limits[key]:
+            found.append(
+                f"config error: case_runtime_min.{key} = {limits[key]} is not enough: the cost "
+                f"model (resources/cost_model.csv) predicts {int((minutes > limits[key]).sum())} "
+                f"{stage} case(s) of up to {minutes.max():.3g} min; raise it, or ask for "
+                "smaller cases"
+            )
+    return found
+
+
 def outside_liggghts(measured: pd.DataFrame, cores: int = 2) -> float:
     """The share of the run's core time (first case start to last case end, times `cores`)
     in which no LIGGGHTS ran: job start-up, parsing, cubes, figures and idle cores."""
