@@ -429,6 +429,13 @@ def test_a_config_file_that_does_not_parse_is_named_with_its_line(tmp_path):
     assert file_problem(broken).startswith(f"config error: {broken} line 3, column 15: ")
     broken.write_text("preliminary:\n  friction: 0.5\n")
     assert file_problem(broken) is None
+    twice = "space:\n  particle_count: 100\n  sieve_speed_m_s: 1.0\n  particle_count: 5\n"
+    broken.write_text(twice)  # YAML itself keeps the later value without a word
+    assert file_problem(broken) == (
+        f"config error: {broken} line 4, column 3: not valid YAML "
+        "(key 'particle_count' given twice in one mapping)"
+    )
+    assert file_problem(tmp_path) == f"config error: {tmp_path} is a folder, not a config file"
 
 
 @pytest.mark.workflow

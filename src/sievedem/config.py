@@ -156,11 +156,28 @@ def validate_config(config: dict, schema_path: str | Path) -> dict:
     return config
 
 
+class _UniqueKeyLoader(_YAML_LOADER):
+    """A YAML loader that refuses a mapping with a key twice (YAML keeps the later, silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} given twice in one mapping", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
 def file_problem(path) -> str | None:
-    """One line naming a config file that does not parse, with the line and column of the
-    problem (Snakemake's own message names neither); None when it parses."""
+    """One line naming a config file that does not parse, or gives a key twice, with the line
+    and column of the problem (Snakemake's own message names neither); None when it parses."""
     try:
-        yaml.load(Path(path).read_text(), Loader=_YAML_LOADER)
+        if Path(path).is_dir():
+            return f"config error: {path} is a folder, not a config file"
+        yaml.load(Path(path).read_text(), Loader=_UniqueKeyLoader)
     except FileNotFoundError:
         return f"config error: {path}: no such file"
     except yaml.YAMLError as exc:
