@@ -90,11 +90,27 @@ rule all:
 
 
 onstart:
-    # before any job runs (never for -n): a run with LIGGGHTS cases checks LIGGGHTS starts
+    # before any job runs (never for -n): one live run per folder (sievedem/run/claim.py); a run
+    # with LIGGGHTS cases checks LIGGGHTS starts
+    from sievedem.run import claim
     from sievedem.run.liggghts import start_problem
 
+    if problem := claim.claim(".", os.getpid(), " ".join(sys.argv)):
+        sys.exit(problem)
     cases = [job for job in workflow.dag.needrun_jobs() if "case_dir" in job.rule.params.keys()]
     if cases and (problem := start_problem()):
         sys.exit(problem)
     if cases and (problems := runtime_problems()):
         sys.exit("\n".join(problems))
+
+
+onsuccess:
+    from sievedem.run import claim
+
+    claim.release(".", os.getpid())
+
+
+onerror:
+    from sievedem.run import claim
+
+    claim.release(".", os.getpid())

@@ -1,5 +1,6 @@
 """A run killed in the middle of a LIGGGHTS job loses no finished case and completes on rerun."""
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -43,9 +44,20 @@ def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
     else:
         proc.kill()
         pytest.fail("no preliminary case finished in time")
+    # a second run, after an --unlock while the first lives, is refused: it names the first
+    assert snakemake(wf, "--unlock", *target).returncode == 0
+    second = snakemake(wf, "-j1", *target)
+    assert second.returncode == 1
+    assert f"another Snakemake run is alive in this folder (pid {proc.pid}" in second.stderr
     killed = time.time_ns()
-    os.killpg(proc.pid, signal.SIGKILL)  # Snakemake, its jobs and their LIGGGHTS runs
+    os.kill(proc.pid, signal.SIGKILL)  # Snakemake alone: its case jobs stop their LIGGGHTS
     proc.wait()
+    deadline = time.time() + 15
+    while liggghts_running(proc.pid) and time.time() < deadline:
+        time.sleep(0.2)
+    assert not liggghts_running(proc.pid), "an orphaned LIGGGHTS run kept going"
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGKILL)  # whatever else of the session is left
     # finished: written well before the kill (Snakemake had time to record them as done)
     finished = {
         p: p.stat().st_mtime_ns

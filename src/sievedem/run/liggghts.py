@@ -208,34 +208,40 @@ def _scratch(case: str, case_dir: Path, script: str, files: Mapping[str, str | P
 
 def launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, float, float]:
     """Run LIGGGHTS in `work`: its output (also written to `stdout_log`), wall and CPU seconds;
-    a run that cannot start, times out, is killed or exits non-zero is an error."""
+    a run that cannot start, times out, is killed or exits non-zero is an error. A case job of
+    a Snakemake run that dies (kill -9) stops its LIGGGHTS within a second: no orphan goes on
+    writing into the case folder."""
     cmd = [executable, "-in", INPUT_NAME, "-log", LOG_NAME]
     if shutil.which("stdbuf"):  # line-buffer: some fatal errors reach stdout only
         cmd = ["stdbuf", "-oL", "-eL", *cmd]
     start, cpu_start = time.perf_counter(), children_cpu_s()
+    owner = snakemake_parent()
     try:
         # errors="replace": this build prints stray non-UTF-8 bytes after some errors
         with tempfile.TemporaryDirectory(prefix="sievedem-mpi-") as session:
-            proc = subprocess.run(
+            proc = subprocess.Popen(
                 cmd,
                 cwd=work,
-                capture_output=True,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
                 text=True,
                 errors="replace",
                 env=_serial_env(session),
-                timeout=timeout_s,
             )
+            stdout, stderr, ended = _wait(proc, start, timeout_s, owner)
     except FileNotFoundError as exc:
         raise LiggghtsError(f"case {case}: cannot start LIGGGHTS ({exc}); run ./setup.sh") from exc
-    except subprocess.TimeoutExpired as exc:
-        _write_log(stdout_log, exc.stdout, exc.stderr)
+    if ended:
+        _write_log(stdout_log, stdout, stderr)
         raise LiggghtsError(
             f"case {case}: LIGGGHTS killed after {timeout_s:.0f} s, its time limit (the rule's "
             "expected runtime with headroom: case_runtime_min in the config, or the profile's "
             "resources)"
-        ) from exc
+            if ended == "timeout"
+            else f"case {case}: LIGGGHTS stopped: its Snakemake run (pid {owner}) ended"
+        )
     wall, cpu = time.perf_counter() - start, children_cpu_s() - cpu_start
-    stdout = _write_log(stdout_log, proc.stdout, proc.stderr)
+    stdout = _write_log(stdout_log, stdout, stderr)
     if proc.returncode < 0:
         raise LiggghtsError(
             f"case {case}: LIGGGHTS killed by signal {-proc.returncode} after {wall:.0f} s"
@@ -245,6 +251,34 @@ def launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, fl
             f"case {case}: LIGGGHTS exited with status {proc.returncode}: {_error_line(stdout)}"
         )
     return stdout, wall, cpu
+
+
+POLL_S = 1.0  # how often a running case looks at its time limit and its Snakemake run
+
+
+def _wait(proc, start: float, timeout_s, owner) -> tuple[str, str, str | None]:
+    """`proc`'s output once it ends, and why it was stopped: None (it ended), "timeout", or
+    "orphaned" (the Snakemake run `owner` ended)."""
+    while True:
+        try:
+            stdout, stderr = proc.communicate(timeout=POLL_S)
+            return stdout, stderr, None
+        except subprocess.TimeoutExpired:
+            late = timeout_s is not None and time.perf_counter() - start > timeout_s
+            orphaned = owner is not None and os.getppid() != owner
+            if late or orphaned:
+                proc.kill()
+                stdout, stderr = proc.communicate()
+                return stdout, stderr, "timeout" if late else "orphaned"
+
+
+def snakemake_parent() -> int | None:
+    """The Snakemake process this one is a job of (its parent), or None (run by hand)."""
+    try:
+        cmdline = Path(f"/proc/{os.getppid()}/cmdline").read_bytes()
+    except OSError:
+        return None
+    return os.getppid() if b"snakemake" in cmdline else None
 
 
 def _count_bodies(case, stdout, rows, expected_bodies, spheres_per_body, max_lost):
