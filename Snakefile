@@ -50,6 +50,11 @@ STUDY_PROBLEMS = study_problems() if workflow.is_main_process else {}
 for _line in STUDY_PROBLEMS.values():
     print(_line, file=sys.stderr)
 USABLE_STUDIES = [n for n in STUDY_FILES if n not in STUDY_PROBLEMS]
+if config.get("studies"):  # --config studies=a,b: each one a study there is
+    try:
+        study_selected()
+    except WorkflowError as error:
+        sys.exit(str(error))
 
 
 # every case folder's input hash (sievedem.run.plan)

@@ -248,3 +248,7 @@ def test_a_broken_or_misnamed_study_file_stops_only_its_own_targets(workdir):
         said = proc.stdout + proc.stderr
         assert proc.returncode == 1 and "Traceback" not in said, said[-2000:]
         assert f"No rule to produce results/studies/{name}/comparison.csv" in said
+    proc = snakemake(workdir, "-n", "studies", "--config", "studies=..")
+    assert proc.returncode == 1 and proc.stderr.strip().splitlines()[-1].startswith(
+        "no study ..: the studies are"
+    ), proc.stderr[-2000:]
