@@ -434,9 +434,11 @@ def test_cube_dims_units_and_provenance(repo, config, tmp_path):
             }
         )
     paths = []
-    for i, row in enumerate(rows):
+    for i, row in enumerate(rows):  # as a run writes them: its parser's version, sealed
         paths.append(tmp_path / f"{i}.csv")
+        row["parser_sha256"] = stage.parser_version(preliminary.STAGE)
         pd.DataFrame([row]).to_csv(paths[-1], index=False)
+        stage.seal(paths[-1])
     from sievedem.run import cube
 
     inputs = {
