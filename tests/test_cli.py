@@ -71,3 +71,26 @@ def test_plan_says_which_limit_a_study_s_cases_would_pass(repo, tmp_path, monkey
     )
     assert cli.main(["plan", str(study)]) == 1
     assert "case_runtime_min.preliminary = 15 is not enough" in capsys.readouterr().out
+
+
+def test_version_names_the_package_and_its_code(capsys):
+    with pytest.raises(SystemExit) as done:
+        cli.main(["--version"])
+    assert done.value.code == 0
+    assert capsys.readouterr().out.startswith("sievedem 0.1.0 (code: ")
+
+
+def test_plan_at_another_fidelity_counts_what_results_holds(tmp_path):
+    from conftest import copy_workflow
+    from sievedem.stages import space
+
+    wf = copy_workflow(tmp_path / "wf")
+    study = str(wf / "config/studies/tonnage.yaml")
+    text = cli.plan_study(study, fidelity="demo")
+    assert text.startswith("study tonnage (4 variant(s), fidelity demo): 12 case(s)")
+    assert "0 of them already in results/; the 12 to run" in text
+    planned = cli.study_cases(study, fidelity="demo")
+    folder = wf / "results/sims/space" / planned.case.iloc[0]
+    folder.mkdir(parents=True)
+    (folder / space.STAGE.table).write_text("a\n1\n")
+    assert "1 of them already in results/; the 11 to run" in cli.plan_study(study, fidelity="demo")

@@ -175,10 +175,6 @@ BAD_CONFIGS = [
         ["preliminary.insertion_window_s = 0.5", "must end before the run's"],
     ),
     (
-        {"fidelity": "demo", "presets": {"demo": {"stroke_angles_deg": [0, 40]}}},
-        ["presets.demo.stroke_angles_deg = [0, 40]", "[40] not in preliminary.stroke_angles_deg"],
-    ),
-    (
         {"irregular_probability": {"seed": 1}},
         ["unknown key irregular_probability", "passing_monte_carlo"],
     ),
@@ -266,6 +262,14 @@ def test_a_preset_narrows_the_preliminary_grid_to_its_stroke_angles(repo):
     thesis = merged(repo, {})
     validate_config(thesis, repo / SCHEMA)
     assert thesis["preliminary"]["stroke_angles_deg"] == [0, 15, 30, 45, 60, 75, 90]
+
+
+def test_a_preset_narrows_a_studys_own_grid_to_its_nearest_angles(repo):
+    grid = [30, 35, 40, 45, 50, 55, 60]  # dip_30_60's; the demo preset's angles 0, 45, 90
+    dip = merged(repo, {"fidelity": "demo", "preliminary": {"stroke_angles_deg": grid}})
+    assert validate_config(dip, repo / SCHEMA)["preliminary"]["stroke_angles_deg"] == [30, 45, 60]
+    odd = merged(repo, {"fidelity": "demo", "presets": {"demo": {"stroke_angles_deg": [0, 40]}}})
+    assert validate_config(odd, repo / SCHEMA)["preliminary"]["stroke_angles_deg"] == [0, 45]
 
 
 def test_a_key_left_out_takes_its_schema_default(repo):

@@ -11,24 +11,34 @@ from sievedem.outputs import archive
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="sievedem", description="sievedem result archives")
+    parser = argparse.ArgumentParser(
+        prog="sievedem",
+        description="The sievedem study's commands: plan a study, show or rerun a case, check "
+        "or compare result archives (the study itself runs with snakemake; see README.md)",
+    )
+    parser.add_argument("--version", action="version", version=version())
     sub = parser.add_subparsers(dest="command", required=True)
     arch = sub.add_parser("archive", help="check or compare result archives")
     actions = arch.add_subparsers(dest="action", required=True)
     verify = actions.add_parser("verify", help="check every checksum and that every cube opens")
-    verify.add_argument("path")
-    compare = actions.add_parser("diff", help="compare two archives' cubes variable by variable")
-    compare.add_argument("a")
-    compare.add_argument("b")
+    verify.add_argument("path", help="an archive, results/archive/<name>.tar.gz")
+    compare = actions.add_parser(
+        "diff", help="compare two archives: config, cubes value by value, tables, case inputs"
+    )
+    compare.add_argument("a", help="an archive")
+    compare.add_argument("b", help="the archive to compare it with")
     again = sub.add_parser(
         "rerun", help="rerun one archived case with today's code; compare its counts"
     )
-    again.add_argument("archive")
+    again.add_argument("archive", help="an archive, e.g. published/sievedem-thesis-*.tar.gz")
     again.add_argument("case", help="STAGE/CASE, e.g. preliminary/square_flat_n200_a45_r0")
     again.add_argument("--workdir", help="run in this folder, kept (default: a temporary one)")
     again.add_argument("--keep", action="store_true", help="keep the temporary folder")
     priced = sub.add_parser("plan", help="the cases a study adds and their predicted cost")
     priced.add_argument("study", help="a study file, config/studies/<name>.yaml")
+    priced.add_argument(
+        "--fidelity", help="at this fidelity (thesis, demo, smoke; default: the config's)"
+    )
     shown = sub.add_parser("show", help="one case folder: its numbers, how to run it by hand")
     shown.add_argument(
         "case", help="a case folder, or STAGE/LABEL, e.g. space/iron_ore_square_e0.2_mu0.7_r0"
@@ -44,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "show":
             return _show(args)
         if args.command == "plan":
-            text = plan_study(args.study)
+            text = plan_study(args.study, fidelity=args.fidelity)
             print(text)
             return 1 if "\nconfig error: " in text else 0  # a case it would kill
         if args.command == "rerun":
@@ -57,6 +67,14 @@ def main(argv: list[str] | None = None) -> int:
     except (archive.ArchiveError, ValueError, RuntimeError) as error:
         print(error, file=sys.stderr)
         return 1
+
+
+def version() -> str:
+    """The package's version and the checkout its code comes from."""
+    from sievedem import __version__
+    from sievedem.core.provenance import git_state
+
+    return f"sievedem {__version__} (code: {git_state()})"
 
 
 def _show(args) -> int:
@@ -74,9 +92,41 @@ def _show(args) -> int:
     return 0
 
 
-def plan_study(path: str, root: str = ".") -> str:
+def plan_study(path: str, root: str = ".", fidelity: str | None = None) -> str:
     """What `sievedem plan STUDY` prints: the cases the study adds to the baseline (the
-    workflow in `root`), per stage, with their predicted CPU-h and wall minutes at -j2."""
+    workflow in `root`, at `fidelity` or the config's), per stage, with their predicted CPU-h
+    and wall minutes at -j2; those results/ already holds are counted apart, not priced."""
+    from sievedem.outputs import cost
+
+    study, added, baseline = _study_plan(path, root, fidelity)
+    kept_count = int(added.held.sum())
+    added = added[~added.held]
+    too_long = cost.runtime_problems(added, baseline)
+    table = cost.stage_table(added, None, cores=2)
+    head = (
+        f"study {study.name} ({len(study.sweep_values) or 1} variant(s), fidelity "
+        f"{baseline['fidelity']}): {len(added) + kept_count} case(s) not in the baseline, "
+        f"{kept_count} of them already in results/; the {len(added)} to run predicted by the "
+        "cost model (resources/cost_model.csv) at -j2"
+    )
+    columns = ["stage", "jobs", "predicted_cpu_h", "predicted_wall_min"]
+    unseen = added[added.predicted_cpu_s.isna()].family.value_counts()
+    note = "".join(
+        f"\nnot priced: {n} case(s) of family {family}, which resources/cost_model.csv has not "
+        "measured (it is refitted from measured runs)"
+        for family, n in unseen.items()
+    )
+    text = table[columns].to_string(index=False, float_format="%.3f", na_rep="unknown")
+    return head + "\n" + text + note + "".join(f"\n{line}" for line in too_long)
+
+
+def study_cases(path: str, root: str = ".", fidelity: str | None = None):
+    """The cases a study adds to the baseline: stage, family, steps, bodies, case (its
+    folder), predicted_cpu_s and held (its table already in results/)."""
+    return _study_plan(path, root, fidelity)[1]
+
+
+def _study_plan(path: str, root: str, fidelity: str | None):
     import pandas as pd
     import yaml
 
@@ -89,7 +139,8 @@ def plan_study(path: str, root: str = ".") -> str:
 
     root = workflow_root(Path(path), Path(root))
     schema = root / "workflow/schemas/config.schema.yaml"
-    baseline = validate_config(yaml.safe_load((root / "config/config.yaml").read_text()), schema)
+    baseline = yaml.safe_load((root / "config/config.yaml").read_text())
+    baseline = validate_config({**baseline, **({"fidelity": fidelity} if fidelity else {})}, schema)
     study = studies.load_file(path)
     table10 = thesis.table10_parameters(root / "resources/thesis/table10_best_parameters.csv")
     found = studies.variants(study, baseline, schema)
@@ -100,25 +151,10 @@ def plan_study(path: str, root: str = ".") -> str:
         lambda st, cfg: not same_cases(registry.stage(st), cfg, baseline, answers),
     )
     computed = study.module if study.kind == "computed" else None
-    variants = [v.config for v in found]
-    added = cost.added(variants, baseline, table10, stages, root, computed)
+    added = cost.added([v.config for v in found], baseline, table10, stages, root, computed)
     added["predicted_cpu_s"] = cost.price(added, pd.read_csv(root / "resources/cost_model.csv"))
-    too_long = cost.runtime_problems(added, baseline)
-    table = cost.stage_table(added, None, cores=2)
-    head = (
-        f"study {study.name} ({len(variants)} variant(s), fidelity {baseline['fidelity']}): "
-        f"{len(added)} case(s) not in the baseline, predicted by the cost model "
-        "(resources/cost_model.csv) at -j2"
-    )
-    columns = ["stage", "jobs", "predicted_cpu_h", "predicted_wall_min"]
-    unseen = added[added.predicted_cpu_s.isna()].family.value_counts()
-    note = "".join(
-        f"\nnot priced: {n} case(s) of family {family}, which resources/cost_model.csv has not "
-        "measured (it is refitted from measured runs)"
-        for family, n in unseen.items()
-    )
-    text = table[columns].to_string(index=False, float_format="%.3f", na_rep="unknown")
-    return head + "\n" + text + note + "".join(f"\n{line}" for line in too_long)
+    added["held"] = cost.held(added, root) if len(added) else pd.Series([], dtype=bool)
+    return study, added, baseline
 
 
 def workflow_root(study: Path, cwd: Path) -> Path:

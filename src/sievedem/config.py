@@ -113,19 +113,15 @@ def _whole_number_floats(config: dict, validator) -> None:
 
 def _preset_grid(config: dict) -> list[str]:
     """Narrow the preliminary grid, in place, to the preset's `stroke_angles_deg` (cost only:
-    fewer cases, each one the thesis's); a problem if any is not in the grid."""
+    fewer cases, each one the grid's): each preset angle picks the grid's nearest, so that a
+    study's own grid (e.g. 30-60 deg) is narrowed alike (to 30, 45 and 60 at demo), never
+    refused."""
     angles = preset(config).get("stroke_angles_deg")
     if angles is None:
         return []
     grid = config["preliminary"]["stroke_angles_deg"]
-    outside = [a for a in angles if a not in grid]
-    if outside:
-        key = f"presets.{config['fidelity']}.stroke_angles_deg"
-        return [
-            f"config error: {key} = {json.dumps(angles)} is not allowed: "
-            f"{json.dumps(outside)} not in preliminary.stroke_angles_deg {json.dumps(grid)}"
-        ]
-    config["preliminary"]["stroke_angles_deg"] = [a for a in grid if a in angles]
+    picked = {min(grid, key=lambda g: (abs(g - a), g)) for a in angles}
+    config["preliminary"]["stroke_angles_deg"] = [g for g in grid if g in picked]
     return []
 
 

@@ -282,6 +282,17 @@ def added(
     return found.drop_duplicates("case").reset_index(drop=True)
 
 
+def held(planned: pd.DataFrame, root=".") -> pd.Series:
+    """Which planned cases `root`'s results/ already holds (their case table is there)."""
+    from sievedem.stages import registry
+
+    def table(row) -> Path:
+        stage = registry.stage("tube" if row.stage == "calibration" else row.stage)
+        return Path(root) / "results/sims" / stage.name / row.case / stage.table
+
+    return planned.apply(lambda row: table(row).is_file(), axis=1).astype(bool)
+
+
 def runtime_problems(priced: pd.DataFrame, config: dict) -> list[str]:
     """One line per stage whose costliest priced case (`predicted_cpu_s`) the cost model puts
     beyond its `case_runtime_min`, after which the case would be killed."""
