@@ -127,12 +127,17 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
             shutil.rmtree(scratch, ignore_errors=True)
     where = work if keep or workdir else f"{work} (removed; --keep keeps it)"
     identical, report = compare(old, new, stage_case, where)
-    if left_out:
-        unknown = ", ".join(left_out)
-        report = (
-            f"the archive's config keys today's schema does not know, left out: {unknown}\n{report}"
-        )
-    return identical, report
+    return identical, left_out_note(left_out) + report
+
+
+def left_out_note(keys: list[str]) -> str:
+    """The line a rerun's report opens with when it left out archive config keys."""
+    known = ", ".join(keys)
+    return (
+        f"the archive's config keys today's schema does not know, left out: {known}\n"
+        if keys
+        else ""
+    )
 
 
 def write_archived_studies(work: Path, members: dict) -> None:

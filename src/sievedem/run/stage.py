@@ -225,15 +225,36 @@ def run_case(
     params["_vtk_every_s"] the case folder gets ParaView output (`sievedem.run.vtk`). `planes`: the
     rig's judging positions (JSON, from the geometry stage), given to the parser as
     params["_planes"]."""
-    from sievedem.core.theory import RAYLEIGH_LIMIT
     from sievedem.run import liggghts, vtk
 
-    checked = not params.get("_allow_invalid", False)
     case_dir = Path(case_dir)
     case = f"{stage.name}/{case_dir.name}"
     script = liggghts.render(Path(template).read_text(), template_params(params), case)
     if params.get("_vtk_every_s"):
         script, _ = vtk.with_vtk(script, params["_vtk_every_s"])
+    result = _run(stage, case, case_dir, script, params, files, log, timeout_s)
+    if params.get("_vtk_every_s"):
+        vtk.write_series(case_dir / vtk.FOLDER, script)
+    if planes is not None:
+        params = {**params, "_planes": json.loads(Path(planes).read_text())}
+    try:
+        columns, side = _parsed(stage, stage.parse(case, case_dir, params, result))
+    finally:
+        for name in set(stage.outputs) - set(stage.kept):
+            (case_dir / name).unlink(missing_ok=True)
+    row = {**wildcards, **columns, **result.record(), "job_cpu_time_s": liggghts.job_cpu_s()}
+    row["parser_sha256"] = parser_version(stage)
+    _write_rows(stage, case_dir, table, fidelity, row, side, wildcards)
+    return row
+
+
+def _run(stage, case, case_dir: Path, script, params, files, log, timeout_s):
+    """The case's LIGGGHTS run (`liggghts.run_case`, every check), or its kept one re-read
+    (`kept_run`); recorded beside its table (`RUN_RECORD`)."""
+    from sievedem.core.theory import RAYLEIGH_LIMIT
+    from sievedem.run import liggghts
+
+    checked = not params.get("_allow_invalid", False)
     result = kept_run(stage, case_dir, script)
     if result is not None:
         with open(log, "a") as note:
@@ -252,19 +273,7 @@ def run_case(
         timeout_s=timeout_s,
     )
     (case_dir / RUN_RECORD).write_text(json.dumps(dataclasses.asdict(result), indent=1))
-    if params.get("_vtk_every_s"):
-        vtk.write_series(case_dir / vtk.FOLDER, script)
-    if planes is not None:
-        params = {**params, "_planes": json.loads(Path(planes).read_text())}
-    try:
-        columns, side = _parsed(stage, stage.parse(case, case_dir, params, result))
-    finally:
-        for name in set(stage.outputs) - set(stage.kept):
-            (case_dir / name).unlink(missing_ok=True)
-    row = {**wildcards, **columns, **result.record(), "job_cpu_time_s": liggghts.job_cpu_s()}
-    row["parser_sha256"] = parser_version(stage)
-    _write_rows(stage, case_dir, table, fidelity, row, side, wildcards)
-    return row
+    return result
 
 
 def kept_run(stage: Stage, case_dir: Path, script: str):
