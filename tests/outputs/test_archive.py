@@ -306,6 +306,16 @@ def test_an_archive_too_large_unpacked_is_refused_before_it_is_read(tmp_path, mo
         archive.verify(path)
 
 
+def test_diff_of_cubes_of_other_shapes_compares_the_cells_both_hold(tmp_path):
+    a = make(tmp_path, "a", [10.0, 20.0])
+    b = make(tmp_path, "b", [10.0, 21.0, 30.0], angles=(0.0, 45.0, 90.0))
+    lines = archive.diff(a, b)
+    assert (
+        "results/cubes/x.nc passed_pct: shape {'stroke_angle_deg': 2} vs {'stroke_angle_deg': 3}; "
+        "on the 2 cells in both: 1 of 2 values differ, max |difference| 1 percent"
+    ) in lines
+
+
 def test_diff_finds_an_archive_that_differs_in_a_table_only(tmp_path):
     a = make(tmp_path, "a", [10.0, 20.0])
     b = make(tmp_path, "b", [10.0, 20.0], table="a,b\n1,2.5\n")

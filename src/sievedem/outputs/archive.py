@@ -441,23 +441,41 @@ def _differing_keys(x, y, prefix: str = "") -> list[str]:
 
 
 def _compare(cube: str, kind: str, name: str, da, db, a, b) -> str | None:
-    """One line if variable (or coordinate) `name` differs between two datasets."""
-    import numpy as np
+    """One line if variable (or coordinate) `name` differs between two datasets; where their
+    shapes differ, how it differs on the cells both hold."""
+    import xarray as xr
 
     label = f"{cube} {kind + ' ' if kind else ''}{name}"
     if name not in da.variables or name not in db.variables:
         return f"{label}: only in {a if name in da.variables else b}"
     x, y = da[name], db[name]
     if x.dims != y.dims or x.shape != y.shape:
-        return f"{label}: shape {dict(x.sizes)} vs {dict(y.sizes)}"
+        shapes = f"{label}: shape {dict(x.sizes)} vs {dict(y.sizes)}"
+        if x.dims != y.dims or kind:
+            return shapes
+        x, y = xr.align(x, y, join="inner")
+        if x.size == 0:
+            return f"{shapes}, no cell in both"
+        found = _value_line(x, y)
+        return f"{shapes}; on the {x.size} cells in both: {found or 'the same values'}"
+    found = _value_line(x, y)
+    return f"{label}: {found}" if found else None
+
+
+def _value_line(x, y) -> str | None:
+    """How two same-shaped arrays differ (None if they do not)."""
+    import numpy as np
+
     xv, yv = x.values, y.values
     if np.issubdtype(xv.dtype, np.number) and np.issubdtype(yv.dtype, np.number):
         same = np.isclose(xv, yv, rtol=0, atol=0, equal_nan=True)
         if same.all():
             return None
         delta = np.abs(xv.astype(float) - yv.astype(float))
+        units = x.attrs.get("units", "")
+        units = "" if units in ("", "1") else f" {units}"  # a count's "1" says nothing
         return (
-            f"{label}: {int((~same).sum())} of {same.size} values differ, max |difference| "
-            f"{np.nanmax(delta):.6g} {x.attrs.get('units', '')}".rstrip()
+            f"{int((~same).sum())} of {same.size} values differ, max |difference| "
+            f"{np.nanmax(delta):.6g}{units}"
         )
-    return None if np.array_equal(xv, yv) else f"{label}: values differ"
+    return None if np.array_equal(xv, yv) else "values differ"
