@@ -87,10 +87,10 @@ def test_plan_at_another_fidelity_counts_what_results_holds(tmp_path):
     wf = copy_workflow(tmp_path / "wf")
     study = str(wf / "config/studies/tonnage.yaml")
     text = cli.plan_study(study, fidelity="demo")
-    assert text.startswith("study tonnage (4 variant(s), fidelity demo): 12 case(s)")
-    assert "0 of them already in results/; the 12 to run" in text
+    assert text.startswith("study tonnage (4 variant(s), fidelity demo): 16 case(s)")
+    assert "0 of them already in results/; the 16 to run" in text  # its own seeds, all new
     planned = cli.study_cases(study, fidelity="demo")
     folder = wf / "results/sims/space" / planned.case.iloc[0]
     folder.mkdir(parents=True)
     (folder / space.STAGE.table).write_text("a\n1\n")
-    assert "1 of them already in results/; the 11 to run" in cli.plan_study(study, fidelity="demo")
+    assert "1 of them already in results/; the 15 to run" in cli.plan_study(study, fidelity="demo")

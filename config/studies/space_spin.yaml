@@ -13,3 +13,9 @@ config:
     insertion_spin_rad_s: [0.0, 200.0, 0.0]
   presets:
     thesis: {replicates: 3}
+unchanged:
+  cells: [{particle_type: iron_ore}]
+  why: >-
+    the iron-ore cells: LIGGGHTS 3.8.0 sets a clump's spin at insertion and then zeroes its
+    angular momentum (multisphere.cpp, measured in tests/stages/test_space.py), so the overlay
+    cannot reach them; they are neither tested nor counted.

@@ -135,6 +135,7 @@ def test_a_study_of_a_space_pair_is_planned_at_that_pair(repo):
     _, baseline, table10, variants = study_inputs(repo, "reading_space_iron_ore_pair")
     added = cost.added(variants, baseline, table10, ("space",), repo)
     ore = added[added.case.str.startswith("iron_ore_")]
-    # 4 sieves x 3 seeds at the study's pair; the pellets' two extra seeds at Table 10's
-    assert len(ore) == 12 and ore.case.str.contains("_e0.9_mu0.8_r").all()
-    assert len(added) == 12 + 3 * 4 * 2
+    # 4 sieves x 3 seeds at the study's pair; the pellets' 3 seeds at Table 10's: a study's own
+    # seeds (replicates 100-102), none of them the baseline's
+    assert len(ore) == 12 and ore.case.str.contains("_e0.9_mu0.8_r10[012]_h").all()
+    assert len(added) == 12 + 3 * 4 * 3 and not added.case.str.contains("_r[0-9]_h").any()

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 import yaml
@@ -35,7 +36,7 @@ GOOD = "description: d\nmotivation: m\nkind: compare\nconfig:\n  space: {sieve_s
     [
         (
             GOOD + "colour: red\n",
-            "unknown key colour: allowed keys are config, description, kind, motivation",
+            "unknown key colour: allowed keys are config, description, equivalence_margin_pp, kind",
         ),
         ("description: d\nconfig: {}\n", "motivation is missing: it is required"),
         (GOOD + "sweep: {key: space.sieve_speed_m_s}\n", "sweep must be {key: a.dotted.key"),
@@ -43,7 +44,7 @@ GOOD = "description: d\nmotivation: m\nkind: compare\nconfig:\n  space: {sieve_s
         (GOOD.replace("compare", "magic"), "kind 'magic' not allowed: one of compare, computed"),
         (GOOD.replace("compare", "computed"), "a computed study needs its module"),
         ("description: d\n  motivation: m\n", "config/studies/bad.yaml line 2"),
-        (GOOD + "sweep: 5\n", "sweep must be dict, not 5"),
+        (GOOD + "sweep: 5\n", "sweep must be a mapping, not 5"),
         (
             GOOD.replace("config:\n  space: {sieve_speed_m_s: 2.0}", "config: [1, 2]"),
             "config must be a mapping",
@@ -153,28 +154,81 @@ def test_the_shipped_studies_load_and_validate(repo, baseline):
 
 
 def test_a_cell_is_compared_as_counts_with_an_interval_and_a_test():
-    low, high, p = compare.difference(60, 100, 40, 100)  # 60% against 40%
-    assert low < 20 < high and 5 < low and p < 0.01
-    low, high, p = compare.difference(40, 100, 40, 100)
-    assert low < 0 < high and p == pytest.approx(1.0)
-    assert all(math.isnan(v) for v in compare.difference(1, 10, math.nan, math.nan))
+    one = (np.array([60.0]), np.array([100.0]))
+    other = (np.array([40.0]), np.array([100.0]))
+    diff, low, high, p, tost, mdd = compare.cell_test(one, other, 1.0, math.inf, 5.0, False)
+    se = 100 * math.sqrt(2 * (61 / 102) * (41 / 102) / 100)  # Agresti-Caffo, binomial
+    assert diff == pytest.approx(20.0) and high - low == pytest.approx(2 * 1.959964 * se)
+    assert p == pytest.approx(2 * 0.5 * math.erfc(20 / se / math.sqrt(2)), rel=1e-6)
+    assert mdd == pytest.approx((1.959964 + 0.841621) * se, rel=1e-5) and tost > 0.5
+    # four times the counting variance: the same difference, twice as wide, far less sure
+    wide = compare.cell_test(one, other, 4.0, math.inf, 5.0, False)
+    assert wide[2] - wide[1] == pytest.approx(2 * (high - low)) and wide[3] > 10 * p
 
 
-def small_cube(k, n, angles=(0.0, 45.0)):
-    data = cube.percent("screened_pct", np.array(k, float), np.array(n, float), ["sieve"], "s")
-    return xr.Dataset(data, coords={"sieve": ["square", "oval"][: len(k)]})
+def test_the_dispersion_is_the_replicates_scatter_over_counting():
+    k, n = np.array([43.0, 54.0, 80.0]), np.array([200.0, 200.0, 200.0])  # the tube's iron ore
+    p = k.sum() / n.sum()
+    pearson = float(((k - n * p) ** 2 / (n * p * (1 - p))).sum())
+    phi, df = compare.dispersion([k], [n])
+    assert df == 2 and phi == pytest.approx(pearson / 2, rel=1e-6) and phi > 8
+    assert math.isnan(compare.dispersion([k[:1]], [n[:1]])[0])  # one replicate cannot say
+
+
+def test_equivalence_needs_a_cell_narrow_enough_to_show_it():
+    big = (np.array([400.0, 410.0]), np.array([1000.0, 1000.0]))
+    near = (np.array([405.0, 402.0]), np.array([1000.0, 1000.0]))
+    assert compare.cell_test(big, near, 1.0, 2.0, 5.0, False)[4] < 0.05  # within +-5 pp
+    small = (np.array([4.0]), np.array([10.0]))
+    assert compare.cell_test(small, small, 1.0, math.inf, 5.0, False)[4] > 0.3  # cannot tell
+
+
+def test_verdicts_come_from_q_values_and_are_three():
+    table = pd.DataFrame(
+        {
+            "p_value": [0.001, 0.02, 0.04, 0.5, np.nan],
+            "equivalence_p": [0.9, 0.9, 0.9, 0.001, np.nan],
+            "verdict": ["", "", "", "", "unchanged"],
+        }
+    )
+    out = compare.verdicts(table)
+    assert out.q_value.iloc[:4].round(4).tolist() == [0.004, 0.04, 0.0533, 0.5]
+    assert out.verdict.tolist() == ["differs", "differs", "inconclusive", "equivalent", "unchanged"]
+
+
+def replicate_cube(k, n, inputs):
+    """A space cube of two sieves, its counts per replicate (sieve x replicate)."""
+    k, n = np.array(k, float), np.array(n, float)
+    data = cube.percent("screened_pct", k.sum(1), n.sum(1), ["sieve"], "s")
+    for name, values in (("screened_pct_replicate_k", k), ("screened_pct_replicate_n", n)):
+        data[name] = xr.Variable(["sieve", "replicate"], values)
+    data["input_sha256"] = xr.Variable(["sieve", "replicate"], np.array(inputs, object))
+    return xr.Dataset(data, coords={"sieve": ["square", "oval"], "replicate": [0, 1, 2]})
 
 
 def test_the_comparison_rows_are_the_cells_of_the_study():
     study = studies.Study("s", "d", "m", {})
-    rows = compare.compare("space", small_cube([30, 10], [96, 96]),
-                                 small_cube([8, 10], [96, 96]), study)  # fmt: skip
+    ours = replicate_cube(
+        [[10, 11, 9], [3, 4, 3]], [[32] * 3] * 2, [["a", "b", "c"], ["d", "e", "f"]]
+    )
+    base = replicate_cube(
+        [[3, 2, 3], [3, 3, 4]], [[32] * 3] * 2, [["x", "y", "z"], ["d", "v", "w"]]
+    )
+    rows = compare.verdicts(compare.compare("space", ours, base, study))
     assert list(rows.columns) == compare.COLUMNS
     assert rows.cell.tolist() == ["sieve=square", "sieve=oval"]
     assert rows.difference_pp.round(2).tolist() == [round(100 * 22 / 96, 2), 0.0]
-    assert rows.p_value.iloc[0] < 0.001 and rows.p_value.iloc[1] == pytest.approx(1.0)
-    text = compare.summary(study, rows, {})
-    assert "1 differ significantly" in text and "sieve=square" in text
+    assert rows.study_replicates.tolist() == [3, 3] and rows.shared_cases.tolist() == [0, 1]
+    assert rows.dispersion_from.tolist() == ["its own replicates"] * 2
+    assert rows.verdict.tolist() == ["differs", "inconclusive"]
+    declared = studies.Study("s", "d", "m", {}, unchanged={"cells": [{"sieve": "oval"}]})
+    assert compare.compare("space", ours, base, declared).verdict.tolist() == ["", "unchanged"]
+    text = compare.summary(study, rows, {}, "fidelity smoke.")
+    assert "1 differs, 0 equivalent, 1 inconclusive, 0 unchanged" in text
+    assert (
+        "sieve=square" in text and "**What ran** (simulated by LIGGGHTS): fidelity smoke." in text
+    )
+    assert "no effect" not in text
 
 
 @pytest.mark.workflow

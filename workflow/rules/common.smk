@@ -291,6 +291,15 @@ def study_stages(name):
         raise WorkflowError(str(error))
 
 
+def study_unchanged(name):
+    """Per compared stage, the cells the study runs as the baseline does (seeds aside)."""
+    study, variants = study_variants(name)
+    return {
+        s: studies.unchanged_cells(registry.stage(s), study, variants, config, ANSWERS)
+        for s in study_stages(name)
+    }
+
+
 def study_cube_inputs(name, stage):
     """Every variant's cases (`variant<i>`) and the tables the stage's cube reads."""
     _, variants = study_variants(name)

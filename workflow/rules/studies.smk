@@ -72,6 +72,7 @@ rule study_comparison:
     params:
         action="study_comparison",
         stages=lambda wc: study_stages(wc.study),
+        unchanged=lambda wc: study_unchanged(wc.study),
         dpi=config["figures"]["dpi"],
         fidelity=FIDELITY,
     script:

@@ -159,6 +159,12 @@ properties:
     enum: [thesis, demo, smoke]
     default: thesis
 
+  replicate_offset:
+    description: the first replicate's number (its seeds); a study's own start at 100
+    type: integer
+    minimum: 0
+    default: 0
+
   presets:
     type: object
     additionalProperties: false

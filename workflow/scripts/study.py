@@ -43,14 +43,17 @@ def study_comparison():
     cubes = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.cubes, strict=True)}
     bases = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.baselines, strict=True)}
 
+    unchanged = job.params.unchanged
     table = pd.concat(
-        [compare.compare(s, cubes[s], bases[s], study) for s in job.params.stages],
+        [compare.compare(s, cubes[s], bases[s], study, unchanged[s]) for s in stages],
         ignore_index=True,
     )
+    table = compare.verdicts(table)
     io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
-    spreads = {s: compare.seed_spread(cubes[s], s) for s in job.params.stages}
+    spreads = {s: compare.seed_spread(cubes[s], s) for s in stages}
+    ran = compare.what_ran(cubes, job.params.fidelity)
     with io.atomic_path(job.output.summary) as tmp:
-        tmp.write_text(compare.summary(study, table, spreads) + "\n")
+        tmp.write_text(compare.summary(study, table, spreads, ran) + "\n")
     with io.atomic_path(job.output.figure) as tmp:
         compare.figure(study, cubes, bases, tmp, job.params.dpi)
 

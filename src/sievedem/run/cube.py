@@ -259,7 +259,13 @@ def make(name: str, var: Var, cells: Cells) -> dict[str, xr.Variable]:
         k, n = cells.grid(var.column, var.dims), cells.grid(var.of, var.dims)
         if var.interval:
             return percent(name, k, n, var.dims, long_name)
-        values = 100 * k / n
+        with np.errstate(invalid="ignore", divide="ignore"):
+            values = 100 * np.asarray(k, float) / np.asarray(n, float)
+        return {  # the counts too: a study's replicates compared as counts (sievedem.studies)
+            name: variable(values, var.dims, var.units or "percent", long_name),
+            f"{name}_k": variable(k, var.dims, "1", f"{name}: the count k of 100 k / n"),
+            f"{name}_n": variable(n, var.dims, "1", f"{name}: the count n of 100 k / n"),
+        }
     elif var.pool == "lists":
         values = cells.lists(var.column, var.dims)
     else:

@@ -39,8 +39,10 @@ class InvalidCase(RuntimeError):
     """A case ran but its result breaks an invariant (oversize below the sieve, lost particles)."""
 
 
-def case_grid(prelim: dict, replicates: int) -> list[dict]:
-    """Every case of the grid as wildcards (strings, as Snakemake sees them)."""
+def case_grid(prelim: dict, replicates) -> list[dict]:
+    """Every case of the grid as wildcards (strings, as Snakemake sees them); `replicates` a
+    number of them (from 0) or the replicate numbers."""
+    replicates = range(replicates) if isinstance(replicates, int) else replicates
     return [
         {
             "shape": s,
@@ -53,7 +55,7 @@ def case_grid(prelim: dict, replicates: int) -> list[dict]:
         for c in prelim["sieve_configs"]
         for n in prelim["particle_counts"]
         for a in prelim["stroke_angles_deg"]
-        for r in range(replicates)
+        for r in replicates
     ]
 
 
@@ -631,9 +633,9 @@ CHECKS = (
 
 def cases(config: dict, answers) -> list[tuple[str, dict]]:
     """The grid: every sieve, particle count, stroke angle and replicate."""
-    from sievedem.core.preset import preset
+    from sievedem.core.preset import replicate_numbers
 
-    grid = case_grid(config["preliminary"], preset(config)["replicates"])
+    grid = case_grid(config["preliminary"], replicate_numbers(config))
     return [("preliminary", wc) for wc in grid]
 
 

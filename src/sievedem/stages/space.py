@@ -328,7 +328,14 @@ CUBE = CubeSpec(
             column="screened_count",
             of="n_inserted",
         ),
-        "screened_pct_replicate": Var(RUN, PCT, "screened % of each run", column="screened_pct"),
+        "screened_pct_replicate": Var(
+            RUN,
+            PCT,
+            "screened % of each run",
+            column="screened_count",
+            of="n_inserted",
+            interval=False,
+        ),
         "input_sha256": Var(
             RUN, "1", "SHA-256 of the rendered input script", column="input_sha256", pool="sha256"
         ),
@@ -428,7 +435,7 @@ def cube_coords(section: dict) -> dict:
 
 def cases(config: dict, answers) -> list[tuple[str, dict]]:
     """Every particle type on every sieve and replicate, at the pairs `space.parameters` gives."""
-    from sievedem.core.preset import preset
+    from sievedem.core.preset import replicate_numbers
 
     pairs = answers.space_pairs(config)
     return [
@@ -444,7 +451,7 @@ def cases(config: dict, answers) -> list[tuple[str, dict]]:
         )
         for pt in PARTICLE_TYPES
         for s in config["space"]["sieves"]
-        for r in range(preset(config)["replicates"])
+        for r in replicate_numbers(config)
     ]
 
 

@@ -29,12 +29,23 @@ from sievedem.config import ConfigError, file_problem, validate_config
 
 STUDY_DIR = "config/studies"
 KEYS = {"description", "motivation", "kind", "config", "sweep", "stages"}
+KEYS |= {"paired", "equivalence_margin_pp", "unchanged"}
 REQUIRED = ("description", "motivation", "kind", "config")
 KINDS = ("compare", "computed")
 # the files a comparison writes in results/studies/<name>/
 COMPARED = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
 # the stages a study can compare, and the percentages compared in each (counts k of n)
 QUANTITIES = {"preliminary": ("passed_pct", "retained_pct"), "space": ("screened_pct",)}
+# each compared percentage's variable per replicate in its stage's cube (with its _k and _n)
+BY_REPLICATE = {
+    "passed_pct": "passed_pct_by_replicate",
+    "retained_pct": "retained_pct_by_replicate",
+    "screened_pct": "screened_pct_replicate",
+}
+# a compare study's replicates start here (unless it is `paired`): seeds disjoint from the
+# baseline's (0, 1, ...), so that its sample never holds the baseline's own runs
+STUDY_FIRST_REPLICATE = 100
+EQUIVALENCE_MARGIN_PP = 5.0  # a study file's `equivalence_margin_pp` unless it sets one
 
 
 class StudyError(ValueError):
@@ -52,6 +63,10 @@ class Study:
     path: str = ""
     stages: tuple[str, ...] = ()  # the stages it compares (none given: those it changes)
     kind: str = "compare"
+    paired: bool = False  # the baseline's seeds on purpose: replicates compared pairwise
+    equivalence_margin_pp: float = EQUIVALENCE_MARGIN_PP  # "equivalent": within this, by TOST
+    # cells it cannot change, declared ({"cells": [{dim: value}], "why": text})
+    unchanged: dict = field(default_factory=dict)
 
     @property
     def module(self):
@@ -84,6 +99,9 @@ FIELD_TYPES = {
     "config": dict,
     "sweep": dict,
     "stages": list,
+    "paired": bool,
+    "equivalence_margin_pp": (int, float),
+    "unchanged": dict,
 }
 
 
@@ -182,14 +200,16 @@ def load_file(path, where: str | None = None) -> Study:
         sweep_key=sweep.get("key"),
         sweep_values=tuple(sweep.get("values", ())),
         path=where,
+        paired=bool(data.get("paired", False)),
+        equivalence_margin_pp=float(data.get("equivalence_margin_pp", EQUIVALENCE_MARGIN_PP)),
+        unchanged=data.get("unchanged") or {},
     )
 
 
 def field_problems(data: dict) -> list[str]:
     """What is wrong with a study file's fields (their types, the overlay's keys, the sweep)."""
     wrong = [
-        f"{key} must be {FIELD_TYPES[key].__name__ if key != 'config' else 'a mapping'}, "
-        f"not {data[key]!r}"
+        f"{key} must be {_type_name(key)}, not {data[key]!r}"
         for key in FIELD_TYPES
         if key in data and data[key] is not None and not isinstance(data[key], FIELD_TYPES[key])
     ]
@@ -222,6 +242,13 @@ def field_problems(data: dict) -> list[str]:
             "cubes already (sweep a key of another name)"
         )
     return problems
+
+
+def _type_name(key: str) -> str:
+    kind = FIELD_TYPES[key]
+    return {dict: "a mapping", bool: "true or false"}.get(
+        kind, getattr(kind, "__name__", "a number")
+    )
 
 
 def cube_dims_of(stage: str) -> tuple[str, ...]:
@@ -283,6 +310,8 @@ def variants(study: Study, baseline: dict, schema) -> list[Variant]:
     """Every config of the study, validated as the baseline is (same schema, same cross-key
     checks, the same one-line errors, each naming the study's file)."""
     base = merged(baseline, study.overlay)
+    if study.kind == "compare" and not study.paired:
+        base["replicate_offset"] = STUDY_FIRST_REPLICATE
     values = study.sweep_values or (None,)
     found = []
     for value in values:
@@ -333,6 +362,45 @@ def all_variants(baseline: dict, root=".") -> list[dict]:
     return found
 
 
+def same_seeds(config: dict) -> dict:
+    """`config` with the baseline's replicate numbers (its seeds as the baseline's)."""
+    return {**config, "replicate_offset": 0}
+
+
+def unchanged_cells(stage, study: Study, variants: list[Variant], baseline: dict, answers):
+    """The cells (cube dims and `sweep_value`, as text) of `stage` whose every case a variant
+    runs with the baseline's parameters, seeds aside: the study cannot change them."""
+    from sievedem.run.plan import case_params
+
+    dims = [d for d in stage.cube.coords if d != "replicate"]
+    base = {
+        json.dumps(wc, sort_keys=True): case_params(stage, baseline, wc)
+        for _, wc in stage.planned(baseline, answers)
+    }
+    found: dict[tuple, bool] = {}
+    for variant in variants:
+        config = same_seeds(variant.config)
+        value = "" if variant.value is None else as_text(variant.value)
+        for _, wc in stage.planned(config, answers):
+            cell = tuple(
+                sorted(
+                    {**{d: as_text(wc[d]) for d in dims if d in wc}, "sweep_value": value}.items()
+                )
+            )
+            same = base.get(json.dumps(wc, sort_keys=True)) == case_params(stage, config, wc)
+            found[cell] = found.get(cell, True) and same
+    return [dict(cell) for cell, same in found.items() if same]
+
+
+def as_text(value) -> str:
+    """A coordinate or wildcard value as the comparison writes it (45.0 and "45" as 45)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    return f"{number:g}"
+
+
 def compared_stages(study: Study, variants: list[Variant], changed) -> list[str]:
     """The stages a compare study compares (those it names, or those whose cases it changes);
     `changed(stage, config)` says whether a config's cases of a stage differ from the
@@ -340,7 +408,9 @@ def compared_stages(study: Study, variants: list[Variant], changed) -> list[str]
     comparison would set the baseline beside itself."""
     if study.kind == "computed":  # its module reads what it needs: no study cube
         return []
-    moved = [s for s in QUANTITIES if any(changed(s, v.config) for v in variants)]
+    moved = [  # seeds aside: a study's own replicates start elsewhere
+        s for s in QUANTITIES if any(changed(s, same_seeds(v.config)) for v in variants)
+    ]
     same = [s for s in study.stages if s not in moved]
     if same:
         raise StudyError(
