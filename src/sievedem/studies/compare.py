@@ -353,27 +353,7 @@ def summary(
         lines += [f"**Swept**: `{study.sweep_key}` over {values}.", ""]
     if ran:
         lines += [f"**What ran** (simulated by LIGGGHTS): {ran}", ""]
-    design = (
-        "the baseline's seeds on purpose (paired: each replicate against its own)"
-        if study.paired
-        else "seeds of their own (replicates from 100 on), so no run is in both samples"
-    )
-    lines += [
-        "**How compared.** The replicate (seed) is the unit. The study's runs use "
-        f"{design}. Each cell's proportion pools its replicates' counts; the spread between "
-        "replicates beyond counting is a quasi-binomial dispersion (statsmodels' binomial "
-        "GLM, Pearson chi-square over its residual df; at least 1), from the cell's own "
-        "replicates or, with one per side, pooled over the stage's replicated cells at the "
-        "same particle count (`dispersion_from` says which). Study minus baseline in pp with "
-        "its 95% interval and t-test on that dispersion (Agresti-Caffo standard error); "
-        "Benjamini-Hochberg q-values over the study's cells (statsmodels). A cell `differs` "
-        f"at q < {ALPHA}, is `equivalent` when two one-sided tests put it within "
-        f"+-{study.equivalence_margin_pp:g} pp (q < {ALPHA}), and is otherwise "
-        "`inconclusive`, with the smallest difference it could have detected at 80% power "
-        "(`min_detectable_pp`); `unchanged` cells (the same cases as the baseline's, or "
-        "declared) are neither tested nor counted.",
-        "",
-    ]
+    lines += [how_compared(study), ""]
     counts = comparison.verdict.value_counts()
     tested = comparison[comparison.verdict != "unchanged"]
     inconclusive = tested[tested.verdict == "inconclusive"]
@@ -418,6 +398,30 @@ def summary(
             "",
         ]
     return "\n".join(lines)
+
+
+def how_compared(study: Study) -> str:
+    """The summary's paragraph on the statistics: the replicate as the unit, the verdicts."""
+    design = (
+        "the baseline's seeds on purpose (paired: each replicate against its own)"
+        if study.paired
+        else "seeds of their own (replicates from 100 on), so no run is in both samples"
+    )
+    return (
+        "**How compared.** The replicate (seed) is the unit. The study's runs use "
+        f"{design}. Each cell's proportion pools its replicates' counts; the spread between "
+        "replicates beyond counting is a quasi-binomial dispersion (statsmodels' binomial "
+        "GLM, Pearson chi-square over its residual df; at least 1), from the cell's own "
+        "replicates or, with one per side, pooled over the stage's replicated cells at the "
+        "same particle count (`dispersion_from` says which). Study minus baseline in pp with "
+        "its 95% interval and t-test on that dispersion (Agresti-Caffo standard error); "
+        "Benjamini-Hochberg q-values over the study's cells (statsmodels). A cell `differs` "
+        f"at q < {ALPHA}, is `equivalent` when two one-sided tests put it within "
+        f"+-{study.equivalence_margin_pp:g} pp (q < {ALPHA}), and is otherwise "
+        "`inconclusive`, with the smallest difference it could have detected at 80% power "
+        "(`min_detectable_pp`); `unchanged` cells (the same cases as the baseline's, or "
+        "declared) are neither tested nor counted."
+    )
 
 
 def _asked(study: Study) -> list[str]:
