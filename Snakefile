@@ -107,12 +107,15 @@ onstart:
         sys.exit(problem)
     if cases and (problems := runtime_problems()):
         sys.exit("\n".join(problems))
+    if cases:
+        start_progress(cases)
 
 
 onsuccess:
     from sievedem.run import claim
 
     claim.release(".", os.getpid())
+    say_where_results_are()
 
 
 onerror:

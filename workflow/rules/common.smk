@@ -422,3 +422,30 @@ def runtime_problems():
     model = pd.read_csv(in_workflow("resources/cost_model.csv"))
     priced["predicted_cpu_s"] = cost.price(priced, model)
     return cost.runtime_problems(priced, config)
+
+
+def start_progress(cases):
+    """The run's case jobs and the cost model's prediction of each, for the progress lines
+    (sievedem/run/progress.py); a case the baseline's plan lacks (a study's) counts at the
+    mean of those it has."""
+    import pandas as pd
+
+    from sievedem.outputs import cost
+    from sievedem.run import progress
+
+    priced = cost.plan(config, TABLE10, ROOT)
+    priced["predicted_cpu_s"] = cost.price(
+        priced, pd.read_csv(in_workflow("resources/cost_model.csv"))
+    )
+    by_folder = dict(zip(priced.case, priced.predicted_cpu_s.fillna(0.0)))
+    mean = float(priced.predicted_cpu_s.mean()) if len(priced) else 0.0
+    tables = [str(job.output[0]) for job in cases]
+    predicted = {t: by_folder.get(os.path.basename(os.path.dirname(t)), mean) for t in tables}
+    progress.say(progress.start(".", tables, predicted, workflow.cores))
+
+
+def say_where_results_are():
+    """The run's last line: where its summary and figures are."""
+    found = [p for p in ("results/report/summary.md", "results/figures") if os.path.exists(p)]
+    if found:
+        print(f"sievedem: done; see {' and '.join(found)}", file=sys.stderr)

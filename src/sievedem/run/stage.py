@@ -344,9 +344,11 @@ def job_case(job, stage: Stage) -> dict:
     """A case rule's script job: its inputs (the template, each mesh by its stem, the clump
     files, the rig's planes), params (`case`, `case_dir`, `fidelity`), first output, log and
     runtime, run through `run_case`."""
+    from sievedem.run import progress
+
     files = {name: job.input[name.split(".")[0]] for name in stage.meshes}
     files |= {Path(path).name: path for path in job.input.get("clumps", [])}
-    return run_case(
+    row = run_case(
         stage,
         wildcards=dict(job.wildcards),
         params=job.params.case,
@@ -359,3 +361,5 @@ def job_case(job, stage: Stage) -> dict:
         timeout_s=60 * job.resources.runtime,
         planes=job.input.get("planes"),
     )
+    progress.say(progress.finished(".", str(job.output[0])))
+    return row

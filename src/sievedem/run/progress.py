@@ -1,0 +1,75 @@
+"""Progress a person can read: onstart records how many case jobs the run holds and what the
+cost model predicts for them; each finished case job then prints one line, `[done/total]`, its
+case and the time left (the remaining predicted CPU over the cores, scaled by how the run has
+gone so far). Case jobs a checkpoint adds later count once they are known."""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+PROGRESS = ".snakemake/sievedem_progress.json"
+
+
+@contextmanager
+def _locked(root):
+    """The progress record, read and written under a lock (case jobs finish at once)."""
+    path = Path(root) / PROGRESS
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_suffix(".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        state = json.loads(path.read_text()) if path.is_file() else None
+        box = {"state": state}
+        yield box
+        if box["state"] is not None:
+            path.write_text(json.dumps(box["state"]))
+
+
+def start(root, cases: list[str], predicted_s: dict[str, float], cores: int) -> str:
+    """A run begins: its case jobs (table paths) and each one's predicted CPU seconds; the line
+    that says so."""
+    total = sum(predicted_s.get(case, 0.0) for case in cases) / max(1, cores)
+    with _locked(root) as box:
+        box["state"] = {
+            "started": time.time(),
+            "cores": max(1, cores),
+            "pending": {case: predicted_s.get(case, 0.0) for case in cases},
+            "done": 0,
+            "done_predicted_s": 0.0,
+        }
+    return (
+        f"[0/{len(cases)}] case jobs to run, about {total / 60:.0f} min predicted on {cores} cores"
+    )
+
+
+def finished(root, case: str) -> str | None:
+    """One line for a case job that ended well (None outside a run that recorded its start)."""
+    with _locked(root) as box:
+        state = box["state"]
+        if state is None:
+            return None
+        predicted = state["pending"].pop(case, None)
+        if predicted is None:  # a case a checkpoint added after the start
+            predicted = 0.0
+        state["done"] += 1
+        state["done_predicted_s"] += predicted
+        total = state["done"] + len(state["pending"])
+        elapsed = time.time() - state["started"]
+        left = sum(state["pending"].values()) / state["cores"]
+        pace = (
+            elapsed / (state["done_predicted_s"] / state["cores"])
+            if state["done_predicted_s"]
+            else 1.0
+        )
+        eta = f"about {left * pace / 60:.0f} min left" if state["pending"] else "the last case"
+    name = "/".join(Path(case).parts[-3:-1])  # <stage>/<case folder>
+    return f"[{state['done']}/{total}] {name} done; {elapsed / 60:.1f} min in, {eta}"
+
+
+def say(line: str | None) -> None:
+    if line:
+        print(f"sievedem: {line}", file=sys.stderr, flush=True)

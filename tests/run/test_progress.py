@@ -1,0 +1,15 @@
+"""Progress lines: done / total over the run, and the time left (sievedem.run.progress)."""
+
+from sievedem.run import progress
+
+
+def test_each_finished_case_says_how_far_the_run_is_and_a_checkpoints_case_counts(tmp_path):
+    cases = ["results/sims/space/a_h1/case.csv", "results/sims/space/b_h2/case.csv"]
+    first = progress.start(tmp_path, cases, {cases[0]: 60.0, cases[1]: 180.0}, cores=2)
+    assert first == "[0/2] case jobs to run, about 2 min predicted on 2 cores"
+    line = progress.finished(tmp_path, cases[0])
+    assert line.startswith("[1/2] space/a_h1 done; ") and "min left" in line
+    added = progress.finished(tmp_path, "results/sims/tube/c_h3/case.csv")  # a checkpoint's
+    assert added.startswith("[2/3] tube/c_h3 done")
+    assert progress.finished(tmp_path, cases[1]).endswith("the last case")
+    assert progress.finished(tmp_path / "elsewhere", cases[1]) is None  # no run recorded
