@@ -1,6 +1,7 @@
 """`sievedem show`: a finished case folder runs by hand, and again with ParaView output."""
 
 import os
+import shutil
 import subprocess
 
 import numpy as np
@@ -33,19 +34,24 @@ def test_a_case_folder_runs_by_hand_and_again_with_vtk_output(repo, tmp_path, mo
         f"# provenance\nparticle_type,screened_count\nsteel_pellet,{row['screened_count']}\n"
     )
     text = show.describe(show.find_case(str(folder)))
-    assert f"run it by hand: cd {folder} && liggghts -in in.liggghts" in text
+    hint = f"cp -r {folder} /tmp/case && cd /tmp/case && liggghts -in in.liggghts"
+    assert f"run it by hand (in a copy; the folder's own log and dumps stay): {hint}" in text
     assert f"screened_count = {row['screened_count']}" in text
-    # by hand, in the folder itself: the same final state
-    before = (folder / "final.dump").read_text()
-    subprocess.run(["liggghts", "-in", "in.liggghts"], cwd=folder, check=True, capture_output=True)
-    assert (folder / "final.dump").read_text() == before
+    # by hand, in a copy of the folder: the same final state, the folder's own files untouched
+    before, log = (folder / "final.dump").read_text(), (folder / "log.liggghts").read_bytes()
+    copy = tmp_path / "by_hand"
+    shutil.copytree(folder, copy)
+    subprocess.run(["liggghts", "-in", "in.liggghts"], cwd=copy, check=True, capture_output=True)
+    assert (copy / "final.dump").read_text() == before
+    assert (folder / "log.liggghts").read_bytes() == log
     out = tmp_path / "pv"
-    assert cli.main(["show", str(folder), str(out), "--every-s", "0.5", "--movie"]) == 0
+    assert cli.main(["show", str(folder), str(out), "--every-s", "0.25", "--movie"]) == 0
     particles = sorted((out / show.VTK_FOLDER).glob("particles_[0-9]*.vtk"))
     meshes = sorted((out / show.VTK_FOLDER).glob("meshes_*.vtk"))
     assert len(particles) >= 3 and len(meshes) == len(particles)
     pvd = (out / show.VTK_FOLDER / "particles.pvd").read_text()
-    assert pvd.count("<DataSet ") == len(particles) and 'timestep="0"' in pvd
+    assert pvd.count("<DataSet ") == len(particles)
+    assert vtk._points(particles[0]) > 0  # the series opens on particles, not the empty rig
     assert "open in ParaView" in capsys.readouterr().out
     # again into the same DIR at a coarser interval: a series of its own frames only
     assert cli.main(["show", str(folder), str(out), "--every-s", "1.0"]) == 0
@@ -72,7 +78,7 @@ def test_vtk_output_in_the_case_folder_changes_no_count(repo, tmp_path, monkeypa
     cfg, mesh = square_space_sieve(repo)
     plain, _, _ = run_space_case(cfg, tmp_path / "plain", mesh, "square")
     dumped, _, _ = run_space_case(
-        cfg, tmp_path / "vtk", mesh, "square", extra_params={"_vtk_every_s": 0.5}
+        cfg, tmp_path / "vtk", mesh, "square", extra_params={"_vtk_every_s": 0.25}
     )
     for column in ("screened_count", "counted", "stray_count", "n_inserted"):
         assert plain[column] == dumped[column], column

@@ -127,7 +127,11 @@ def describe(folder: Path) -> str:
     if missing:
         lines.append(f"missing here (made before case folders kept them): {', '.join(missing)}")
     else:
-        lines.append(f"run it by hand: cd {folder} && liggghts -in {liggghts.INPUT_NAME}")
+        copy = f"/tmp/{folder.name}"  # a copy: a run in the folder would overwrite its log
+        lines.append(
+            f"run it by hand (in a copy; the folder's own log and dumps stay): cp -r {folder} "
+            f"{copy} && cd {copy} && liggghts -in {liggghts.INPUT_NAME}"
+        )
     lines.append(f"with ParaView output: sievedem show {folder} DIR")
     return "\n".join(lines)
 

@@ -66,6 +66,29 @@ def series(post: Path, part: str, timestep: float) -> int:
 
 
 def write_series(post: Path, script: str) -> int:
-    """The series file of each part the script dumps; the number of particle frames."""
+    """The series file of each part the script dumps, from the first frame that holds a
+    particle (the frames of the empty rig before the insertion are removed, so the series
+    opens on particles); the number of particle frames."""
     parts = [p for p in PARTS if f"{FOLDER}/{p}_*.vtk" in script]
+    empty = []
+    for frame in sorted(post.glob("particles_[0-9]*.vtk"), key=_step):
+        if _points(frame):
+            break
+        empty.append(_step(frame))
+    for step in empty[: -1 if len(empty) == len(list(post.glob("particles_[0-9]*.vtk"))) else None]:
+        for part in parts:
+            (post / f"{part}_{step}.vtk").unlink(missing_ok=True)
     return [series(post, part, timestep_s(script)) for part in parts][0]
+
+
+def _step(frame: Path) -> int:
+    return int(frame.stem.rsplit("_", 1)[1])
+
+
+def _points(frame: Path) -> int:
+    """The number of points a legacy VTK file holds (its POINTS line)."""
+    with frame.open(errors="replace") as handle:
+        for line in handle:
+            if line.startswith("POINTS"):
+                return int(line.split()[1])
+    return 0
