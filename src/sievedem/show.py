@@ -43,47 +43,58 @@ def find_case(ref: str, root: str | Path = ".") -> Path:
     if not found:
         raise ShowError(f"no case {ref}: no folder {sims}/{label}_h* with an {liggghts.INPUT_NAME}")
     names = ", ".join(f.name for f in found)
-    baseline = baseline_folder(stage, found, Path(root))
+    owner = owners(stage, found, Path(root))
+    baseline = next((f for f in found if owner.get(f, "").startswith("the baseline")), None)
     if baseline is None:
         raise ShowError(
             f"case {ref} is ambiguous: {names}, none of them the baseline config's input today "
             "(give the folder with its _h<hash>)"
         )
-    others = ", ".join(f.name for f in found if f != baseline)
-    print(f"{ref}: the baseline's folder {baseline.name} (a study's beside it: {others})")
+    others = "; ".join(
+        f"{f.name}: {owner.get(f, 'no config of today renders it')}" for f in found if f != baseline
+    )
+    print(f"{ref}: {owner[baseline]}, {baseline.name} (beside it: {others})")
     return baseline
 
 
-def baseline_folder(stage_name: str, found: list[Path], root: Path) -> Path | None:
-    """Which of `found` (the folders of one label) the baseline config in `root` renders today,
-    at any of its fidelities; None if none (or the config cannot say)."""
+def owners(stage_name: str, found: list[Path], root: Path) -> dict[Path, str]:
+    """Whose each of `found` (the folders of one label) is, as `root`'s configs render it
+    today at each fidelity: "the baseline's (fidelity F)" or "study NAME's (fidelity F)"."""
     import yaml
 
+    from sievedem import studies
     from sievedem.config import validate_config
     from sievedem.core.naming import wildcard
     from sievedem.run.plan import Plan
     from sievedem.stages import registry
 
-    tables = [f / registry.stage(stage_name).table for f in found]
-    tables = [t for t in tables if t.is_file()]
+    stage = registry.stage(stage_name)
+    tables = [f / stage.table for f in found if (f / stage.table).is_file()]
     if not tables:
-        return None
+        return {}
     with tables[0].open() as handle:
         row = next(csv.DictReader(line for line in handle if not line.startswith("#")))
+    schema = root / "workflow/schemas/config.schema.yaml"
+    found_by: dict[Path, str] = {}
     try:
-        stage = registry.stage(stage_name)
         config = yaml.safe_load((root / "config/config.yaml").read_text())
         wildcards = {key: wildcard(row[key]) for key in stage.wildcards}
         for fidelity in config["presets"]:
-            checked = validate_config(
-                dict(config, fidelity=fidelity), root / "workflow/schemas/config.schema.yaml"
-            )
-            folder = (root / Plan(checked, root).path(stage, wildcards)).parent
-            if folder in found:
-                return folder
-    except (ValueError, OSError, KeyError):  # a config or mesh that cannot say: ambiguous
-        return None
-    return None
+            baseline = validate_config(dict(config, fidelity=fidelity), schema)
+            configs = [("the baseline's", baseline)]
+            for name in studies.names(root):
+                try:
+                    variants = studies.variants(studies.load(name, root), baseline, schema)
+                except studies.StudyError:
+                    continue
+                configs += [(f"study {name}'s", v.config) for v in variants]
+            for who, cfg in configs:
+                folder = (root / Plan(cfg, root).path(stage, wildcards)).parent
+                if folder in found:
+                    found_by.setdefault(folder, f"{who} (fidelity {fidelity})")
+    except (ValueError, OSError, KeyError):  # a config or mesh that cannot say
+        return found_by
+    return found_by
 
 
 def from_archive(archive_path, stage_case: str, out: Path) -> Path:
