@@ -23,8 +23,23 @@ def rows(**columns):
         "ci_high": np.nan,
         "kind": "simulated",
         "parameter_set": "",
+        "ours_n": np.nan,
+        "thesis_n": np.nan,
     }
-    return pd.DataFrame([{**base, **columns}])
+    table = pd.DataFrame([{**base, **columns}])
+    table["coverage_low"], table["coverage_high"] = summary.coverage(table)
+    return table
+
+
+def test_coverage_holds_both_runs_counting_noise():
+    # ours 50% of 100, the thesis's one run of 100: +-1.96 sqrt(0.25 (1/100 + 1/100)) = 13.9 pp
+    near = rows(ours=50.0, thesis_value=60.0, difference=-10.0, ours_n=100.0, thesis_n=100.0)
+    far = rows(ours=50.0, thesis_value=70.0, difference=-20.0, ours_n=100.0, thesis_n=100.0)
+    assert float(near.coverage_high.iloc[0]) == pytest.approx(50 + 13.86, abs=0.05)
+    text = summary.markdown(pd.concat([near, far], ignore_index=True), "thesis")
+    # 1 of 2 inside; squared differences over counting: (10 / 7.07)^2 and (20 / 7.07)^2, mean 5
+    assert "| T | `c` | simulated | - | 2 | 15 | 20 | no intervals | 1 of 2 | 5 |" in text
+    assert "| no intervals | no counts |  |" in summary.markdown(rows(), "thesis")
 
 
 def test_digest_leads_with_simulated_then_computed_and_lists_input_checks_apart():

@@ -33,6 +33,10 @@ COLUMNS = [
     "ci_high",
     "kind",
     "parameter_set",
+    "ours_n",
+    "thesis_n",
+    "coverage_low",
+    "coverage_high",
 ]
 THESIS_CLAIM_PP = 7.0  # Section 4.6: the thesis's DEM within 7 pp of the experiment
 
@@ -50,6 +54,8 @@ class Source:
     low: str | None = None
     high: str | None = None
     where: str | None = None  # a pandas query selecting the rows of this kind
+    n: str | None = None  # a percentage's count n, ours (all replicates)
+    thesis_n: str | None = None  # and the thesis's own run's
 
 
 # (kind, parameter set): at Table 10's pairs; at the selected ones on the seeds they were
@@ -70,6 +76,8 @@ SOURCES = [
         "simulated",
         "passed_pct_ci_low",
         "passed_pct_ci_high",
+        n="undersize_n",
+        thesis_n="thesis_undersize_n",
     ),
     Source(
         "preliminary_efficiency",
@@ -80,6 +88,8 @@ SOURCES = [
         "simulated",
         "retained_pct_ci_low",
         "retained_pct_ci_high",
+        n="undersize_n",
+        thesis_n="thesis_undersize_n",
     ),
     # the tube at Table 10's pairs is simulated; at the pairs our calibration selected, fitted
     *(
@@ -189,8 +199,20 @@ def _rows(table: pd.DataFrame, s: Source) -> pd.DataFrame:
             "ci_high": t[s.high] if s.high else np.nan,
             "kind": s.kind,
             "parameter_set": t["parameter_set"] if "parameter_set" in t else "",
+            "ours_n": t[s.n] if s.n else np.nan,
+            "thesis_n": t[s.thesis_n] if s.thesis_n else np.nan,
         }
     )
+
+
+def coverage(rows: pd.DataFrame) -> tuple[pd.Series, pd.Series]:
+    """The interval about ours that holds both runs' counting noise (95%): ours with n and the
+    thesis's run with its own n, each binomial at ours (Agresti-Caffo, one success and one
+    failure added); NaN where a count is not known. Our replicates' scatter beyond counting is
+    not in it: the baseline runs one seed a cell (the studies measure it: docs/studies.md)."""
+    p = (rows.ours / 100 * rows.ours_n + 1) / (rows.ours_n + 2)
+    half = 100 * 1.959964 * np.sqrt(p * (1 - p) * (1 / rows.ours_n + 1 / rows.thesis_n))
+    return rows.ours - half, rows.ours + half
 
 
 def theory_beside_thesis(
@@ -219,7 +241,9 @@ def reproduction_summary(tables: dict) -> pd.DataFrame:
     """`tables` maps each Source's `file` (a results table, or `eq2_5` / `eq10` from
     `theory_beside_thesis`) to its DataFrame."""
     parts = [_rows(tables[s.file], s) for s in SOURCES]
-    summary = pd.concat(parts, ignore_index=True)[COLUMNS]
+    summary = pd.concat(parts, ignore_index=True)
+    summary["coverage_low"], summary["coverage_high"] = coverage(summary)
+    summary = summary[COLUMNS]
     summary["parameter_set"] = summary.parameter_set.fillna("")
     return summary
 
@@ -229,8 +253,9 @@ def _statistics_table(rows: pd.DataFrame, heading: str) -> list[str]:
         heading,
         "",
         "| thesis table | quantity | kind | parameter set | numbers | mean abs. difference "
-        "| largest abs. difference | thesis value inside our 95% interval |",
-        "|---|---|---|---|---|---|---|---|",
+        "| largest abs. difference | thesis value inside our 95% interval "
+        "| coverage: inside both runs' counting noise | squared differences over counting |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     groups = rows.groupby(["table", "column", "kind", "parameter_set"], sort=False)
     for (table, column, kind, parameter_set), g in groups:
@@ -238,9 +263,17 @@ def _statistics_table(rows: pd.DataFrame, heading: str) -> list[str]:
         has_ci = g.ci_low.notna()
         inside = ((g.thesis_value >= g.ci_low) & (g.thesis_value <= g.ci_high))[has_ci]
         held = f"{int(inside.sum())} of {int(has_ci.sum())}" if has_ci.any() else "no intervals"
+        counted = g.coverage_low.notna()
+        covered, ratio = "no counts", ""
+        if counted.any():
+            c = g[counted]
+            inside_both = c.thesis_value.between(c.coverage_low, c.coverage_high)
+            sd = (c.coverage_high - c.coverage_low) / (2 * 1.959964)
+            covered = f"{int(inside_both.sum())} of {len(c)}"
+            ratio = f"{float(((c.ours - c.thesis_value) / sd).pow(2).mean()):.2g}"
         lines.append(
             f"| {table} | `{column}` | {kind} | {parameter_set or '-'} | {len(g)} "
-            f"| {diff.mean():.3g} | {diff.max():.3g} | {held} |"
+            f"| {diff.mean():.3g} | {diff.max():.3g} | {held} | {covered} | {ratio} |"
         )
     return [*lines, ""]
 
@@ -277,6 +310,12 @@ def markdown(summary: pd.DataFrame, fidelity: str) -> str:
             "## Checks of our inputs and fits (not evidence: they hold by our choices, or were "
             "selected on)",
         ),
+        "Coverage: the thesis's value inside ours +- 1.96 standard errors of the difference of "
+        "two runs' counts (ours with its count n, all replicates; the thesis's one run with its "
+        "own n, `thesis_n`), and the mean of the squared differences over those standard "
+        "errors: about 1 if the two differ as counting allows, above 1 if by more. Our own seed "
+        "scatter beyond counting is not in it (one replicate a cell; the studies measure it).",
+        "",
         "Differences are ours minus the thesis's, in the quantity's own unit (percentage points "
         "for percentages, mm for Table 19, seconds for Eq. 10, the coefficient itself for "
         "Table 10; for Table 22 both sides are absolute differences from the experiment).",

@@ -29,7 +29,21 @@ def efficiency_table(ds: xr.Dataset) -> pd.DataFrame:
     table = ds[names].to_dataframe().reset_index()
     table["passed_diff_pp"] = table.passed_pct - table.thesis_passed_pct
     table["retained_diff_pp"] = table.retained_pct - table.thesis_retained_pct
-    return table
+    # the counts behind each %, ours (all replicates) and the thesis's own run (one, at the
+    # thesis's particle count: our undersize per run scaled by nominal over inserted)
+    cells = ["shape", "sieve_config", "n_particles", "stroke_angle_deg"]
+    counts = ds[["passed_pct_n", "undersize_fed_count", "inserted_count"]]
+    per_run = counts[["undersize_fed_count", "inserted_count"]].mean("replicate")
+    table = table.merge(counts["passed_pct_n"].to_dataframe().reset_index(), on=cells)
+    extra = per_run.to_dataframe().reset_index()
+    table = table.merge(extra, on=cells)
+    table["replicates"] = ds.sizes.get("replicate", 1)
+    table["thesis_undersize_n"] = (
+        table.undersize_fed_count * table.n_particles / table.inserted_count
+    ).round()
+    return table.drop(columns=["undersize_fed_count", "inserted_count"]).rename(
+        columns={"passed_pct_n": "undersize_n"}
+    )
 
 
 def appendix_e_statistics(ds: xr.Dataset) -> pd.DataFrame:
