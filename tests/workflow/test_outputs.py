@@ -223,6 +223,10 @@ def test_every_summary_row_says_what_kind_of_number_it_is(smoke_run):
     for table, kind in inputs.items():
         assert set(summary.kind[summary.table == table]) == {kind}, table
     assert set(summary.kind[summary.table.str.startswith("Appendix E")]) == {"simulated"}
+    # the meeting point was chosen with Table 21 in view: its DEM rows are a fit
+    assert set(summary.kind[summary.table == "Table 21"]) == {"fitted", "computed"}
+    appendix_e = summary[summary.table.str.startswith("Appendix E")]
+    assert appendix_e.coverage_low.notna().all() and (appendix_e.thesis_n > appendix_e.ours_n).all()
     assert {"Section 2.3.5 (Eq. 2-5)", "Eq. 10"} <= set(summary.table[summary.kind == "computed"])
     for table in ("Table 18", "Table 22"):  # each parameter set its own rows
         sets = set(summary.parameter_set[summary.table == table])

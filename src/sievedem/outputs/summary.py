@@ -16,8 +16,9 @@ KINDS = {
     "simulated": "a LIGGGHTS result",
     "computed": "an equation (Eq. 1-10) applied to the thesis's inputs",
     "fitted": "a quantity our own choices were tuned to meet (aperture pitches, the reference "
-    "plate) or that our calibration chose or was selected on (the calibrated pairs, and the "
-    "tube's DEM at them: their seeds are the ones the search ranked the pairs by)",
+    "plate, Table 21: the space case's meeting point was chosen with it in view) or that our "
+    "calibration chose or was selected on (the calibrated pairs, and the tube's DEM at them: "
+    "their seeds are the ones the search ranked the pairs by)",
     "by_construction": "set from the thesis's value itself (our clumps' bounding spheres)",
     "transcription": "our arithmetic on the thesis's own raw data (Tables 14-17)",
 }
@@ -141,7 +142,9 @@ SOURCES = [
             where=f"row {test} 'calculated_probability'",
         )
         for kind, test, interval in (
-            ("simulated", "!=", ("screened_pct_ci_low", "screened_pct_ci_high")),
+            # fitted: the space case's meeting point was chosen with Table 21 in view (the first
+            # baseline failed it: docs/why-we-differ.md)
+            ("fitted", "!=", ("screened_pct_ci_low", "screened_pct_ci_high")),
             ("computed", "==", ()),
         )
     ),
