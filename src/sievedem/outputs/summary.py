@@ -140,12 +140,18 @@ SOURCES = [
             kind,
             *interval,
             where=f"row {test} 'calculated_probability'",
+            **counts,
         )
-        for kind, test, interval in (
+        for kind, test, interval, counts in (
             # fitted: the space case's meeting point was chosen with Table 21 in view (the first
             # baseline failed it: docs/why-we-differ.md)
-            ("fitted", "!=", ("screened_pct_ci_low", "screened_pct_ci_high")),
-            ("computed", "==", ()),
+            (
+                "fitted",
+                "!=",
+                ("screened_pct_ci_low", "screened_pct_ci_high"),
+                {"n": "screened_n", "thesis_n": "thesis_n"},
+            ),
+            ("computed", "==", (), {}),
         )
     ),
     Source(

@@ -484,6 +484,8 @@ def table21(ds):
     the thesis's values."""
     import pandas as pd
 
+    # the thesis's own run: one of space.particle_count bodies (Section 2.5.2) a cell
+    thesis_n = float(json.loads(ds.attrs["config_json"])["particle_count"])
     rows = []
     for pt in ds.particle_type.values:
         sel = ds.sel(particle_type=pt)
@@ -498,6 +500,8 @@ def table21(ds):
                     "screened_pct_ci_high": float(one.screened_pct_ci_high),
                     "thesis_pct": float(one.thesis_screened_pct),
                     "difference_pp": float(one.screened_pct - one.thesis_screened_pct),
+                    "screened_n": float(one.screened_pct_n),
+                    "thesis_n": thesis_n,
                 }
             )
     for s in ds.sieve.values:
