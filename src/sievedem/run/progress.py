@@ -1,7 +1,7 @@
 """Progress a person can read: onstart records how many case jobs the run holds and what the
 cost model predicts for them; each finished case job then prints one line, `[done/total]`, its
-case and the time left (the remaining predicted CPU over the cores, scaled by how the run has
-gone so far). Case jobs a checkpoint adds later count once they are known."""
+case and the time left (the remaining predicted CPU, plus each job's start-up and parsing as the
+jobs done so far measured it, over the cores). Case jobs a checkpoint adds later count once they are known."""
 
 from __future__ import annotations
 
@@ -58,14 +58,12 @@ def finished(root, case: str) -> str | None:
         state["done"] += 1
         state["done_predicted_s"] += predicted
         total = state["done"] + len(state["pending"])
-        elapsed = time.time() - state["started"]
-        left = sum(state["pending"].values()) / state["cores"]
-        pace = (
-            elapsed / (state["done_predicted_s"] / state["cores"])
-            if state["done_predicted_s"]
-            else 1.0
-        )
-        eta = f"about {left * pace / 60:.0f} min left" if state["pending"] else "the last case"
+        elapsed, cores = time.time() - state["started"], state["cores"]
+        # a job costs its LIGGGHTS time (the cost model) and a time around it (start-up,
+        # parsing: about the same for every job), measured on the jobs done so far
+        overhead = max(0.0, (elapsed * cores - state["done_predicted_s"]) / state["done"])
+        left = (sum(state["pending"].values()) + overhead * len(state["pending"])) / cores
+        eta = f"about {left / 60:.0f} min left" if state["pending"] else "the last case"
     name = "/".join(Path(case).parts[-3:-1])  # <stage>/<case folder>
     return f"[{state['done']}/{total}] {name} done; {elapsed / 60:.1f} min in, {eta}"
 
