@@ -1,7 +1,8 @@
 """Progress a person can read: onstart records how many case jobs the run holds and what the
 cost model predicts for them; each finished case job then prints one line, `[done/total]`, its
 case and the time left (the remaining predicted CPU, plus each job's start-up and parsing as the
-jobs done so far measured it, over the cores). Case jobs a checkpoint adds later count once they are known."""
+jobs done so far measured it, over the cores). Case jobs a checkpoint adds later count once
+they are known."""
 
 from __future__ import annotations
 
