@@ -88,13 +88,15 @@ def test_an_archived_case_reruns_to_the_same_counts(archived, tmp_path):
 def test_a_studys_archived_case_reruns_under_the_studys_own_overlay(archived):
     from sievedem.outputs import archive
 
-    # tonnage's space cases share the baseline's labels (another body count, another hash)
+    # tonnage's space cases run seeds of their own (replicate 100), and its body counts share
+    # one label (another count, another hash); the baseline's is replicate 0
     folders = sorted({n.split("/")[3] for n in archive.read_members(archived) if "/space/" in n})
-    label = next(f.rsplit("_h", 1)[0] for f in folders if f.startswith("iron_ore_square"))
-    ours = [f for f in folders if f.rsplit("_h", 1)[0] == label]
-    assert len(ours) > 1
+    square = [f for f in folders if f.startswith("iron_ore_square")]
+    baseline = [f for f in square if "_r0_h" in f]
+    study = [f for f in square if "_r100_h" in f]
+    assert len(baseline) == 1 and len(study) > 1 and not set(baseline) & set(study)
     command = Path(sys.executable).with_name("sievedem")
-    for folder in ours:  # the baseline's and the study's, each by its folder's name
+    for folder in [*baseline, *study[:2]]:  # the baseline's and the study's, each by its name
         run = [str(command), "rerun", str(archived), f"space/{folder}"]
         proc = subprocess.run(run, capture_output=True, text=True)
         assert proc.returncode == 0, proc.stdout + proc.stderr
