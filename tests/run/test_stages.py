@@ -112,21 +112,25 @@ def test_a_rig_is_a_stage_a_template_and_a_rules_file(tmp_path):
         assert ds.fall_mm.attrs["units"] == "mm"
         t = ds.fall_time_s.values
         np.testing.assert_allclose(ds.fall_mm.values, 1000 * 9.81 * t**2 / 2, rtol=1e-3)
-    # its parser changed (its module's text): both cases planned again, and the cube after them
-    changed = tmp_path / "changed"
-    changed.mkdir()
-    (changed / "toy_fall.py").write_text((toy / "toy_fall.py").read_text() + "# a new parser\n")
-    env["PYTHONPATH"] = os.pathsep.join([str(changed), os.environ.get("PYTHONPATH", "")])
-    proc = subprocess.run(
-        [SNAKEMAKE, "-n", "results/cubes/toy_fall.nc", "--config", "fidelity=smoke"],
-        cwd=wf,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, re.M))
-    assert jobs.get("toy_case") == "2" and jobs.get("toy_cube") == "1", proc.stdout[-3000:]
+    # an edit of its module outside the parser re-parses nothing; a new parser both cases
+    source = (toy / "toy_fall.py").read_text()
+    elsewhere = source + "# a note beside the parser\n"
+    parser = source.replace("its first and last traced heights", "first and last heights")
+    for text, planned in ((elsewhere, None), (parser, "2")):
+        changed = tmp_path / f"changed_{planned}"
+        changed.mkdir()
+        (changed / "toy_fall.py").write_text(text)
+        env["PYTHONPATH"] = os.pathsep.join([str(changed), os.environ.get("PYTHONPATH", "")])
+        proc = subprocess.run(
+            [SNAKEMAKE, "-n", "results/cubes/toy_fall.nc", "--config", "fidelity=smoke"],
+            cwd=wf,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, re.M))
+        assert jobs.get("toy_case") == planned, proc.stdout[-3000:]
 
 
 @pytest.mark.liggghts

@@ -9,6 +9,7 @@ imports it."""
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import inspect
 import json
@@ -185,13 +186,51 @@ ROW_SHA256 = "row_sha256"  # a case table's last column: the SHA-256 of the rest
 
 def parser_version(stage: Stage) -> str:
     """The version of the code that turns a stage's LIGGGHTS output into its case table: the
-    SHA-256 of its parser's module and of the dump readers (`sievedem.run.dumps`)."""
-    from sievedem.run import dumps
+    SHA-256 of its `parse` and of everything of sievedem's it reaches (the functions it calls,
+    theirs in turn, the constants they read), so that an edit elsewhere in the stage's module
+    (a table, a figure) re-parses nothing."""
+    return _version(stage.parse)
 
+
+@functools.cache  # every case rule asks while the DAG is built
+def _version(parse) -> str:
     digest = hashlib.sha256()
-    for source in (inspect.getsourcefile(stage.parse), inspect.getsourcefile(dumps)):
-        digest.update(Path(source).read_bytes())
+    for part in sorted(_reached(parse)):
+        digest.update(part.encode())
     return digest.hexdigest()[:16]
+
+
+def _reached(function, seen=None) -> set[str]:
+    """The source of `function` and of every sievedem function or class it names (through
+    its module's globals, and modules it names), with the values of the constants it reads."""
+    seen = set() if seen is None else seen
+    if function in seen:
+        return set()
+    seen.add(function)
+    code = getattr(function, "__code__", None)
+    found = {inspect.getsource(function)}
+    if code is None:
+        return found
+    names = set(code.co_names)
+    for const in code.co_consts:  # nested functions and comprehensions
+        if inspect.iscode(const):
+            names |= set(const.co_names)
+    scope = function.__globals__
+    for name in names:
+        value = scope.get(name)
+        value = inspect.unwrap(value) if callable(value) else value  # functools.cache
+        if inspect.ismodule(value) and value.__name__.startswith("sievedem"):
+            for attr in names:  # module.attr: the attributes the code names of it
+                inner = getattr(value, attr, None)
+                if inspect.isfunction(inner) or inspect.isclass(inner):
+                    found |= _reached(inner, seen)
+        elif inspect.isfunction(value) and value.__module__.startswith("sievedem"):
+            found |= _reached(value, seen)
+        elif inspect.isclass(value) and value.__module__.startswith("sievedem"):
+            found.add(inspect.getsource(value))
+        elif isinstance(value, (str, int, float, bool, tuple, frozenset)):
+            found.add(f"{name} = {value!r}")
+    return found
 
 
 def template_params(params: dict) -> dict:
