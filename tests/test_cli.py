@@ -7,6 +7,14 @@ from sievedem import cli
 ARCHIVE = "published/sievedem-thesis-8f2b40e-20261222.tar.gz"
 
 
+def study_file(tmp_path, name: str, overlay: str):
+    """A compare study `name` of its own workflow folder's layout, with `overlay` as config."""
+    study = tmp_path / f"config/studies/{name}.yaml"
+    study.parent.mkdir(parents=True)
+    study.write_text(f"description: d\nmotivation: m\nkind: compare\nconfig:\n{overlay}")
+    return study
+
+
 @pytest.mark.parametrize(
     "argv, why",
     [
@@ -40,11 +48,7 @@ def test_plan_finds_its_workflow_from_the_study_file_or_says_where_it_looked(
 
 def test_plan_names_a_family_the_cost_model_has_not_measured(repo, tmp_path, monkeypatch):
     monkeypatch.chdir(repo)
-    study = tmp_path / "config/studies/lab_frame.yaml"
-    study.parent.mkdir(parents=True)
-    study.write_text(
-        "description: d\nmotivation: m\nkind: compare\nconfig:\n  preliminary: {frame: lab}\n"
-    )
+    study = study_file(tmp_path, "lab_frame", "  preliminary: {frame: lab}\n")
     text = cli.plan_study(str(study))
     assert "nan" not in text.lower() and "unknown" in text
     assert "not priced: 84 case(s) of family preliminary:flat:lab" in text
@@ -52,23 +56,14 @@ def test_plan_names_a_family_the_cost_model_has_not_measured(repo, tmp_path, mon
 
 def test_plan_refuses_a_study_that_changes_no_compared_case(repo, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(repo)
-    study = tmp_path / "config/studies/tubes_only.yaml"
-    study.parent.mkdir(parents=True)
-    study.write_text(
-        "description: d\nmotivation: m\nkind: compare\nconfig:\n  tube: {sieves: [oval]}\n"
-    )
+    study = study_file(tmp_path, "tubes_only", "  tube: {sieves: [oval]}\n")
     assert cli.main(["plan", str(study)]) == 1
     assert "changes no case of preliminary or space" in capsys.readouterr().err
 
 
 def test_plan_says_which_limit_a_study_s_cases_would_pass(repo, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(repo)
-    study = tmp_path / "config/studies/long_runs.yaml"
-    study.parent.mkdir(parents=True)
-    study.write_text(
-        "description: d\nmotivation: m\nkind: compare\nconfig:\n"
-        "  preliminary: {simulated_time_s: 200.0}\n"
-    )
+    study = study_file(tmp_path, "long_runs", "  preliminary: {simulated_time_s: 200.0}\n")
     assert cli.main(["plan", str(study)]) == 1
     assert "case_runtime_min.preliminary = 15 is not enough" in capsys.readouterr().out
 

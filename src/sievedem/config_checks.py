@@ -314,32 +314,35 @@ def capacity_problems(config: dict) -> list[str]:
     diameters = config["preliminary"]["particle_diameters_mm"]  # equal numbers of each size
     sphere_mm3 = sum(math.pi / 6 * d**3 for d in diameters) / len(diameters)
     room = RANDOM_CLOSE_PACKING * box[0] * box[1] * box[2] / 2
-    count = max(config["preliminary"]["particle_counts"]) * scale
-    if count * sphere_mm3 > room:
-        found.append(
-            _error(
-                "preliminary.particle_counts",
-                config["preliminary"]["particle_counts"],
-                f"{count:.0f} particles of the mix fill {count * sphere_mm3 / room:.3g} times the "
-                f"sieve box's top half packed at {RANDOM_CLOSE_PACKING} "
-                f"(geometry.sieve_box.size_mm {box}): at most {room / sphere_mm3:.0f}",
-            )
-        )
+    found += _overfilled(
+        "preliminary.particle_counts",
+        config["preliminary"]["particle_counts"],
+        max(config["preliminary"]["particle_counts"]) * scale,
+        sphere_mm3,
+        room,
+        f"particles of the mix fill {{ratio}} times the sieve box's top half packed at "
+        f"{RANDOM_CLOSE_PACKING} (geometry.sieve_box.size_mm {box})",
+    )
     chamber = geo["zero_g_chamber"]
-    room = RANDOM_CLOSE_PACKING * chamber["cross_section_mm"] ** 2 * chamber["counting_plane_mm"]
-    body_mm3 = math.pi / 6 * max(space.largest_body_mm(config).values()) ** 3
-    count = config["space"]["particle_count"] * scale
-    if count * body_mm3 > room:
-        found.append(
-            _error(
-                "space.particle_count",
-                config["space"]["particle_count"],
-                f"{count:.0f} bodies fill {count * body_mm3 / room:.3g} times the zero-g "
-                f"chamber up to its counting plane, packed at {RANDOM_CLOSE_PACKING}: at most "
-                f"{room / body_mm3:.0f}",
-            )
-        )
+    found += _overfilled(
+        "space.particle_count",
+        config["space"]["particle_count"],
+        config["space"]["particle_count"] * scale,
+        math.pi / 6 * max(space.largest_body_mm(config).values()) ** 3,
+        RANDOM_CLOSE_PACKING * chamber["cross_section_mm"] ** 2 * chamber["counting_plane_mm"],
+        "bodies fill {ratio} times the zero-g chamber up to its counting plane, packed at "
+        f"{RANDOM_CLOSE_PACKING}",
+    )
     return found
+
+
+def _overfilled(key: str, value, count: float, body_mm3: float, room_mm3: float, what: str):
+    """One line if `count` bodies of `body_mm3` each overfill `room_mm3` (`what` says it, with
+    {ratio} for how many times), else none."""
+    if count * body_mm3 <= room_mm3:
+        return []
+    said = what.format(ratio=f"{count * body_mm3 / room_mm3:.3g}")
+    return [_error(key, value, f"{count:.0f} {said}: at most {room_mm3 / body_mm3:.0f}")]
 
 
 def problems(config: dict) -> list[str]:
