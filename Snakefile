@@ -7,6 +7,7 @@ from snakemake.utils import min_version
 from sievedem.outputs import archive
 from sievedem.run import quoting, scheduler
 from sievedem.config import ConfigError, file_problem, validate_config
+from sievedem.core.preset import fidelity_folder
 
 min_version("9.0")
 scheduler.coalesce_wakeups()  # one timed wake-up at a time (sievedem/scheduler.py)
@@ -24,20 +25,35 @@ if problem:
 configfile: CONFIG_FILE
 
 
+# each fidelity in its own folder (sievedem.core.preset.fidelity_folder) of the folder the run
+# was started in, which its jobs (that start in the fidelity's folder) inherit
+if workflow.is_main_process:
+    os.environ["SIEVEDEM_PROJECT"] = os.getcwd()
+PROJECT = os.environ.get("SIEVEDEM_PROJECT", os.getcwd())
+
 if config.get("from_archive"):  # remake every figure and table from an archive's cubes
-    source = config["from_archive"]
+    source = os.path.relpath(os.path.join(PROJECT, config["from_archive"]))  # as the run named it
     try:
         archived = archive.config_of(source)
     except archive.ArchiveError as error:
         sys.exit(str(error))
     config.clear()
-    config.update(archived, from_archive=source)
+    config.update(archived, from_archive=os.path.abspath(source))
 os.environ.setdefault("SIEVEDEM_COMMAND", " ".join(sys.argv))  # for the cubes' history
 
 try:
     validate_config(config, workflow.source_path("workflow/schemas/config.schema.yaml"))
 except ConfigError as error:
     sys.exit(str(error))
+
+
+FIDELITY_FOLDER = os.path.join(PROJECT, fidelity_folder(config["fidelity"]))
+if config.get("from_archive"):  # from the fidelity's folder, where every job runs
+    config["from_archive"] = os.path.relpath(config["from_archive"], FIDELITY_FOLDER)
+os.makedirs(FIDELITY_FOLDER, exist_ok=True)
+
+
+workdir: FIDELITY_FOLDER
 
 
 include: "workflow/rules/common.smk"
@@ -94,6 +110,9 @@ rule all:
         REPORT_OUTPUTS,
 
 
+FOLLOWER = []  # the progress lines' printer, when the run has cases (sievedem/run/progress.py)
+
+
 onstart:
     # before any job runs (never for -n): one live run per folder (sievedem/run/claim.py); a run
     # with LIGGGHTS cases checks LIGGGHTS starts
@@ -108,17 +127,19 @@ onstart:
     if cases and (problems := runtime_problems()):
         sys.exit("\n".join(problems))
     if cases:
-        start_progress(cases)
+        FOLLOWER.append(start_progress(cases))
 
 
 onsuccess:
     from sievedem.run import claim
 
     claim.release(".", os.getpid())
-    say_where_results_are()
+    say_where_results_are(*FOLLOWER)
 
 
 onerror:
     from sievedem.run import claim
 
     claim.release(".", os.getpid())
+    for follower in FOLLOWER:  # the cases that did finish
+        follower.stop()

@@ -88,4 +88,4 @@ targets=${SLURM_SMOKE_TARGETS:-results/cubes/drop_test.nc results/cubes/calibrat
 # shellcheck disable=SC2086  (the targets are words)
 "$REPO/tools/snakemake-slurm" $targets --config fidelity=smoke
 say "smoke study through SLURM done in $(( $(date +%s) - start )) s in $work"
-test -s results/cubes/space.nc && test -s results/cubes/drop_test.nc
+test -s runs/smoke/results/cubes/space.nc && test -s runs/smoke/results/cubes/drop_test.nc

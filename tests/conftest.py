@@ -45,7 +45,7 @@ def smoke_run(tmp_path_factory) -> Path:
     """
     done = os.environ.get("SIEVEDEM_SMOKE_RUN")
     wf = Path(done) if done else copy_workflow(tmp_path_factory.mktemp("smoke") / "wf")
-    ran = {path: path.stat().st_mtime_ns for path in wf.glob("results/sims/*/*/*.csv")}
+    ran = {path: path.stat().st_mtime_ns for path in wf.glob("runs/smoke/results/sims/*/*/*.csv")}
     assert ran or not done, f"SIEVEDEM_SMOKE_RUN={done} holds no case"
     proc = snakemake(wf, "-j2", "--config", "fidelity=smoke")
     assert proc.returncode == 0, proc.stdout + proc.stderr
@@ -67,7 +67,7 @@ def stale_cubes(wf: Path) -> dict[str, str | None]:
         ["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True
     ).stdout.strip()
     found = {}
-    for path in sorted((wf / "results/cubes").glob("*.nc")):
+    for path in sorted((wf / "runs/smoke/results/cubes").glob("*.nc")):
         with xr.open_dataset(path) as ds:
             found[path.name] = history_commit(ds.attrs.get("history", ""))
     return {name: commit for name, commit in found.items() if commit != head}

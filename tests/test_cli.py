@@ -83,9 +83,14 @@ def test_plan_at_another_fidelity_counts_what_results_holds(tmp_path):
     study = str(wf / "config/studies/tonnage.yaml")
     text = cli.plan_study(study, fidelity="demo")
     assert text.startswith("study tonnage (4 variant(s), fidelity demo): 16 case(s)")
-    assert "0 of them already in results/; the 16 to run" in text  # its own seeds, all new
+    assert "0 of them already in runs/demo/results/; the 16 to run" in text  # own seeds, all new
     planned = cli.study_cases(study, fidelity="demo")
-    folder = wf / "results/sims/space" / planned.case.iloc[0]
+    thesis_folder = wf / "results/sims/space" / planned.case.iloc[0]  # another fidelity's place
+    thesis_folder.mkdir(parents=True)
+    (thesis_folder / space.STAGE.table).write_text("a\n1\n")
+    assert "0 of them already in" in cli.plan_study(study, fidelity="demo")
+    folder = wf / "runs/demo/results/sims/space" / planned.case.iloc[0]
     folder.mkdir(parents=True)
     (folder / space.STAGE.table).write_text("a\n1\n")
-    assert "1 of them already in results/; the 15 to run" in cli.plan_study(study, fidelity="demo")
+    text = cli.plan_study(study, fidelity="demo")
+    assert "1 of them already in runs/demo/results/; the 15 to run" in text

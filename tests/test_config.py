@@ -465,7 +465,7 @@ def test_a_broken_config_file_or_liggghts_stops_the_run_in_one_line(workdir):
     )
     assert proc.returncode == 1
     assert "does not answer as LIGGGHTS (exit 0): run ./setup.sh" in proc.stderr
-    assert not (workdir / "results/sims").exists()  # no case was started
+    assert not (workdir / "runs/smoke/results/sims").exists()  # no case was started
 
 
 @pytest.mark.parametrize(

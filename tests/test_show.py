@@ -202,7 +202,8 @@ def test_a_label_a_study_shares_shows_the_baselines_folder_and_names_the_other(s
     try:
         assert show.find_case("space/steel_pellet_square_e0.6_mu0.3_r0", smoke_run) == baseline
         said = capsys.readouterr().out
-        assert f"the baseline's (fidelity smoke), {baseline.name}" in said and study.name in said
+        where = baseline.relative_to(smoke_run)  # in the smoke fidelity's own folder
+        assert f"the baseline's (fidelity smoke), {where}" in said and study.name in said
     finally:
         shutil.rmtree(study)
 

@@ -7,6 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from sievedem.core.preset import fidelity_folder
 from sievedem.outputs import archive
 
 
@@ -106,7 +107,8 @@ def plan_study(path: str, root: str = ".", fidelity: str | None = None) -> str:
     head = (
         f"study {study.name} ({len(study.sweep_values) or 1} variant(s), fidelity "
         f"{baseline['fidelity']}): {len(added) + kept_count} case(s) not in the baseline, "
-        f"{kept_count} of them already in results/; the {len(added)} to run predicted by the "
+        f"{kept_count} of them already in {fidelity_folder(baseline['fidelity'])}/results/; the "
+        f"{len(added)} to run predicted by the "
         "cost model (resources/cost_model.csv) at -j2"
     )
     columns = ["stage", "jobs", "predicted_cpu_h", "predicted_wall_min"]
@@ -153,7 +155,8 @@ def _study_plan(path: str, root: str, fidelity: str | None):
     computed = study.module if study.kind == "computed" else None
     added = cost.added([v.config for v in found], baseline, table10, stages, root, computed)
     added["predicted_cpu_s"] = cost.price(added, pd.read_csv(root / "resources/cost_model.csv"))
-    added["held"] = cost.held(added, root) if len(added) else pd.Series([], dtype=bool)
+    results = root / fidelity_folder(baseline["fidelity"])  # where that fidelity's runs are
+    added["held"] = cost.held(added, results) if len(added) else pd.Series([], dtype=bool)
     return study, added, baseline
 
 

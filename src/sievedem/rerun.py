@@ -77,6 +77,7 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
     import pandas as pd
 
     from sievedem.core.naming import wildcard
+    from sievedem.core.preset import fidelity_folder
     from sievedem.run.plan import Plan
     from sievedem.stages import registry
 
@@ -121,7 +122,7 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
                 )
             old = pd.read_csv(io.BytesIO(members[ours[0]])).iloc[0]
         run_snakemake(work, target, stage_case)
-        new = pd.read_csv(work / target).iloc[0]
+        new = pd.read_csv(work / fidelity_folder(validated["fidelity"]) / target).iloc[0]
     finally:
         if scratch is not None and not keep:
             shutil.rmtree(scratch, ignore_errors=True)

@@ -26,23 +26,33 @@ class ShowError(ValueError):
     """A case that cannot be found or shown (named, with what was looked for)."""
 
 
+def sims_folders(root: str | Path = ".") -> list[Path]:
+    """Every fidelity's results/sims (`core.preset.fidelity_folder`): the thesis's first."""
+    root = Path(root)
+    return [root / SIMS, *sorted(root.glob(f"runs/*/{SIMS}"))]
+
+
 def find_case(ref: str, root: str | Path = ".") -> Path:
-    """A case folder from a path, or from `STAGE/LABEL` (with or without its `_h<hash>`); of
-    several folders with one label (a study's beside the baseline's), the baseline's."""
+    """A case folder from a path, or from `STAGE/LABEL` (with or without its `_h<hash>`) in
+    any fidelity's folder; of several folders with one label (a study's beside the
+    baseline's), the baseline's (the thesis fidelity's, if several fidelities have one)."""
     path = Path(ref)
     if (path / liggghts.INPUT_NAME).is_file():
         return path
     if path.is_dir():
         raise ShowError(f"{ref} is a folder with no {liggghts.INPUT_NAME}: not a case folder")
     stage, _, label = ref.strip("/").partition("/")
-    sims = Path(root) / SIMS / stage
-    found = sorted(sims.glob(f"{label}_h*")) if "_h" not in label else [sims / label]
+    pattern = f"{label}_h*" if "_h" not in label else label
+    found = [f for sims in sims_folders(root) for f in sorted((sims / stage).glob(pattern))]
     found = [f for f in found if (f / liggghts.INPUT_NAME).is_file()]
     if len(found) == 1:
         return found[0]
     if not found:
-        raise ShowError(f"no case {ref}: no folder {sims}/{label}_h* with an {liggghts.INPUT_NAME}")
-    names = ", ".join(f.name for f in found)
+        raise ShowError(
+            f"no case {ref}: no folder {Path(root) / SIMS}/{stage}/{pattern} (nor in runs/*/) "
+            f"with an {liggghts.INPUT_NAME}"
+        )
+    names = ", ".join(str(f.relative_to(root)) for f in found)
     owner = owners(stage, found, Path(root))
     baseline = next((f for f in found if owner.get(f, "").startswith("the baseline")), None)
     if baseline is None:
@@ -51,9 +61,11 @@ def find_case(ref: str, root: str | Path = ".") -> Path:
             "(give the folder with its _h<hash>)"
         )
     others = "; ".join(
-        f"{f.name}: {owner.get(f, 'no config of today renders it')}" for f in found if f != baseline
+        f"{f.relative_to(root)}: {owner.get(f, 'no config of today renders it')}"
+        for f in found
+        if f != baseline
     )
-    print(f"{ref}: {owner[baseline]}, {baseline.name} (beside it: {others})")
+    print(f"{ref}: {owner[baseline]}, {baseline.relative_to(root)} (beside it: {others})")
     return baseline
 
 
@@ -65,6 +77,7 @@ def owners(stage_name: str, found: list[Path], root: Path) -> dict[Path, str]:
     from sievedem import studies
     from sievedem.config import validate_config
     from sievedem.core.naming import wildcard
+    from sievedem.core.preset import fidelity_folder
     from sievedem.run.plan import Plan
     from sievedem.stages import registry
 
@@ -89,7 +102,8 @@ def owners(stage_name: str, found: list[Path], root: Path) -> dict[Path, str]:
                     continue
                 configs += [(f"study {name}'s", v.config) for v in variants]
             for who, cfg in configs:
-                folder = (root / Plan(cfg, root).path(stage, wildcards)).parent
+                path = Plan(cfg, root).path(stage, wildcards)
+                folder = (root / fidelity_folder(fidelity) / path).parent
                 if folder in found:
                     found_by.setdefault(folder, f"{who} (fidelity {fidelity})")
     except (ValueError, OSError, KeyError):  # a config or mesh that cannot say

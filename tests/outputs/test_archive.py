@@ -89,7 +89,15 @@ def test_a_case_table_brings_its_script_and_log_and_the_meshes_come_once(tmp_pat
     ]
     (tmp_path / "results/geometry/experiment").mkdir(parents=True)
     (tmp_path / "results/geometry/experiment/tube.stl").write_text("solid tube")
-    assert archive.geometry_files(tmp_path) == ["results/geometry/experiment/tube.stl"]
+    results = tmp_path / "results"
+    assert archive.geometry_files(results) == [str(results / "geometry/experiment/tube.stl")]
+
+
+def test_a_fidelity_folders_shared_files_are_named_from_the_project():
+    # runs/demo/ reaches the project's geometry and study files by ../../
+    assert archive.member_name("../../results/geometry/x.stl") == "results/geometry/x.stl"
+    assert archive.member_name("../../config/studies/a.yaml") == "config/studies/a.yaml"
+    assert archive.member_name("results/cubes/space.nc") == "results/cubes/space.nc"
 
 
 def test_a_changed_byte_is_reported_by_file_name(tmp_path):

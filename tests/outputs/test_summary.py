@@ -79,7 +79,7 @@ def test_a_smoke_folder_with_cubes_of_other_code_is_refused(tmp_path):
     head = subprocess.run(
         ["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True
     ).stdout.strip()
-    cubes = tmp_path / "results/cubes"
+    cubes = tmp_path / "runs/smoke/results/cubes"
     cubes.mkdir(parents=True)
     for name, commit in (("ours.nc", head), ("old.nc", "0" * 40)):
         ds = xr.Dataset(
@@ -95,12 +95,12 @@ def test_what_the_calibration_chose_or_was_selected_on_is_fitted(smoke_run):
     """The calibrated pairs and the tube at them (Tables 10, 18 and 22) are never evidence."""
     import pandas as pd
 
-    summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
+    summary = pd.read_csv(smoke_run / "runs/smoke/results/tables/reproduction_summary.csv")
     calibrated = summary[(summary.parameter_set == "calibrated") | (summary.table == "Table 10")]
     assert len(calibrated) and (calibrated.kind == "fitted").all(), calibrated
     at_table10 = summary[summary.table.isin(["Table 18", "Table 22"])]
     at_table10 = at_table10[at_table10.parameter_set == "thesis"]
     assert len(at_table10) and (at_table10.kind == "simulated").all()
-    digest = (smoke_run / "results/report/summary.md").read_text()
+    digest = (smoke_run / "runs/smoke/results/report/summary.md").read_text()
     evidence = digest.split("## Checks of our inputs")[0]
     assert "| calibrated |" not in evidence  # the headline holds no fitted row

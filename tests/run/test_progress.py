@@ -13,3 +13,19 @@ def test_each_finished_case_says_how_far_the_run_is_and_a_checkpoints_case_count
     assert added.startswith("[2/3] tube/c_h3 done")
     assert progress.finished(tmp_path, cases[1]).endswith("the last case")
     assert progress.finished(tmp_path / "elsewhere", cases[1]) is None  # no run recorded
+
+
+def test_the_runs_own_process_prints_the_lines_the_jobs_record(tmp_path, capsys):
+    cases = ["results/sims/space/a_h1/case.csv", "results/sims/space/b_h2/case.csv"]
+    progress.start(tmp_path, cases, {}, cores=2)
+    follower = progress.Follower(tmp_path, poll_s=60)  # no timed poll: printed on stop
+    progress.record(tmp_path, cases[0])  # a job's line, written where the run's process reads
+    assert capsys.readouterr().err == ""  # a job prints nothing itself (SLURM: not seen)
+    follower.print_new()
+    progress.record(tmp_path, cases[1])
+    follower.stop()
+    said = capsys.readouterr().err.splitlines()
+    assert [line.split(" done")[0] for line in said] == [
+        "sievedem: [1/2] space/a_h1",
+        "sievedem: [2/2] space/b_h2",
+    ]

@@ -107,7 +107,7 @@ def test_a_rig_is_a_stage_a_template_and_a_rules_file(tmp_path):
         timeout=600,
     )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    with xr.open_dataset(wf / "results/cubes/toy_fall.nc") as ds:
+    with xr.open_dataset(wf / "runs/smoke/results/cubes/toy_fall.nc") as ds:
         assert ds.drop_height_mm.values.tolist() == [100, 200]
         assert ds.fall_mm.attrs["units"] == "mm"
         t = ds.fall_time_s.values

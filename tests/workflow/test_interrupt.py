@@ -34,7 +34,7 @@ def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    cases = wf / "results/sims/preliminary"
+    cases = wf / "runs/smoke/results/sims/preliminary"
     deadline = time.time() + 900
     while time.time() < deadline:
         done = list(cases.glob("*/case.csv")) if cases.exists() else []
@@ -72,4 +72,4 @@ def test_sigkill_mid_case_then_rerun_incomplete(tmp_path):
     assert len(list(cases.glob("*/case.csv"))) == 42
     assert all(p.stat().st_mtime_ns == t for p, t in finished.items())  # none recomputed
     assert not list(cases.glob("*/.work"))  # no scratch left behind
-    assert (wf / "results/cubes/preliminary.nc").exists()
+    assert (wf / "runs/smoke/results/cubes/preliminary.nc").exists()

@@ -33,7 +33,7 @@ def archived(smoke_run):
     studies = f"studies={ARCHIVED_STUDIES}"
     proc = snakemake(smoke_run, "-j2", "archive", "--config", "fidelity=smoke", studies)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    (path,) = (smoke_run / "results/archive").glob("sievedem-smoke-*.tar.gz")
+    (path,) = (smoke_run / "runs/smoke/results/archive").glob("sievedem-smoke-*.tar.gz")
     return path
 
 
@@ -80,7 +80,9 @@ def test_an_archived_case_reruns_to_the_same_counts(archived, tmp_path):
     assert not Path(scratch).parent.exists()  # the scratch copy is gone
     kept = subprocess.run([*run, "--keep"], capture_output=True, text=True)
     folder = Path(re.search(r"rerun in (\S+)\n", kept.stdout).group(1))
-    assert kept.returncode == 0 and list(folder.glob(f"results/sims/preliminary/{case}/case.csv"))
+    assert kept.returncode == 0 and list(
+        folder.glob(f"runs/smoke/results/sims/preliminary/{case}/case.csv")
+    )
     missing = subprocess.run([*run[:3], "preliminary/no_such_case"], capture_output=True, text=True)
     assert missing.returncode == 1 and "no case preliminary/no_such_case" in missing.stderr
 
@@ -106,7 +108,7 @@ def test_a_studys_archived_case_reruns_under_the_studys_own_overlay(archived):
 def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tmp_path):
     elsewhere = copy_workflow(tmp_path / "other")
     # where `snakemake archive` puts it, under the very name this commit's archive rule makes
-    local = elsewhere / "results/archive" / archived.name
+    local = elsewhere / "runs/smoke/results/archive" / archived.name
     local.parent.mkdir(parents=True)
     local.write_bytes(archived.read_bytes())
     archived = local.relative_to(elsewhere)
@@ -122,9 +124,9 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     for figure in ("fig23_square.png", "tube_impact_points.png", "space_efficiency.png"):
         assert (elsewhere / "docs/figures" / figure).stat().st_size > 10_000, figure  # the README's
     # `studies` from an archive: the studies it holds, and no other
-    remade = {p.name for p in (elsewhere / "results/studies").iterdir()}
+    remade = {p.name for p in (elsewhere / "runs/smoke/results/studies").iterdir()}
     assert remade == set(ARCHIVED_STUDIES.split(","))
-    region = (elsewhere / "results/studies/calibration_region/summary.md").read_text()
+    region = (elsewhere / "runs/smoke/results/studies/calibration_region/summary.md").read_text()
     assert "| yellow pellet |" in region and "Table 10's pair" in region
     from sievedem.outputs import archive
 
@@ -144,7 +146,7 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     for study in studies:  # and their comparisons remade from their cubes
         name = f"results/studies/{study}/comparison.csv"
         if name not in original:  # a computed study (irregular_probability): its own tables
-            assert (elsewhere / f"results/studies/{study}/summary.md").is_file(), study
+            assert (elsewhere / f"runs/smoke/results/studies/{study}/summary.md").is_file(), study
             continue
         assert (elsewhere / name).read_bytes() == original[name], name
 
@@ -152,7 +154,7 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
 def test_the_report_is_one_html_page_with_captions(smoke_run):
     proc = snakemake(smoke_run, "--report", "results/report.html", "--config", "fidelity=smoke")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    html = (smoke_run / "results/report.html").read_text(errors="replace")
+    html = (smoke_run / "runs/smoke/results/report.html").read_text(errors="replace")
     for caption in ("Table 21", "Figures 23-26", "Appendix E", "Figure 46", "Table 10"):
         assert caption in html, caption
 
@@ -165,7 +167,7 @@ def test_the_report_renders_in_a_real_browser(smoke_run, repo, tmp_path):
     if not shutil.which("chromium"):  # CI's ./setup.sh --all has it
         pytest.skip("no chromium: ./setup.sh --report-check installs it")
 
-    report = smoke_run / "results/report.html"
+    report = smoke_run / "runs/smoke/results/report.html"
     if not report.exists():
         assert (
             snakemake(smoke_run, "--report", str(report), "--config", "fidelity=smoke").returncode
@@ -187,7 +189,7 @@ def test_the_report_renders_in_a_real_browser(smoke_run, repo, tmp_path):
 def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
     import pandas as pd
 
-    summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
+    summary = pd.read_csv(smoke_run / "runs/smoke/results/tables/reproduction_summary.csv")
     from sievedem.outputs.summary import COLUMNS
 
     assert list(summary.columns) == [*COLUMNS, "fidelity"]
@@ -206,7 +208,7 @@ def test_the_summary_sets_every_table_beside_the_thesis(smoke_run):
         assert name in tables, name
     appendix_e = summary[summary.table == "Appendix E (passed)"]
     assert len(appendix_e) == 168
-    digest = (smoke_run / "results/report/summary.md").read_text()
+    digest = (smoke_run / "runs/smoke/results/report/summary.md").read_text()
     assert "| Table 21 |" in digest and "smoke" in digest
 
 
@@ -215,7 +217,7 @@ def test_every_summary_row_says_what_kind_of_number_it_is(smoke_run):
 
     from sievedem.outputs.summary import KINDS
 
-    summary = pd.read_csv(smoke_run / "results/tables/reproduction_summary.csv")
+    summary = pd.read_csv(smoke_run / "runs/smoke/results/tables/reproduction_summary.csv")
     assert summary.kind.isin(list(KINDS)).all()
     inputs = {
         "Tables 2, 3, 5, 12": "fitted",
@@ -233,7 +235,7 @@ def test_every_summary_row_says_what_kind_of_number_it_is(smoke_run):
     for table in ("Table 18", "Table 22"):  # each parameter set its own rows
         sets = set(summary.parameter_set[summary.table == table])
         assert sets == {"thesis", "calibrated", "heldout"}
-    digest = (smoke_run / "results/report/summary.md").read_text()
+    digest = (smoke_run / "runs/smoke/results/report/summary.md").read_text()
     evidence, checks = digest.split("## Checks of our inputs")
     assert "| Appendix E (passed) |" in evidence and "| Table 19 |" in checks
     assert "| Table 19 |" not in evidence and "| Tables 14-17 |" not in evidence
@@ -242,7 +244,7 @@ def test_every_summary_row_says_what_kind_of_number_it_is(smoke_run):
 def test_table22_thesis_columns_are_the_printed_table(smoke_run, repo):
     import pandas as pd
 
-    ours = pd.read_csv(smoke_run / "results/tables/table22_experiment_vs_dem.csv")
+    ours = pd.read_csv(smoke_run / "runs/smoke/results/tables/table22_experiment_vs_dem.csv")
     printed = pd.read_csv(repo / "resources/thesis/table22_tube_comparison.csv")
     for parameter_set, rows in ours.groupby("parameter_set"):
         merged = rows.merge(printed, on=["particle_type", "sieve"])

@@ -30,5 +30,5 @@ def test_a_folder_with_a_space_and_a_non_ascii_letter_runs_its_script_rules(tmp_
         timeout=600,
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
-    table = pd.read_csv(wf / target)
+    table = pd.read_csv(wf / "runs/smoke" / target)  # the smoke fidelity's own folder
     assert len(table) == 3 and (table.restitution_measured > 0).all()

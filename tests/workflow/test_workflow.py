@@ -90,15 +90,29 @@ TABLES = {
 }
 
 
+# the tables no preset changes, made once in the project's results/ for every fidelity
+SHARED_TABLES = {
+    "theory_probabilities.csv",
+    "rayleigh_timesteps.csv",
+    "bounding_sphere_probabilities_thesis.csv",
+    "bounding_sphere_ranges_thesis.csv",
+    "experiment_efficiency.csv",
+    "sieve_open_areas.csv",
+    "iron_ore_particles.csv",
+    "bounding_sphere_probabilities.csv",
+}
+
+
 def table(run, name):
-    return pd.read_csv(run / "results/tables" / name)
+    folder = "results" if name in SHARED_TABLES else "runs/smoke/results"
+    return pd.read_csv(run / folder / "tables" / name)
 
 
 @pytest.mark.parametrize("name", TABLES)
 def test_tables_have_their_columns_and_the_fidelity(smoke_run, name):
     t = table(smoke_run, name)
     assert list(t.columns[: len(TABLES[name])]) == TABLES[name]  # the named columns lead
-    assert set(t.fidelity) == {"smoke"}
+    assert set(t.fidelity) == {"every" if name in SHARED_TABLES else "smoke"}
     assert len(t) > 0
 
 
@@ -165,6 +179,21 @@ def test_a_second_run_has_nothing_to_do(smoke_run):
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
+def test_another_fidelity_plans_its_own_runs_beside_and_shares_the_geometry(smoke_run):
+    """Each fidelity in its own folder: the demo plans its cases and cubes in runs/demo, no
+    geometry or theory job (made once for all), and the smoke run stays finished."""
+    proc = snakemake(smoke_run, "-n", "--config", "fidelity=demo")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout, re.M))
+    assert {"preliminary_case", "space_case", "preliminary_cube", "space_cube"} <= set(jobs)
+    shared = {"sieve", "sieve_box", "tube_rig", "zero_g_chamber", "iron_ore_particles"}
+    shared |= {"render_sieve", "sieve_open_areas", "theory_probabilities", "rayleigh_timesteps"}
+    assert not shared & set(jobs), jobs
+    assert "output: results/cubes/space.nc" in proc.stdout  # its own, from runs/demo
+    again = snakemake(smoke_run, "-n", "--config", "fidelity=smoke")
+    assert "Nothing to be done" in again.stdout + again.stderr
+
+
 def test_a_space_edit_reruns_only_the_space_stage(smoke_run):
     """Rules see only their own config slice: the plate's speed is no input elsewhere."""
     (smoke_run / "change.yaml").write_text("space:\n  sieve_speed_m_s: 0.9\n")
@@ -216,7 +245,7 @@ def test_geometry_files_and_renders(smoke_run):
 def test_preliminary_grid_end_to_end(smoke_run):
     import xarray as xr
 
-    with xr.open_dataset(smoke_run / "results/cubes/preliminary.nc") as ds:
+    with xr.open_dataset(smoke_run / "runs/smoke/results/cubes/preliminary.nc") as ds:
         assert (
             ds.sizes["shape"],
             ds.sizes["sieve_config"],
@@ -232,7 +261,7 @@ def test_preliminary_grid_end_to_end(smoke_run):
     assert len(eff) == 168 and {"passed_diff_pp", "retained_diff_pp"} <= set(eff)
     best = table(smoke_run, "preliminary_best_worst.csv")
     assert len(best) == 24
-    figures = smoke_run / "results/figures"
+    figures = smoke_run / "runs/smoke/results/figures"
     for name in (
         "fig22_snapshot",
         "fig23_square",
@@ -247,7 +276,7 @@ def test_preliminary_grid_end_to_end(smoke_run):
 def test_tube_cube_and_tables(smoke_run):
     import xarray as xr
 
-    with xr.open_dataset(smoke_run / "results/cubes/tube.nc") as ds:
+    with xr.open_dataset(smoke_run / "runs/smoke/results/cubes/tube.nc") as ds:
         assert (ds.sizes["particle_type"], ds.sizes["sieve"], ds.sizes["release"]) == (4, 4, 2)
         assert "thesis" in ds.parameter_set.values and ds.attrs["fidelity"] == "smoke"
         # Table 10's pairs were used; experiment and theory sit beside the DEM
@@ -277,14 +306,14 @@ def test_calibration_searches_and_best_pairs(smoke_run):
     assert list(best.method) == ["adaptive"] and list(best.particle_type) == ["yellow_pellet"]
     runs = best.set_index("method").n_runs
     assert 9 * 4 < runs["adaptive"] < 25 * 4  # more than the first round, less than the grid
-    with xr.open_dataset(smoke_run / "results/cubes/calibration.nc") as ds:
+    with xr.open_dataset(smoke_run / "runs/smoke/results/cubes/calibration.nc") as ds:
         assert set(ds.dem_passed_pct.dims) == {"particle_type", "sieve", "restitution", "friction"}
         ran = ds.evaluated.sel(search_method="adaptive").sum().item()
         # n_runs counts cases: every pair on 4 sieves, and the confirmation round's 2 more
         # seeds of its 2 best pairs (calibration.confirm)
         assert ran * 4 + 2 * 2 * 4 == runs["adaptive"]
         assert int(ds.dem_passed_pct.notnull().sum()) == ran * 4  # the rest is NaN
-    with xr.open_dataset(smoke_run / "results/cubes/tube.nc") as ds:
+    with xr.open_dataset(smoke_run / "runs/smoke/results/cubes/tube.nc") as ds:
         calibrated = ds.sel(parameter_set="calibrated", particle_type="yellow_pellet")
         row = best.set_index("method").loc["adaptive"]
         assert float(calibrated.restitution.max()) == row.restitution
@@ -293,20 +322,21 @@ def test_calibration_searches_and_best_pairs(smoke_run):
     # each clump's orientation before the deflector: random (tube.insertion_orientation), so
     # its face meets the deflector at every angle; pellets have none
     ore = pd.concat(
-        pd.read_csv(p) for p in smoke_run.glob("results/sims/tube/iron_ore_*_r0_h*/flight.csv")
+        pd.read_csv(p)
+        for p in smoke_run.glob("runs/smoke/results/sims/tube/iron_ore_*_r0_h*/flight.csv")
     )
     face = ore.face_to_deflector_deg.dropna()  # none for a body that never met the deflector
     assert len(face) > 0.8 * len(ore) and face.between(0, 90).all() and face.std() > 5
-    pellet = next(smoke_run.glob("results/sims/tube/yellow_pellet_*/flight.csv"))
+    pellet = next(smoke_run.glob("runs/smoke/results/sims/tube/yellow_pellet_*/flight.csv"))
     assert pd.read_csv(pellet).face_to_deflector_deg.isna().all()
     for name in ("calibration_yellow_pellet", "deflection_angles", "tube_comparison"):
-        assert (smoke_run / "results/figures" / f"{name}.png").stat().st_size > 20_000
+        assert (smoke_run / "runs/smoke/results/figures" / f"{name}.png").stat().st_size > 20_000
 
 
 def test_space_cube_table21_and_figures(smoke_run):
     import xarray as xr
 
-    with xr.open_dataset(smoke_run / "results/cubes/space.nc") as ds:
+    with xr.open_dataset(smoke_run / "runs/smoke/results/cubes/space.nc") as ds:
         assert (ds.sizes["particle_type"], ds.sizes["sieve"]) == (4, 4)
         assert ds.attrs["parameters"] == "thesis" and ds.attrs["fidelity"] == "smoke"
         assert (ds.inserted > 0).all()
@@ -320,7 +350,7 @@ def test_space_cube_table21_and_figures(smoke_run):
     probability = t21[t21.row == "calculated_probability"].set_index("sieve")
     assert probability.loc["rectangular", "thesis_pct"] == 28.6
     assert abs(probability.difference_pp).max() < 0.05  # Eq. 2-5 reproduce the printed row
-    figures = smoke_run / "results/figures"
+    figures = smoke_run / "runs/smoke/results/figures"
     for name in ("space_efficiency", *(f"space_snapshot_{s}" for s in SPACE_SIEVES)):
         assert (figures / f"{name}.png").stat().st_size > 20_000
 

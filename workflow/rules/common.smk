@@ -19,7 +19,17 @@ from sievedem.stages import calibration, drop_test, preliminary, registry, space
 PRESET = preset(config)
 FIDELITY = PRESET["fidelity"]
 FROM_ARCHIVE = config.get("from_archive")
-GEO = "results/geometry"
+# what no preset changes (the theory, the geometry) is made once for every fidelity, in the
+# project's own results/ (sievedem.core.preset.fidelity_folder)
+SHARED = os.path.relpath(os.path.join(PROJECT, "results"))
+
+
+def shared(path):
+    """`results/...` of what every fidelity shares, from the fidelity's folder."""
+    return f"{SHARED}/{path.removeprefix('results/')}"
+
+
+GEO = shared("results/geometry")
 IRON_ORE = [
     f"{GEO}/iron_ore/{iron_ore.multisphere_name(number, scale)}"
     for number in range(1, len(config["geometry"]["iron_ore"]["templates"]) + 1)
@@ -232,7 +242,7 @@ def preliminary_cube_params(cfg=config):
 def space_cube_inputs(cfg=config):
     return {
         "cases": unless_archived(space_cases(cfg)),
-        "bounding_csv": "results/tables/bounding_sphere_probabilities.csv",
+        "bounding_csv": shared("results/tables/bounding_sphere_probabilities.csv"),
         "table21_csv": thesis_data("table21_space"),
     }
 
@@ -442,10 +452,15 @@ def start_progress(cases):
     tables = [str(job.output[0]) for job in cases]
     predicted = {t: by_folder.get(os.path.basename(os.path.dirname(t)), mean) for t in tables}
     progress.say(progress.start(".", tables, predicted, workflow.cores))
+    return progress.Follower(".").start()
 
 
-def say_where_results_are():
-    """The run's last line: where its summary and figures are."""
+def say_where_results_are(follower=None):
+    """The run's last lines: the progress not yet printed, then where its summary and figures
+    are."""
+    if follower is not None:
+        follower.stop()
     found = [p for p in ("results/report/summary.md", "results/figures") if os.path.exists(p)]
+    found = [os.path.relpath(os.path.abspath(p), PROJECT) for p in found]  # from where it began
     if found:
         print(f"sievedem: done; see {' and '.join(found)}", file=sys.stderr)

@@ -20,16 +20,16 @@ CHAMBER = {
     name: f"{GEO}/space/{name}.stl" for name in ("chamber", "insertion_face", "counting_plane")
 }
 GEOMETRY_RENDERS = [
-    *(f"results/figures/geometry/sieve_{f}_{s}_{c}.png" for f, s, c in SIEVES),
-    "results/figures/geometry/sieve_box.png",
-    "results/figures/geometry/tube_rig.png",
-    "results/figures/geometry/zero_g_chamber.png",
-    "results/figures/geometry/iron_ore_particles.png",
+    *(shared(f"results/figures/geometry/sieve_{f}_{s}_{c}.png") for f, s, c in SIEVES),
+    shared("results/figures/geometry/sieve_box.png"),
+    shared("results/figures/geometry/tube_rig.png"),
+    shared("results/figures/geometry/zero_g_chamber.png"),
+    shared("results/figures/geometry/iron_ore_particles.png"),
 ]
 GEOMETRY_OUTPUTS = [
-    "results/tables/sieve_open_areas.csv",
-    "results/tables/iron_ore_particles.csv",
-    "results/tables/bounding_sphere_probabilities.csv",
+    shared("results/tables/sieve_open_areas.csv"),
+    shared("results/tables/iron_ore_particles.csv"),
+    shared("results/tables/bounding_sphere_probabilities.csv"),
     *GEOMETRY_RENDERS,
 ]
 
@@ -47,7 +47,7 @@ rule sieve:
         stl=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
         areas=f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.csv",
     log:
-        "results/logs/geometry/sieve_{family}_{shape}_{sieve_config}.log",
+        shared("results/logs/geometry/sieve_{family}_{shape}_{sieve_config}.log"),
     priority: 2  # before the cases that wait on it (Snakemake does not pass priorities up)
     params:
         action="sieve",
@@ -55,7 +55,6 @@ rule sieve:
             plates.sieve_spec(config["geometry"], wc.family, wc.shape, wc.sieve_config)
         ),
         placement=lambda wc: plates.sieve_placement(config["geometry"], wc.family),
-        fidelity=FIDELITY,
     script:
         "../scripts/geometry.py"
 
@@ -70,12 +69,11 @@ rule sieve_open_areas:
         table05=thesis_data("table05_experiment_sieves"),
         table12=thesis_data("table12_space_sieves"),
     output:
-        reported("results/tables/sieve_open_areas.csv", "sieve_open_areas", "2 Geometry"),
+        reported(shared("results/tables/sieve_open_areas.csv"), "sieve_open_areas", "2 Geometry"),
     log:
-        "results/logs/geometry/sieve_open_areas.log",
+        shared("results/logs/geometry/sieve_open_areas.log"),
     params:
         action="open_areas",
-        fidelity=FIDELITY,
     script:
         "../scripts/geometry.py"
 
@@ -87,7 +85,7 @@ rule sieve_box:
         **SIEVE_BOX,
         planes=f"{GEO}/preliminary/planes.json",
     log:
-        "results/logs/geometry/sieve_box.log",
+        shared("results/logs/geometry/sieve_box.log"),
     priority: 2
     params:
         action="sieve_box",
@@ -106,7 +104,7 @@ rule tube_rig:
         **TUBE_RIG,
         planes=f"{GEO}/experiment/planes.json",
     log:
-        "results/logs/geometry/tube_rig.log",
+        shared("results/logs/geometry/tube_rig.log"),
     priority: 2
     params:
         action="tube_rig",
@@ -122,7 +120,7 @@ rule zero_g_chamber:
         **CHAMBER,
         planes=f"{GEO}/space/planes.json",
     log:
-        "results/logs/geometry/zero_g_chamber.log",
+        shared("results/logs/geometry/zero_g_chamber.log"),
     priority: 2
     params:
         action="chamber",
@@ -139,22 +137,21 @@ rule iron_ore_particles:
     output:
         multisphere=IRON_ORE,
         particles=reported(
-            "results/tables/iron_ore_particles.csv", "iron_ore_particles", "2 Geometry"
+            shared("results/tables/iron_ore_particles.csv"), "iron_ore_particles", "2 Geometry"
         ),
         probabilities=reported(
-            "results/tables/bounding_sphere_probabilities.csv",
+            shared("results/tables/bounding_sphere_probabilities.csv"),
             "bounding_sphere_probabilities",
             "2 Geometry",
         ),
-        ranges="results/tables/bounding_sphere_ranges.csv",
+        ranges=shared("results/tables/bounding_sphere_ranges.csv"),
     log:
-        "results/logs/geometry/iron_ore_particles.log",
+        shared("results/logs/geometry/iron_ore_particles.log"),
     priority: 2
     params:
         action="particles",
         iron_ore=slice_of("geometry", "iron_ore"),
         probability=PROBABILITY,
-        fidelity=FIDELITY,
     script:
         "../scripts/geometry.py"
 
@@ -166,12 +163,12 @@ rule render_sieve:
         f"{GEO}/{{family}}/sieve_{{shape}}_{{sieve_config}}.stl",
     output:
         reported(
-            "results/figures/geometry/sieve_{family}_{shape}_{sieve_config}.png",
+            shared("results/figures/geometry/sieve_{family}_{shape}_{sieve_config}.png"),
             "geometry_render",
             "2 Geometry",
         ),
     log:
-        "results/logs/geometry/render_sieve_{family}_{shape}_{sieve_config}.log",
+        shared("results/logs/geometry/render_sieve_{family}_{shape}_{sieve_config}.log"),
     params:
         action="render_sieve",
     script:
@@ -186,9 +183,9 @@ rule render_sieve_box:
         sieve=f"{GEO}/preliminary/sieve_square_flat.stl",
         counting=SIEVE_BOX["counting_plane_flat"],
     output:
-        reported("results/figures/geometry/sieve_box.png", "geometry_render", "2 Geometry"),
+        reported(shared("results/figures/geometry/sieve_box.png"), "geometry_render", "2 Geometry"),
     log:
-        "results/logs/geometry/render_sieve_box.log",
+        shared("results/logs/geometry/render_sieve_box.log"),
     params:
         action="render_assembly",
         parts=[("box", "wall"), ("sieve", "sieve"), ("counting", "counting")],
@@ -204,9 +201,9 @@ rule render_tube_rig:
         **TUBE_RIG,
         sieve=f"{GEO}/experiment/sieve_square_flat.stl",
     output:
-        reported("results/figures/geometry/tube_rig.png", "geometry_render", "2 Geometry"),
+        reported(shared("results/figures/geometry/tube_rig.png"), "geometry_render", "2 Geometry"),
     log:
-        "results/logs/geometry/render_tube_rig.log",
+        shared("results/logs/geometry/render_tube_rig.log"),
     params:
         action="render_assembly",
         parts=[
@@ -229,9 +226,11 @@ rule render_zero_g_chamber:
         **CHAMBER,
         sieve=f"{GEO}/space/sieve_square_flat.stl",
     output:
-        reported("results/figures/geometry/zero_g_chamber.png", "geometry_render", "2 Geometry"),
+        reported(
+            shared("results/figures/geometry/zero_g_chamber.png"), "geometry_render", "2 Geometry"
+        ),
     log:
-        "results/logs/geometry/render_zero_g_chamber.log",
+        shared("results/logs/geometry/render_zero_g_chamber.log"),
     params:
         action="render_assembly",
         parts=[
@@ -249,11 +248,15 @@ rule render_iron_ore:
     """A 3D render of the iron-ore bodies."""
     localrule: True
     input:
-        "results/tables/iron_ore_particles.csv",
+        shared("results/tables/iron_ore_particles.csv"),
     output:
-        reported("results/figures/geometry/iron_ore_particles.png", "geometry_render", "2 Geometry"),
+        reported(
+            shared("results/figures/geometry/iron_ore_particles.png"),
+            "geometry_render",
+            "2 Geometry",
+        ),
     log:
-        "results/logs/geometry/render_iron_ore.log",
+        shared("results/logs/geometry/render_iron_ore.log"),
     params:
         action="render_iron_ore",
         iron_ore=slice_of("geometry", "iron_ore"),

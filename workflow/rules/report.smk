@@ -10,10 +10,8 @@ from sievedem.outputs import archive
 report: "../report/workflow.rst"
 
 
+SHARED_SUMMARY_TABLES = ["sieve_open_areas", "iron_ore_particles", "experiment_efficiency"]
 SUMMARY_TABLES = [
-    "sieve_open_areas",
-    "iron_ore_particles",
-    "experiment_efficiency",
     "preliminary_efficiency",
     "table18_tube_dem",
     "table22_experiment_vs_dem",
@@ -69,8 +67,9 @@ rule reproduction_summary:
     localrule: True
     input:
         **{name: f"results/tables/{name}.csv" for name in SUMMARY_TABLES},
-        probabilities="results/tables/theory_probabilities.csv",
-        rayleigh="results/tables/rayleigh_timesteps.csv",
+        **{name: shared(f"results/tables/{name}.csv") for name in SHARED_SUMMARY_TABLES},
+        probabilities=shared("results/tables/theory_probabilities.csv"),
+        rayleigh=shared("results/tables/rayleigh_timesteps.csv"),
         table18=thesis_data("table18_dem_tube"),
         printed_timesteps=thesis_data("eq10_rayleigh_timesteps"),
     output:
@@ -134,6 +133,7 @@ else:
         params:
             action="study_cost",
             config=plan_config(),
+            root=ROOT,
         script:
             "../scripts/report.py"
 
@@ -157,6 +157,7 @@ if not FROM_ARCHIVE:
             "results/logs/report/archive.log",
         params:
             action="make_archive",
+            shared=SHARED,
         script:
             "../scripts/report.py"
 

@@ -2,11 +2,11 @@
 from sievedem.core import theory
 
 THEORY_TABLES = [
-    "results/tables/theory_probabilities.csv",
-    "results/tables/rayleigh_timesteps.csv",
-    "results/tables/bounding_sphere_probabilities_thesis.csv",
-    "results/tables/bounding_sphere_ranges_thesis.csv",
-    "results/tables/experiment_efficiency.csv",
+    shared("results/tables/theory_probabilities.csv"),
+    shared("results/tables/rayleigh_timesteps.csv"),
+    shared("results/tables/bounding_sphere_probabilities_thesis.csv"),
+    shared("results/tables/bounding_sphere_ranges_thesis.csv"),
+    shared("results/tables/experiment_efficiency.csv"),
 ]
 
 
@@ -15,16 +15,15 @@ rule theory_probabilities:
     localrule: True
     output:
         reported(
-            "results/tables/theory_probabilities.csv",
+            shared("results/tables/theory_probabilities.csv"),
             "theory_probabilities",
             "1 Theory and the experiment",
         ),
     log:
-        "results/logs/theory/theory_probabilities.log",
+        shared("results/logs/theory/theory_probabilities.log"),
     params:
         action="probabilities",
         probability=PROBABILITY,
-        fidelity=FIDELITY,
     script:
         "../scripts/theory.py"
 
@@ -34,17 +33,16 @@ rule rayleigh_timesteps:
     localrule: True
     output:
         reported(
-            "results/tables/rayleigh_timesteps.csv",
+            shared("results/tables/rayleigh_timesteps.csv"),
             "rayleigh_timesteps",
             "1 Theory and the experiment",
         ),
     log:
-        "results/logs/theory/rayleigh_timesteps.log",
+        shared("results/logs/theory/rayleigh_timesteps.log"),
     params:
         action="rayleigh",
         rayleigh=slice_of("theory", "rayleigh"),
         particle_types=canonical(theory.rayleigh_inputs(config["particle_types"])),
-        fidelity=FIDELITY,
     script:
         "../scripts/theory.py"
 
@@ -56,21 +54,20 @@ rule bounding_sphere_probabilities_thesis:
         table19=thesis_data("table19_bounding_spheres"),
     output:
         probabilities=reported(
-            "results/tables/bounding_sphere_probabilities_thesis.csv",
+            shared("results/tables/bounding_sphere_probabilities_thesis.csv"),
             "bounding_sphere_probabilities_thesis",
             "1 Theory and the experiment",
         ),
         ranges=reported(
-            "results/tables/bounding_sphere_ranges_thesis.csv",
+            shared("results/tables/bounding_sphere_ranges_thesis.csv"),
             "bounding_sphere_ranges_thesis",
             "1 Theory and the experiment",
         ),
     log:
-        "results/logs/theory/bounding_sphere_probabilities_thesis.log",
+        shared("results/logs/theory/bounding_sphere_probabilities_thesis.log"),
     params:
         action="bounding_spheres",
         probability=PROBABILITY,
-        fidelity=FIDELITY,
     script:
         "../scripts/theory.py"
 
@@ -84,15 +81,14 @@ rule experiment_efficiency:
         means=thesis_data("table14_17_batch_means"),
     output:
         reported(
-            "results/tables/experiment_efficiency.csv",
+            shared("results/tables/experiment_efficiency.csv"),
             "experiment_efficiency",
             "1 Theory and the experiment",
         ),
     log:
-        "results/logs/theory/experiment_efficiency.log",
+        shared("results/logs/theory/experiment_efficiency.log"),
     params:
         action="experiment",
         probability=PROBABILITY,
-        fidelity=FIDELITY,
     script:
         "../scripts/theory.py"

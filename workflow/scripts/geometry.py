@@ -1,6 +1,7 @@
 """The geometry stage's rules, each one call into sievedem (see workflow/rules/geometry.smk)."""
 
 from sievedem.core import io
+from sievedem.core.preset import EVERY_FIDELITY  # no preset changes the geometry
 from sievedem.geometry import plates, rigs
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
@@ -8,7 +9,7 @@ job = snakemake  # noqa: F821  (provided by Snakemake)
 
 def sieve():
     plates.write_sieve(
-        job.params.spec, job.params.placement, job.output.stl, job.output.areas, job.params.fidelity
+        job.params.spec, job.params.placement, job.output.stl, job.output.areas, EVERY_FIDELITY
     )
 
 
@@ -17,7 +18,7 @@ def open_areas():
 
     thesis = {k: pd.read_csv(v) for k, v in job.input.items() if k.startswith("table")}
     table = plates.open_area_table(job.input.areas, thesis)
-    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
+    io.write_table(table, job.output[0], EVERY_FIDELITY, job.log[0])
 
 
 def sieve_box():
@@ -43,7 +44,7 @@ def particles():
         job.input.table19,
         job.params.probability,
         job.output,
-        job.params.fidelity,
+        EVERY_FIDELITY,
     )
 
 

@@ -25,9 +25,14 @@ def make_archive():
     from sievedem.outputs import archive
 
     kept = ("results/", "config/studies/")
-    files = [f for f in job.input if f.startswith(kept) and not f.startswith("results/geometry/")]
+    files = [
+        f
+        for f in job.input
+        if archive.member_name(f).startswith(kept)
+        and not archive.member_name(f).startswith("results/geometry/")
+    ]
     archive.check_cases(files)  # an edited case table is refused by name, never archived
-    files += archive.case_companions(files) + archive.geometry_files()
+    files += archive.case_companions(files) + archive.geometry_files(job.params.shared)
     config = {k: v for k, v in job.config.items() if k not in ("from_archive", "studies")}
     archive.create(job.output[0], files, config)
     io.stage_logger("archive", job.log[0]).info(
@@ -52,7 +57,7 @@ def study_cost():
     import pandas as pd
 
     table10 = thesis.table10_parameters(job.input.table10)
-    plan = cost.plan(job.params.config, table10)
+    plan = cost.plan(job.params.config, table10, job.params.root)
     plan["predicted_cpu_s"] = cost.price(plan, pd.read_csv(job.input.model))
     measured = cost.measured_cases("results", table10)
     table = cost.stage_table(plan, measured, cores=2)  # the -j2 the README runs

@@ -3,9 +3,11 @@
 import pandas as pd
 
 from sievedem.core import io, theory
+from sievedem.core.preset import EVERY_FIDELITY
 
 job = snakemake  # noqa: F821  (provided by Snakemake)
-p, fidelity, log = getattr(job.params, "probability", None), job.params.fidelity, job.log[0]
+p, log = getattr(job.params, "probability", None), job.log[0]
+fidelity = EVERY_FIDELITY  # no preset changes the theory
 
 
 def probabilities():

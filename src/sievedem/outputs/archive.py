@@ -122,21 +122,30 @@ def case_companions(files, root=".") -> list[str]:
     return found
 
 
-def geometry_files(root=".") -> list[str]:
-    """Every mesh, clump file and rig record the cases read (`results/geometry/`), stored once:
-    with them a case's folder from the archive runs by hand (copy in the files its
-    `in.liggghts` names; 1 MB compressed)."""
-    base = Path(root) / "results/geometry"
-    return sorted(str(f.relative_to(root)) for f in base.rglob("*") if f.is_file())
+def geometry_files(results="results") -> list[str]:
+    """Every mesh, clump file and rig record the cases read (`<results>/geometry/`: the
+    project's, which every fidelity shares), stored once: with them a case's folder from the
+    archive runs by hand (copy in the files its `in.liggghts` names; 1 MB compressed)."""
+    return sorted(str(f) for f in (Path(results) / "geometry").rglob("*") if f.is_file())
+
+
+def member_name(path) -> str:
+    """A file's name in an archive: its path from the project's folder, where a fidelity's own
+    folder (runs/<fidelity>/) reaches the project's shared files (`../../results/...`,
+    `../../config/...`) and its own `results/...` alike."""
+    parts = Path(path).parts
+    while parts and parts[0] == "..":
+        parts = parts[1:]
+    return str(Path(*parts))
 
 
 def create(path, files, config: dict, root=".") -> None:
-    """Write the archive: `files` (paths under `root`, kept relative), the config as
+    """Write the archive: `files` (paths from `root`, named by `member_name`), the config as
     config.yaml, the environment (`environment()`) and MANIFEST.sha256 (`<sha256>  <name>` per
     member), atomically, all in one top folder (`top_folder`): extracting it writes nothing
     else, and `sha256sum -c MANIFEST.sha256` checks it from inside that folder."""
     root = Path(root)
-    members = {str(Path(f)): (root / f).read_bytes() for f in sorted(map(str, files))}
+    members = {member_name(f): (root / f).read_bytes() for f in sorted(map(str, files))}
     members[CONFIG] = yaml.safe_dump(config, sort_keys=True).encode()
     members.update(environment())
     manifest = "".join(f"{sha256(data)}  {name}\n" for name, data in members.items())

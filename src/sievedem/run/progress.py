@@ -1,19 +1,22 @@
 """Progress a person can read: onstart records how many case jobs the run holds and what the
-cost model predicts for them; each finished case job then prints one line, `[done/total]`, its
+cost model predicts for them; each finished case job then writes one line, `[done/total]`, its
 case and the time left (the remaining predicted CPU, plus each job's start-up and parsing as the
 jobs done so far measured it, over the cores). Case jobs a checkpoint adds later count once
-they are known."""
+they are known. The jobs write their lines to a file that the run's own process prints as they
+come (`follow`), so that they reach its console also when the jobs run elsewhere (SLURM)."""
 
 from __future__ import annotations
 
 import fcntl
 import json
 import sys
+import threading
 import time
 from contextlib import contextmanager
 from pathlib import Path
 
 PROGRESS = ".snakemake/sievedem_progress.json"
+LINES = ".snakemake/sievedem_progress.log"  # the lines the jobs wrote, for `follow`
 
 
 @contextmanager
@@ -42,6 +45,7 @@ def start(root, cases: list[str], predicted_s: dict[str, float], cores: int) -> 
             "done": 0,
             "done_predicted_s": 0.0,
         }
+        (Path(root) / LINES).write_text("")
     return (
         f"[0/{len(cases)}] case jobs to run, about {total / 60:.0f} min predicted on {cores} cores"
     )
@@ -67,6 +71,47 @@ def finished(root, case: str) -> str | None:
         eta = f"about {left / 60:.0f} min left" if state["pending"] else "the last case"
     name = "/".join(Path(case).parts[-3:-1])  # <stage>/<case folder>
     return f"[{state['done']}/{total}] {name} done; {elapsed / 60:.1f} min in, {eta}"
+
+
+def record(root, case: str) -> None:
+    """A case job that ended well writes its line (`finished`) for the run's process."""
+    line = finished(root, case)
+    if line:
+        with open(Path(root) / LINES, "a") as handle:
+            handle.write(line + "\n")
+
+
+class Follower:
+    """The run's own process: prints each line the jobs `record` as it comes (`poll_s`), and
+    what is left when the run ends (`stop`)."""
+
+    def __init__(self, root, poll_s: float = 2.0):
+        self.path, self.poll_s, self.offset = Path(root) / LINES, poll_s, 0
+        self._stopped = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def start(self) -> Follower:
+        self._thread.start()
+        return self
+
+    def _run(self) -> None:
+        while not self._stopped.wait(self.poll_s):
+            self.print_new()
+
+    def print_new(self) -> None:
+        if not self.path.is_file():
+            return
+        with open(self.path) as handle:
+            handle.seek(self.offset)
+            text = handle.read()
+        complete = text[: text.rfind("\n") + 1]  # a line being written waits for its end
+        self.offset += len(complete.encode())
+        for line in complete.splitlines():
+            say(line)
+
+    def stop(self) -> None:
+        self._stopped.set()
+        self.print_new()
 
 
 def say(line: str | None) -> None:

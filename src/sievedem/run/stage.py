@@ -400,5 +400,5 @@ def job_case(job, stage: Stage) -> dict:
         timeout_s=60 * job.resources.runtime,
         planes=job.input.get("planes"),
     )
-    progress.say(progress.finished(".", str(job.output[0])))
+    progress.record(".", str(job.output[0]))
     return row

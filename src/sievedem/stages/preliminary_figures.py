@@ -154,7 +154,9 @@ def efficiency_figure(ds: xr.Dataset, shape: str, path) -> None:
             for config in ds.sieve_config.values:
                 sel = dict(shape=shape, sieve_config=config, n_particles=n)
                 _efficiency_lines(ax, ds, var, sel, angles, config)
-            ax.set_title(f"{ran_label(ds, shape, n)}: {label}", fontsize=10)
+            ax.set_title(
+                f"{ran_label(ds, shape, n)}\n{label}", fontsize=10
+            )  # two lines: no overlap
             ax.grid(alpha=0.3)
             ax.set_ylim(0, 100)
             ax.set_xticks(angles)

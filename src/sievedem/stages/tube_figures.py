@@ -21,13 +21,20 @@ TYPE_COLOURS = {
 def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path, table10=None) -> None:
     """Per sieve, the simulated efficiency over restitution x friction on one colour scale
     (grey: not run), the experiment's value marked on the colour bar, `method`'s best pair
-    starred and Table 10's pair (`table10`, (e, mu)) as a white square; a last panel shows the
-    objective (Eq. 7 max). The region the experiment allows is the region study's."""
+    starred, any other method's that ran as a diamond, and Table 10's pair (`table10`, (e, mu))
+    as a white square; a last panel shows the objective (Eq. 7 max). The region the experiment
+    allows is the region study's."""
     sel = ds.sel(particle_type=particle_type)
     sieves = list(ds.sieve.values)
     fig, axes = plt.subplots(1, len(sieves) + 1, figsize=(3.8 * (len(sieves) + 1), 3.8))
     best = sel.sel(search_method=method)
     star = (float(best.best_friction), float(best.best_restitution))
+    others = {
+        str(m): (float(sel.best_friction.sel(search_method=m)),
+                 float(sel.best_restitution.sel(search_method=m)))
+        for m in ds.search_method.values
+        if m != method and np.isfinite(sel.best_friction.sel(search_method=m))
+    }  # fmt: skip
     extent = _extent(ds.friction.values, ds.restitution.values)
     targets = [float(sel.experiment_passed_pct.sel(sieve=s)) for s in sieves]
     grids = [sel.dem_passed_pct.sel(sieve=s).values for s in sieves]
@@ -49,10 +56,16 @@ def calibration_figure(ds: xr.Dataset, particle_type: str, method: str, path, ta
             bar.ax.axhline(target, color="red", lw=3)
             ax.set_title(f"{name}: DEM passed % (exp. {target:.1f})")
         _mark_pairs(ax, star, table10)
+        for pair in others.values():  # the other methods' best pairs, when they ran too
+            ax.plot(*pair, marker="D", color="cyan", ms=8, mec="black", ls="none")
+    beside = "".join(
+        f"; cyan diamond: {m}'s best (e = {e:g}, mu = {mu:g})" for m, (mu, e) in others.items()
+    )
+    not_run = "; grey: not run" if any(np.isnan(g).any() for g in grids) else ""
     fig.suptitle(
-        f"Calibration of {particle_type.replace('_', ' ')} ({method}): best e = {star[1]:g}, "
-        f"mu = {star[0]:g} (red star, fitted), max deviation "
-        f"{float(best.best_max_deviation_pct):.1f}%; white square: Table 10; grey: not run",
+        f"Calibration of {particle_type.replace('_', ' ')}: {method} (calibration.method) chose "
+        f"e = {star[1]:g}, mu = {star[0]:g} (red star, fitted), max deviation "
+        f"{float(best.best_max_deviation_pct):.1f}%{beside}\nwhite square: Table 10{not_run}",
         fontsize=10,
     )
     fig.tight_layout()
@@ -238,7 +251,7 @@ def impact_figure(ds: xr.Dataset, field_mm, plate_mm, path) -> None:
         sharex=True,
         sharey=True,
     )
-    markers = {"single": ("o", 0.35), "batch": ("x", 0.5)}
+    markers = {"single": ("o", 0.35, 8), "batch": ("x", 0.8, 22)}  # marker, alpha, size
     for row, name in enumerate(sets):
         for col, pt in enumerate(types):
             ax = axes[row, col]
@@ -246,28 +259,29 @@ def impact_figure(ds: xr.Dataset, field_mm, plate_mm, path) -> None:
                 w, h = size[0] / 2, size[1] / 2
                 ax.plot([-w, w, w, -w, -w], [-h, -h, h, h, -h], style, lw=1)
             medians = []
-            for release, (marker, alpha) in markers.items():
+            for release, (marker, alpha, area) in markers.items():
                 sel = ds.sel(particle_type=pt, parameter_set=name, release=release)
                 y, z = sel.impact_y_mm.values.ravel(), sel.impact_z_mm.values.ravel()
                 hit = np.isfinite(z)
                 colour = TYPE_COLOURS[pt] if pt != "white_pellet" else "grey"
-                ax.scatter(y[hit], z[hit], s=6, marker=marker, alpha=alpha, color=colour)
+                ax.scatter(y[hit], z[hit], s=area, marker=marker, alpha=alpha, color=colour, lw=0.8)
                 if hit.any():
                     medians.append(f"{release} {np.median(z[hit]):.0f} (n={hit.sum()})")
             ax.set_aspect("equal")
             lim = plate_mm[0] / 2 + 10
             ax.set_xlim(-lim, lim)
             ax.set_ylim(-lim, lim)
-            ax.set_title(
-                f"{pt.replace('_', ' ')} ({name})\nmedian z, mm: " + ", ".join(medians), fontsize=8
-            )
+            said = f"median z, mm: {', '.join(medians)}" if medians else "no case at this fidelity"
+            ax.set_title(f"{pt.replace('_', ' ')} ({name})\n{said}", fontsize=8)
+            if not medians:  # the preset ran no case of this type at these parameters
+                ax.text(0, 0, "not run", ha="center", va="center", color="0.5", fontsize=12)
             if row == len(sets) - 1:
                 ax.set_xlabel("across the sieve, y (mm)")
             if col == 0:
                 ax.set_ylabel("height, z (mm)")
     legend = [
         plt.Line2D([], [], ls="", marker=m, color="black", label=f"{release} release")
-        for release, (m, _) in markers.items()
+        for release, (m, _, _) in markers.items()
     ]
     legend += [
         plt.Line2D([], [], color="black", lw=1, label="plate"),

@@ -5,7 +5,7 @@ from toy_fall import HEIGHTS_MM, STAGE as TOY
 rule toy_case:
     """One sphere's free fall: its one-row table."""
     input:
-        template=TOY.template_path,
+        template=in_workflow(TOY.template_path),
     output:
         TOY.case_file(),
     log:
