@@ -186,6 +186,15 @@ case_runtime_min:
   tube: 5                          # our choice: up to about 10 s (iron ore, batch)
   space: 5                         # our choice: up to about 20 s
 
+# How the reproduction summary reads ours beside the thesis (results/tables/reproduction_summary.csv).
+reproduction:
+  # A cell's seed-to-seed variance over the binomial's (counting's), for the coverage of a
+  # thesis value by one seed a cell on each side: the baseline runs one seed a cell, so it is
+  # measured where seeds were repeated (config/README.md, "Reproduction").
+  seed_dispersion:
+    preliminary_passed: 1.30       # dip_30_60, thesis fidelity, 1800 particles: SD 1.14 x binomial
+    preliminary_retained: 1.69     # the same cells: SD 1.30 x binomial
+
 # Figures (matplotlib): presentation only, so editing this reruns figure rules and nothing else.
 figures:
   dpi: 130                                               # our choice: resolution of every chart

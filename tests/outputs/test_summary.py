@@ -25,6 +25,7 @@ def rows(**columns):
         "parameter_set": "",
         "ours_n": np.nan,
         "thesis_n": np.nan,
+        "seed_dispersion": 1.0,
     }
     table = pd.DataFrame([{**base, **columns}])
     table["coverage_low"], table["coverage_high"] = summary.coverage(table)
@@ -40,6 +41,37 @@ def test_coverage_holds_both_runs_counting_noise():
     # 1 of 2 inside; squared differences over counting: (10 / 7.07)^2 and (20 / 7.07)^2, mean 5
     assert "| T | `c` | simulated | - | 2 | 15 | 20 | no intervals | 1 of 2 | 5 |" in text
     assert "| no intervals | no counts |  |" in summary.markdown(rows(), "thesis")
+    # seeds scatter 1.5 times counting's variance: the interval sqrt(1.5) times as wide
+    wider = rows(ours=50.0, thesis_value=60.0, ours_n=100.0, thesis_n=100.0, seed_dispersion=1.5)
+    assert float(wider.coverage_high.iloc[0]) == pytest.approx(50 + 13.86 * 1.5**0.5, abs=0.05)
+
+
+def test_the_seed_dispersion_of_the_config_reaches_only_its_quantity():
+    tables = {
+        "preliminary_efficiency": pd.DataFrame(
+            {
+                "shape": ["square"],
+                "sieve_config": ["flat"],
+                "n_particles": [1800],
+                "stroke_angle_deg": [90],
+                "thesis_passed_pct": [57.0],
+                "passed_pct": [27.0],
+                "passed_pct_ci_low": [20.0],
+                "passed_pct_ci_high": [34.0],
+                "thesis_retained_pct": [43.0],
+                "retained_pct": [30.0],
+                "retained_pct_ci_low": [23.0],
+                "retained_pct_ci_high": [37.0],
+                "undersize_n": [288],
+                "thesis_undersize_n": [288],
+            }
+        )
+    }
+    rows_ = [
+        summary._rows(tables[s.file], s, {"preliminary_passed": 1.3}) for s in summary.SOURCES[2:4]
+    ]
+    passed, retained = (r.seed_dispersion.iloc[0] for r in rows_)
+    assert (passed, retained) == (1.3, 1.0)  # retained not named: counting only
 
 
 def test_digest_leads_with_simulated_then_computed_and_lists_input_checks_apart():

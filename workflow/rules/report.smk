@@ -86,6 +86,7 @@ rule reproduction_summary:
     params:
         action="summary",
         fidelity=FIDELITY,
+        seed_dispersion=slice_of("reproduction", "seed_dispersion"),
     script:
         "../scripts/report.py"
 

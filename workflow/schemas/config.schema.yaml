@@ -525,6 +525,20 @@ properties:
       tube: {type: number, exclusiveMinimum: 0}
       space: {type: number, exclusiveMinimum: 0}
 
+  reproduction:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seed_dispersion:
+        description: a cell's seed-to-seed variance over counting's, per stage quantity
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          preliminary_passed: {type: number, minimum: 1, default: 1}
+          preliminary_retained: {type: number, minimum: 1, default: 1}
+
   figures:
     type: object
     additionalProperties: false

@@ -15,7 +15,7 @@ def summary():
     tables = {name: pd.read_csv(path) for name, path in job.input.items()}
     theory = ("probabilities", "rayleigh", "table18", "printed_timesteps")
     tables.update(s.theory_beside_thesis(*(tables.pop(name) for name in theory)))
-    table = s.reproduction_summary(tables)
+    table = s.reproduction_summary(tables, job.params.seed_dispersion)
     io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
     with io.atomic_path(job.output.digest) as tmp:
         Path(tmp).write_text(s.markdown(table, job.params.fidelity))

@@ -36,6 +36,7 @@ COLUMNS = [
     "parameter_set",
     "ours_n",
     "thesis_n",
+    "seed_dispersion",
     "coverage_low",
     "coverage_high",
 ]
@@ -57,6 +58,7 @@ class Source:
     where: str | None = None  # a pandas query selecting the rows of this kind
     n: str | None = None  # a percentage's count n, ours (all replicates)
     thesis_n: str | None = None  # and the thesis's own run's
+    seed_dispersion: str | None = None  # its key in config reproduction.seed_dispersion
 
 
 # (kind, parameter set): at Table 10's pairs; at the selected ones on the seeds they were
@@ -79,6 +81,7 @@ SOURCES = [
         "passed_pct_ci_high",
         n="undersize_n",
         thesis_n="thesis_undersize_n",
+        seed_dispersion="preliminary_passed",
     ),
     Source(
         "preliminary_efficiency",
@@ -91,6 +94,7 @@ SOURCES = [
         "retained_pct_ci_high",
         n="undersize_n",
         thesis_n="thesis_undersize_n",
+        seed_dispersion="preliminary_retained",
     ),
     # the tube at Table 10's pairs is simulated; at the pairs our calibration selected, fitted
     *(
@@ -191,7 +195,7 @@ SOURCES = [
 ]
 
 
-def _rows(table: pd.DataFrame, s: Source) -> pd.DataFrame:
+def _rows(table: pd.DataFrame, s: Source, seed_dispersion: dict) -> pd.DataFrame:
     t = table.query(s.where) if s.where else table
     t = t.dropna(subset=[s.thesis, s.ours])
     key = list(s.key)
@@ -210,17 +214,19 @@ def _rows(table: pd.DataFrame, s: Source) -> pd.DataFrame:
             "parameter_set": t["parameter_set"] if "parameter_set" in t else "",
             "ours_n": t[s.n] if s.n else np.nan,
             "thesis_n": t[s.thesis_n] if s.thesis_n else np.nan,
+            "seed_dispersion": seed_dispersion.get(s.seed_dispersion, 1.0),
         }
     )
 
 
 def coverage(rows: pd.DataFrame) -> tuple[pd.Series, pd.Series]:
-    """The interval about ours that holds both runs' counting noise (95%): ours with n and the
-    thesis's run with its own n, each binomial at ours (Agresti-Caffo, one success and one
-    failure added); NaN where a count is not known. Our replicates' scatter beyond counting is
-    not in it: the baseline runs one seed a cell (the studies measure it: docs/studies.md)."""
+    """The interval about ours that holds both runs' noise (95%): ours with n and the thesis's
+    run with its own n, each binomial at ours (Agresti-Caffo, one success and one failure
+    added) times the seed-to-seed dispersion `seed_dispersion` (both are one seed of a DEM
+    run); NaN where a count is not known."""
     p = (rows.ours / 100 * rows.ours_n + 1) / (rows.ours_n + 2)
-    half = 100 * 1.959964 * np.sqrt(p * (1 - p) * (1 / rows.ours_n + 1 / rows.thesis_n))
+    variance = rows.seed_dispersion * p * (1 - p) * (1 / rows.ours_n + 1 / rows.thesis_n)
+    half = 100 * 1.959964 * np.sqrt(variance)
     return rows.ours - half, rows.ours + half
 
 
@@ -246,10 +252,11 @@ def theory_beside_thesis(
     return {"eq2_5": eq2_5, "eq10": eq10}
 
 
-def reproduction_summary(tables: dict) -> pd.DataFrame:
+def reproduction_summary(tables: dict, seed_dispersion: dict | None = None) -> pd.DataFrame:
     """`tables` maps each Source's `file` (a results table, or `eq2_5` / `eq10` from
-    `theory_beside_thesis`) to its DataFrame."""
-    parts = [_rows(tables[s.file], s) for s in SOURCES]
+    `theory_beside_thesis`) to its DataFrame; `seed_dispersion` is config
+    reproduction.seed_dispersion (a quantity it does not name: counting only, 1)."""
+    parts = [_rows(tables[s.file], s, seed_dispersion or {}) for s in SOURCES]
     summary = pd.concat(parts, ignore_index=True)
     summary["coverage_low"], summary["coverage_high"] = coverage(summary)
     summary = summary[COLUMNS]
@@ -263,7 +270,7 @@ def _statistics_table(rows: pd.DataFrame, heading: str) -> list[str]:
         "",
         "| thesis table | quantity | kind | parameter set | numbers | mean abs. difference "
         "| largest abs. difference | thesis value inside our 95% interval "
-        "| coverage: inside both runs' counting noise | squared differences over counting |",
+        "| coverage: inside both runs' seed and counting noise | squared differences over that |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     groups = rows.groupby(["table", "column", "kind", "parameter_set"], sort=False)
@@ -320,10 +327,11 @@ def markdown(summary: pd.DataFrame, fidelity: str) -> str:
             "selected on)",
         ),
         "Coverage: the thesis's value inside ours +- 1.96 standard errors of the difference of "
-        "two runs' counts (ours with its count n, all replicates; the thesis's one run with its "
-        "own n, `thesis_n`), and the mean of the squared differences over those standard "
-        "errors: about 1 if the two differ as counting allows, above 1 if by more. Our own seed "
-        "scatter beyond counting is not in it (one replicate a cell; the studies measure it).",
+        "two runs (ours with its count n, all replicates; the thesis's one run with its own n, "
+        "`thesis_n`), each binomial times `seed_dispersion`, the seed-to-seed variance over "
+        "counting's (config reproduction.seed_dispersion: measured where seeds were repeated, "
+        "1 where not measured); and the mean of the squared differences over those standard "
+        "errors: about 1 if the two differ as seeds and counting allow, above 1 if by more.",
         "",
         "Differences are ours minus the thesis's, in the quantity's own unit (percentage points "
         "for percentages, mm for Table 19, seconds for Eq. 10, the coefficient itself for "
