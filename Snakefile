@@ -126,8 +126,7 @@ onstart:
         sys.exit(problem)
     if cases and (problems := runtime_problems()):
         sys.exit("\n".join(problems))
-    if cases:
-        FOLLOWER.append(start_progress(cases))
+    FOLLOWER.append(start_progress(cases))  # also with none yet: checkpoints add theirs
 
 
 onsuccess:

@@ -13,6 +13,9 @@ def test_each_finished_case_says_how_far_the_run_is_and_a_checkpoints_case_count
     assert added.startswith("[2/3] tube/c_h3 done")
     assert progress.finished(tmp_path, cases[1]).endswith("the last case")
     assert progress.finished(tmp_path / "elsewhere", cases[1]) is None  # no run recorded
+    # a run whose cases all wait on checkpoints still counts them as they finish
+    assert progress.start(tmp_path, [], {}, cores=2).startswith("[0/0] case jobs known yet")
+    assert progress.finished(tmp_path, cases[0]).startswith("[1/1] space/a_h1 done")
 
 
 def test_the_runs_own_process_prints_the_lines_the_jobs_record(tmp_path, capsys):

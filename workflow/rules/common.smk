@@ -443,14 +443,15 @@ def start_progress(cases):
     from sievedem.outputs import cost
     from sievedem.run import progress
 
-    priced = cost.plan(config, TABLE10, ROOT)
-    priced["predicted_cpu_s"] = cost.price(
-        priced, pd.read_csv(in_workflow("resources/cost_model.csv"))
-    )
-    by_folder = dict(zip(priced.case, priced.predicted_cpu_s.fillna(0.0)))
-    mean = float(priced.predicted_cpu_s.mean()) if len(priced) else 0.0
-    tables = [str(job.output[0]) for job in cases]
-    predicted = {t: by_folder.get(os.path.basename(os.path.dirname(t)), mean) for t in tables}
+    tables, predicted = [str(job.output[0]) for job in cases], {}
+    if tables:  # priced by the cost model (none yet: no plan to price)
+        priced = cost.plan(config, TABLE10, ROOT)
+        priced["predicted_cpu_s"] = cost.price(
+            priced, pd.read_csv(in_workflow("resources/cost_model.csv"))
+        )
+        by_folder = dict(zip(priced.case, priced.predicted_cpu_s.fillna(0.0)))
+        mean = float(priced.predicted_cpu_s.mean()) if len(priced) else 0.0
+        predicted = {t: by_folder.get(os.path.basename(os.path.dirname(t)), mean) for t in tables}
     progress.say(progress.start(".", tables, predicted, workflow.cores))
     return progress.Follower(".").start()
 

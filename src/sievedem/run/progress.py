@@ -46,6 +46,8 @@ def start(root, cases: list[str], predicted_s: dict[str, float], cores: int) -> 
             "done_predicted_s": 0.0,
         }
         (Path(root) / LINES).write_text("")
+    if not cases:
+        return "[0/0] case jobs known yet: those the checkpoints add are counted as they are known"
     return (
         f"[0/{len(cases)}] case jobs to run, about {total / 60:.0f} min predicted on {cores} cores"
     )
