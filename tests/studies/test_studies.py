@@ -274,10 +274,12 @@ def test_the_workflow_runs_as_a_module_of_another(repo, tmp_path):
     targets = ["results/cubes/drop_test.nc", "results/tables/theory_probabilities.csv"]
     proc = snakemake(tmp_path, "-j2", *targets)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    table = pd.read_csv(tmp_path / targets[1])
-    assert (table.fidelity == "smoke").all()  # their config, not this workflow's
-    with xr.open_dataset(tmp_path / targets[0]) as ds:
+    own = tmp_path / "runs/smoke"  # their config's fidelity, in its own folder of theirs
+    table = pd.read_csv(own / targets[1])
+    assert (table.fidelity == "every").all()  # the theory: the same at every fidelity
+    with xr.open_dataset(own / targets[0]) as ds:
         assert (ds.restitution_measured > 0).all()
+        assert ds.attrs["fidelity"] == "smoke"  # their config, not this workflow's
 
 
 @pytest.mark.workflow

@@ -242,7 +242,7 @@ def preliminary_cube_params(cfg=config):
 def space_cube_inputs(cfg=config):
     return {
         "cases": unless_archived(space_cases(cfg)),
-        "bounding_csv": shared("results/tables/bounding_sphere_probabilities.csv"),
+        "bounding_csv": "results/tables/bounding_sphere_probabilities.csv",
         "table21_csv": thesis_data("table21_space"),
     }
 

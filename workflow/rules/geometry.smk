@@ -1,5 +1,7 @@
 # Geometry stage: every sieve, rig and particle template, made with trimesh (sievedem.geometry.plates,
 # sievedem.geometry.rigs).
+import re
+
 from sievedem.geometry import iron_ore, plates
 
 SIEVES = [
@@ -19,17 +21,18 @@ TUBE_RIG = {
 CHAMBER = {
     name: f"{GEO}/space/{name}.stl" for name in ("chamber", "insertion_face", "counting_plane")
 }
+# the lists below name each fidelity's own copy (made by shared_copy but at thesis fidelity)
 GEOMETRY_RENDERS = [
-    *(shared(f"results/figures/geometry/sieve_{f}_{s}_{c}.png") for f, s, c in SIEVES),
-    shared("results/figures/geometry/sieve_box.png"),
-    shared("results/figures/geometry/tube_rig.png"),
-    shared("results/figures/geometry/zero_g_chamber.png"),
-    shared("results/figures/geometry/iron_ore_particles.png"),
+    *(f"results/figures/geometry/sieve_{f}_{s}_{c}.png" for f, s, c in SIEVES),
+    "results/figures/geometry/sieve_box.png",
+    "results/figures/geometry/tube_rig.png",
+    "results/figures/geometry/zero_g_chamber.png",
+    "results/figures/geometry/iron_ore_particles.png",
 ]
 GEOMETRY_OUTPUTS = [
-    shared("results/tables/sieve_open_areas.csv"),
-    shared("results/tables/iron_ore_particles.csv"),
-    shared("results/tables/bounding_sphere_probabilities.csv"),
+    "results/tables/sieve_open_areas.csv",
+    "results/tables/iron_ore_particles.csv",
+    "results/tables/bounding_sphere_probabilities.csv",
     *GEOMETRY_RENDERS,
 ]
 
@@ -262,3 +265,24 @@ rule render_iron_ore:
         iron_ore=slice_of("geometry", "iron_ore"),
     script:
         "../scripts/geometry.py"
+
+
+if SHARED != "results":  # a fidelity's own folder: its copy of each shared table and render
+
+    rule shared_copy:
+        """This fidelity's copy of a table or render every fidelity shares (theory, geometry)."""
+        localrule: True
+        input:
+            shared("results/{shared_file}"),
+        output:
+            "results/{shared_file}",
+        log:
+            "results/logs/shared/{shared_file}.log",
+        wildcard_constraints:
+            shared_file="|".join(
+                re.escape(p.removeprefix("results/")) for p in THEORY_TABLES + GEOMETRY_OUTPUTS
+            ),
+        params:
+            action="copy_files",
+        script:
+            "../scripts/report.py"

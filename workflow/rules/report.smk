@@ -10,8 +10,10 @@ from sievedem.outputs import archive
 report: "../report/workflow.rst"
 
 
-SHARED_SUMMARY_TABLES = ["sieve_open_areas", "iron_ore_particles", "experiment_efficiency"]
 SUMMARY_TABLES = [
+    "sieve_open_areas",
+    "iron_ore_particles",
+    "experiment_efficiency",
     "preliminary_efficiency",
     "table18_tube_dem",
     "table22_experiment_vs_dem",
@@ -67,9 +69,8 @@ rule reproduction_summary:
     localrule: True
     input:
         **{name: f"results/tables/{name}.csv" for name in SUMMARY_TABLES},
-        **{name: shared(f"results/tables/{name}.csv") for name in SHARED_SUMMARY_TABLES},
-        probabilities=shared("results/tables/theory_probabilities.csv"),
-        rayleigh=shared("results/tables/rayleigh_timesteps.csv"),
+        probabilities="results/tables/theory_probabilities.csv",
+        rayleigh="results/tables/rayleigh_timesteps.csv",
         table18=thesis_data("table18_dem_tube"),
         printed_timesteps=thesis_data("eq10_rayleigh_timesteps"),
     output:
@@ -183,6 +184,6 @@ rule docs:
     log:
         "results/logs/report/docs.log",
     params:
-        action="copy_docs_figures",
+        action="copy_files",
     script:
         "../scripts/report.py"

@@ -2,11 +2,11 @@
 from sievedem.core import theory
 
 THEORY_TABLES = [
-    shared("results/tables/theory_probabilities.csv"),
-    shared("results/tables/rayleigh_timesteps.csv"),
-    shared("results/tables/bounding_sphere_probabilities_thesis.csv"),
-    shared("results/tables/bounding_sphere_ranges_thesis.csv"),
-    shared("results/tables/experiment_efficiency.csv"),
+    "results/tables/theory_probabilities.csv",
+    "results/tables/rayleigh_timesteps.csv",
+    "results/tables/bounding_sphere_probabilities_thesis.csv",
+    "results/tables/bounding_sphere_ranges_thesis.csv",
+    "results/tables/experiment_efficiency.csv",
 ]
 
 

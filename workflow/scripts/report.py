@@ -64,7 +64,7 @@ def study_cost():
     io.write_table(table, job.output[0], job.params.config["fidelity"], job.log[0])
 
 
-def copy_docs_figures():
+def copy_files():
     import shutil
 
     for source, dest in zip(job.input, job.output, strict=True):
@@ -72,4 +72,4 @@ def copy_docs_figures():
             shutil.copyfile(source, tmp)
 
 
-io.script_action(job, [copy_docs_figures, summary, make_archive, unpack, study_cost])
+io.script_action(job, [copy_files, summary, make_archive, unpack, study_cost])
