@@ -16,8 +16,9 @@ quoting.quote_script_interpreter()  # a folder whose path has a space (sievedem/
 # the workflow's own config (of this folder, also when it is used as a module), named with its
 # line if it does not parse, before Snakemake reads it
 ROOT = str(workflow.current_basedir)  # this workflow's folder (a module's, when used as one)
-CONFIG_FILE = os.path.relpath(os.path.join(ROOT, "config/config.yaml"))
-problem = file_problem(CONFIG_FILE)
+# (absolute: the rules run in the fidelity's own folder, where the report reads it again)
+CONFIG_FILE = os.path.join(ROOT, "config/config.yaml")
+problem = file_problem(os.path.relpath(CONFIG_FILE))  # named as the user sees it
 if problem:
     sys.exit(problem)
 

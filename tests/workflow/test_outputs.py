@@ -140,7 +140,7 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
         "reproduction_summary",
     ):
         name = f"results/tables/{table}.csv"
-        assert (elsewhere / name).read_bytes() == original[name], name
+        assert (elsewhere / "runs/smoke" / name).read_bytes() == original[name], name
     studies = {n.split("/")[2] for n in original if n.startswith("results/studies/")}
     assert studies == set(ARCHIVED_STUDIES.split(","))  # the studies named are archived
     for study in studies:  # and their comparisons remade from their cubes
@@ -148,7 +148,7 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
         if name not in original:  # a computed study (irregular_probability): its own tables
             assert (elsewhere / f"runs/smoke/results/studies/{study}/summary.md").is_file(), study
             continue
-        assert (elsewhere / name).read_bytes() == original[name], name
+        assert (elsewhere / "runs/smoke" / name).read_bytes() == original[name], name
 
 
 def test_the_report_is_one_html_page_with_captions(smoke_run):

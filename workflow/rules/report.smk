@@ -180,7 +180,10 @@ rule docs:
     input:
         DOCS_FIGURES,
     output:
-        [f"docs/figures/{os.path.basename(f)}" for f in DOCS_FIGURES],
+        [  # the project's docs/, whichever fidelity's folder the rules run in
+            os.path.relpath(os.path.join(PROJECT, "docs/figures", os.path.basename(f)))
+            for f in DOCS_FIGURES
+        ],
     log:
         "results/logs/report/docs.log",
     params:
