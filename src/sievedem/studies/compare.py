@@ -476,8 +476,10 @@ def figure(study: Study, cubes: dict[str, xr.Dataset], baselines: dict, path, dp
             colour = colours(i / max(1, len(values) - 1)) if len(values) > 1 else "tab:blue"
             label = f"{study.sweep_dim} = {_text(value)}" if value is not None else study.name
             label += _ran(ds, sel, study.sweep_dim) if value is not None else ""
-            ax.errorbar(xs, y, yerr=[y - low, high - y], marker="o", ms=4, capsize=2,
-                        color=colour, label=label)  # fmt: skip
+            # an interval need not hold its own estimate (a cell's mean of replicates): no bar
+            # reaches below zero length
+            yerr = [np.fmax(y - low, 0), np.fmax(high - y, 0)]
+            ax.errorbar(xs, y, yerr=yerr, marker="o", ms=4, capsize=2, color=colour, label=label)
         bx = [v for v in ds[x].values.tolist() if v in base[x].values.tolist()]
         if bx:
             b = base[quantity].sel({**_only(group, base), x: bx})
