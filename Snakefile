@@ -30,7 +30,13 @@ configfile: CONFIG_FILE
 # was started in, which its jobs (that start in the fidelity's folder) inherit
 if workflow.is_main_process:
     os.environ["SIEVEDEM_PROJECT"] = os.getcwd()
-PROJECT = os.environ.get("SIEVEDEM_PROJECT", os.getcwd())
+
+
+envvars:
+    "SIEVEDEM_PROJECT",
+
+
+PROJECT = os.environ["SIEVEDEM_PROJECT"]
 
 if config.get("from_archive"):  # remake every figure and table from an archive's cubes
     source = os.path.relpath(os.path.join(PROJECT, config["from_archive"]))  # as the run named it

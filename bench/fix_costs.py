@@ -53,28 +53,26 @@ def _drop(prefixes: tuple[str, ...], thermo: tuple[str, ...] = ()) -> Callable[[
     return edit
 
 
-def _scale_setting(command: str, factor: float) -> Callable[[str], str | None]:
-    """Multiply the first number after `command` (e.g. the neighbour skin) by `factor`."""
-    pattern = re.compile(rf"^({re.escape(command)}\s+)([0-9.eE+-]+)", re.M)
+def _scaled(pattern: str, factor: float) -> Callable[[str], str | None]:
+    """Multiply the number `pattern` (a regex of a prefix group and a number group) finds."""
+    found = re.compile(pattern, re.M)
 
     def edit(script: str) -> str | None:
-        if not pattern.search(script):
+        if not found.search(script):
             return None
-        return pattern.sub(lambda m: f"{m.group(1)}{float(m.group(2)) * factor:g}", script)
+        return found.sub(lambda m: f"{m.group(1)}{float(m.group(2)) * factor:g}", script)
 
     return edit
+
+
+def _scale_setting(command: str, factor: float) -> Callable[[str], str | None]:
+    """The first number after `command` (e.g. the neighbour skin) times `factor`."""
+    return _scaled(rf"^({re.escape(command)}\s+)([0-9.eE+-]+)", factor)
 
 
 def _every(dump: str, factor: int) -> Callable[[str], str | None]:
     """A dump's interval times `factor`."""
-    pattern = re.compile(rf"^(dump\s+{dump}\s+all\s+custom\s+)(\d+)", re.M)
-
-    def edit(script: str) -> str | None:
-        if not pattern.search(script):
-            return None
-        return pattern.sub(lambda m: f"{m.group(1)}{int(m.group(2)) * factor}", script)
-
-    return edit
+    return _scaled(rf"^(dump\s+{dump}\s+all\s+custom\s+)(\d+)", factor)
 
 
 def _without_wall_mesh(mesh: str) -> Callable[[str], str | None]:
