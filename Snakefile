@@ -6,7 +6,7 @@ from snakemake.utils import min_version
 
 from sievedem.outputs import archive
 from sievedem.run import quoting, scheduler
-from sievedem.config import ConfigError, file_problem, validate_config
+from sievedem.config import ConfigError, file_problem, todays_keys, validate_config
 from sievedem.core.preset import fidelity_folder
 
 min_version("9.0")
@@ -18,6 +18,7 @@ quoting.quote_script_interpreter()  # a folder whose path has a space (sievedem/
 ROOT = str(workflow.current_basedir)  # this workflow's folder (a module's, when used as one)
 # (absolute: the rules run in the fidelity's own folder, where the report reads it again)
 CONFIG_FILE = os.path.join(ROOT, "config/config.yaml")
+SCHEMA = "workflow/schemas/config.schema.yaml"
 problem = file_problem(os.path.relpath(CONFIG_FILE))  # named as the user sees it
 if problem:
     sys.exit(problem)
@@ -44,12 +45,17 @@ if config.get("from_archive"):  # remake every figure and table from an archive'
         archived = archive.config_of(source)
     except archive.ArchiveError as error:
         sys.exit(str(error))
+    # a key renamed or removed since the archive is left out, by name (as `sievedem rerun` does)
+    archived, left_out = todays_keys(archived, workflow.source_path(SCHEMA))
+    if left_out and workflow.is_main_process:
+        print(f"from_archive: the archive's config keys today's schema does not know, left out: "
+              f"{', '.join(left_out)}", file=sys.stderr)
     config.clear()
     config.update(archived, from_archive=os.path.abspath(source))
 os.environ.setdefault("SIEVEDEM_COMMAND", " ".join(sys.argv))  # for the cubes' history
 
 try:
-    validate_config(config, workflow.source_path("workflow/schemas/config.schema.yaml"))
+    validate_config(config, workflow.source_path(SCHEMA))
 except ConfigError as error:
     sys.exit(str(error))
 

@@ -167,6 +167,15 @@ class _UniqueKeyLoader(_YAML_LOADER):
         return super().construct_mapping(node, deep=deep)
 
 
+def todays_keys(mapping: dict, schema_path) -> tuple[dict, list[str]]:
+    """`mapping` without the top-level keys today's schema does not know (a key renamed or
+    removed since an archive was made), and their names: a case rerun from it shows by its
+    input hash whether a left-out key mattered."""
+    schema = yaml.safe_load(Path(schema_path).read_text())
+    known = {key: value for key, value in mapping.items() if key in schema["properties"]}
+    return known, sorted(set(mapping) - set(known))
+
+
 def file_problem(path) -> str | None:
     """One line naming a config file that does not parse, or gives a key twice, with the line
     and column of the problem (Snakemake's own message names neither); None when it parses."""

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import yaml
 
+from sievedem.config import todays_keys
 from sievedem.outputs import archive
 
 REPO = Path(__file__).resolve().parents[2]
@@ -98,7 +99,7 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
     try:
         copy_workflow(work)
         config, left_out = todays_keys(
-            archive.load_config(archive_path, members[archive.CONFIG]), work
+            archive.load_config(archive_path, members[archive.CONFIG]), work / SCHEMA
         )
         (work / "config/config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
         write_archived_studies(work, members)
@@ -152,22 +153,13 @@ def write_archived_studies(work: Path, members: dict) -> None:
             (studies_dir / Path(name).name).write_bytes(study_under_todays_keys(data, work))
 
 
-def todays_keys(mapping: dict, work: Path) -> tuple[dict, list[str]]:
-    """`mapping` without the top-level keys today's schema does not know (a key renamed or
-    removed since the archive), and their names: a case rerun from it shows by its input hash
-    whether a left-out key mattered."""
-    schema = yaml.safe_load((work / SCHEMA).read_text())
-    known = {key: value for key, value in mapping.items() if key in schema["properties"]}
-    return known, sorted(set(mapping) - set(known))
-
-
 def study_under_todays_keys(study_file: bytes, work: Path) -> bytes:
     """An archived study file whose overlay holds only keys today's schema knows."""
     study = yaml.safe_load(study_file)
     overlay = study.get("config") if isinstance(study, dict) else None
-    if not isinstance(overlay, dict) or not todays_keys(overlay, work)[1]:
+    if not isinstance(overlay, dict) or not todays_keys(overlay, work / SCHEMA)[1]:
         return study_file
-    kept = todays_keys(overlay, work)[0]
+    kept = todays_keys(overlay, work / SCHEMA)[0]
     return yaml.safe_dump({**study, "config": kept}, sort_keys=False).encode()
 
 

@@ -53,10 +53,11 @@ def test_a_fresh_archive_verifies_and_holds_its_config(tmp_path):
 
 
 def test_a_key_renamed_since_the_archive_is_left_out_of_its_rerun_by_name(repo):
-    from sievedem.rerun import study_under_todays_keys, todays_keys
+    from sievedem.config import todays_keys
+    from sievedem.rerun import SCHEMA, study_under_todays_keys
 
     old = {"fidelity": "smoke", "irregular_probability": {"seed": 1}}
-    assert todays_keys(old, repo) == ({"fidelity": "smoke"}, ["irregular_probability"])
+    assert todays_keys(old, repo / SCHEMA) == ({"fidelity": "smoke"}, ["irregular_probability"])
     study = b"kind: computed\nconfig:\n  irregular_probability:\n    samples: 500\n"
     assert yaml.safe_load(study_under_todays_keys(study, repo))["config"] == {}
     untouched = b"kind: compare  # a comment stays\nconfig: {space: {sieve_speed_m_s: 2}}\n"
