@@ -167,13 +167,18 @@ class _UniqueKeyLoader(_YAML_LOADER):
         return super().construct_mapping(node, deep=deep)
 
 
+# top-level config keys renamed since an archive was made: read there under today's name
+RENAMED_KEYS = {"irregular_probability": "passing_monte_carlo"}  # renamed in 64353d8
+
+
 def todays_keys(mapping: dict, schema_path) -> tuple[dict, list[str]]:
-    """`mapping` without the top-level keys today's schema does not know (a key renamed or
-    removed since an archive was made), and their names: a case rerun from it shows by its
-    input hash whether a left-out key mattered."""
+    """`mapping` under today's top-level key names (RENAMED_KEYS), without the keys today's
+    schema does not know (removed since an archive was made), and their names: a case rerun
+    from it shows by its input hash whether a left-out key mattered."""
     schema = yaml.safe_load(Path(schema_path).read_text())
-    known = {key: value for key, value in mapping.items() if key in schema["properties"]}
-    return known, sorted(set(mapping) - set(known))
+    renamed = {RENAMED_KEYS.get(key, key): value for key, value in mapping.items()}
+    known = {key: value for key, value in renamed.items() if key in schema["properties"]}
+    return known, sorted(set(renamed) - set(known))
 
 
 def file_problem(path) -> str | None:

@@ -154,12 +154,15 @@ def write_archived_studies(work: Path, members: dict) -> None:
 
 
 def study_under_todays_keys(study_file: bytes, work: Path) -> bytes:
-    """An archived study file whose overlay holds only keys today's schema knows."""
+    """An archived study file whose overlay holds only keys today's schema knows, under their
+    names of today."""
     study = yaml.safe_load(study_file)
     overlay = study.get("config") if isinstance(study, dict) else None
-    if not isinstance(overlay, dict) or not todays_keys(overlay, work / SCHEMA)[1]:
+    if not isinstance(overlay, dict):
         return study_file
     kept = todays_keys(overlay, work / SCHEMA)[0]
+    if kept == overlay:
+        return study_file
     return yaml.safe_dump({**study, "config": kept}, sort_keys=False).encode()
 
 

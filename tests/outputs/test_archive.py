@@ -52,14 +52,19 @@ def test_a_fresh_archive_verifies_and_holds_its_config(tmp_path):
     )
 
 
-def test_a_key_renamed_since_the_archive_is_left_out_of_its_rerun_by_name(repo):
+def test_a_key_renamed_since_the_archive_is_read_by_its_new_name_and_a_removed_one_left_out(repo):
     from sievedem.config import todays_keys
     from sievedem.rerun import SCHEMA, study_under_todays_keys
 
-    old = {"fidelity": "smoke", "irregular_probability": {"seed": 1}}
-    assert todays_keys(old, repo / SCHEMA) == ({"fidelity": "smoke"}, ["irregular_probability"])
-    study = b"kind: computed\nconfig:\n  irregular_probability:\n    samples: 500\n"
-    assert yaml.safe_load(study_under_todays_keys(study, repo))["config"] == {}
+    old = {"fidelity": "smoke", "irregular_probability": {"seed": 1}, "gone_key": 2}
+    assert todays_keys(old, repo / SCHEMA) == (
+        {"fidelity": "smoke", "passing_monte_carlo": {"seed": 1}},
+        ["gone_key"],
+    )
+    study = b"kind: computed\nconfig:\n  irregular_probability:\n    samples: 500\n  gone_key: 1\n"
+    assert yaml.safe_load(study_under_todays_keys(study, repo))["config"] == {
+        "passing_monte_carlo": {"samples": 500}
+    }
     untouched = b"kind: compare  # a comment stays\nconfig: {space: {sieve_speed_m_s: 2}}\n"
     assert study_under_todays_keys(untouched, repo) == untouched
 
