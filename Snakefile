@@ -45,11 +45,15 @@ if config.get("from_archive"):  # remake every figure and table from an archive'
         archived = archive.config_of(source)
     except archive.ArchiveError as error:
         sys.exit(str(error))
-    # a key renamed or removed since the archive is left out, by name (as `sievedem rerun` does)
+    # a key renamed since the archive is read under its new name, one removed left out by name
+    # (as `sievedem rerun` does)
     archived, left_out = todays_keys(archived, workflow.source_path(SCHEMA))
     if left_out and workflow.is_main_process:
-        print(f"from_archive: the archive's config keys today's schema does not know, left out: "
-              f"{', '.join(left_out)}", file=sys.stderr)
+        print(
+            f"from_archive: the archive's config keys today's schema does not know, left out: "
+            f"{', '.join(left_out)}",
+            file=sys.stderr,
+        )
     config.clear()
     config.update(archived, from_archive=os.path.abspath(source))
 os.environ.setdefault("SIEVEDEM_COMMAND", " ".join(sys.argv))  # for the cubes' history

@@ -20,7 +20,7 @@ FLOORS = [
     {"geometry"},
     {"run"},
     {"stages"},
-    {"config", "config_checks"},
+    {"config", "config_checks", "designs"},
     {"studies"},
     {"outputs"},
     {"cli", "show", "rerun"},

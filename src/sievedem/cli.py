@@ -105,7 +105,7 @@ def plan_study(path: str, root: str = ".", fidelity: str | None = None) -> str:
     too_long = cost.runtime_problems(added, baseline)
     table = cost.stage_table(added, None, cores=2)
     head = (
-        f"study {study.name} ({len(study.sweep_values) or 1} variant(s), fidelity "
+        f"study {study.name} ({len(study.sweep_coords) or 1} variant(s), fidelity "
         f"{baseline['fidelity']}): {len(added) + kept_count} case(s) not in the baseline, "
         f"{kept_count} of them already in {fidelity_folder(baseline['fidelity'])}/results/; the "
         f"{len(added)} to run predicted by the "

@@ -36,12 +36,15 @@ GOOD = "description: d\nmotivation: m\nkind: compare\nconfig:\n  space: {sieve_s
     [
         (
             GOOD + "colour: red\n",
-            "unknown key colour: allowed keys are config, description, equivalence_margin_pp, kind",
+            "unknown key colour: allowed keys are config, description, design, equivalence_margin",
         ),
         ("description: d\nconfig: {}\n", "motivation is missing: it is required"),
         (GOOD + "sweep: {key: space.sieve_speed_m_s}\n", "sweep must be {key: a.dotted.key"),
         (GOOD + "stages: [tube]\n", "stages ['tube'] not allowed"),
-        (GOOD.replace("compare", "magic"), "kind 'magic' not allowed: one of compare, computed"),
+        (
+            GOOD.replace("compare", "magic"),
+            "kind 'magic' not allowed: one of compare, computed, screen",
+        ),
         (GOOD.replace("compare", "computed"), "a computed study needs its module"),
         ("description: d\n  motivation: m\n", "config/studies/bad.yaml line 2"),
         (GOOD + "sweep: 5\n", "sweep must be a mapping, not 5"),

@@ -279,6 +279,18 @@ for _line in studies.ignored(ROOT):
     print(_line, file=sys.stderr)
 
 
+def studies_of_kind(kind):
+    """A wildcard pattern matching the studies of one kind (a study file that cannot be read
+    matches none: its own targets say why)."""
+    found = []
+    for name in STUDY_FILES:
+        try:
+            found += [name] if studies.load(name, ROOT).kind == kind else []
+        except studies.StudyError:
+            continue
+    return "|".join(re.escape(n) for n in found) or "(?!)"
+
+
 @functools.cache
 def study_variants(name):
     """The study's configs (one per sweep value), validated as the baseline is."""

@@ -69,10 +69,47 @@ rule study_comparison:
         summary="results/studies/{study}/summary.md",
     log:
         "results/logs/studies/{study}/comparison.log",
+    wildcard_constraints:
+        study=studies_of_kind("compare"),
     params:
         action="study_comparison",
         stages=lambda wc: study_stages(wc.study),
         unchanged=lambda wc: study_unchanged(wc.study),
+        dpi=config["figures"]["dpi"],
+        fidelity=FIDELITY,
+    script:
+        "../scripts/study.py"
+
+
+rule study_screen:
+    """A screen of several factors: sensitivity.csv, sensitivity.png and summary.md."""
+    localrule: True
+    input:
+        study=lambda wc: STUDY_FILES[wc.study],
+        cubes=lambda wc: [
+            f"results/studies/{wc.study}/cubes/{s}.nc" for s in study_stages(wc.study)
+        ],
+    output:
+        table=report(
+            "results/studies/{study}/sensitivity.csv",
+            caption="../report/study_screen.rst",
+            category="8 Studies",
+            subcategory="{study}",
+        ),
+        figure=report(
+            "results/studies/{study}/sensitivity.png",
+            caption="../report/study_screen.rst",
+            category="8 Studies",
+            subcategory="{study}",
+        ),
+        summary="results/studies/{study}/summary.md",
+    log:
+        "results/logs/studies/{study}/screen.log",
+    wildcard_constraints:
+        study=studies_of_kind("screen"),
+    params:
+        action="study_screen",
+        stages=lambda wc: study_stages(wc.study),
         dpi=config["figures"]["dpi"],
         fidelity=FIDELITY,
     script:

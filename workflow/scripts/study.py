@@ -21,12 +21,12 @@ def study_cube():
         for i, params in enumerate(job.params.variants)
     ]
     ds = parts[0]
-    if study.sweep_key:
+    if study.sweep_dim:
         import pandas as pd
 
-        index = pd.Index(list(study.sweep_values), name=study.sweep_dim)
+        index = pd.Index(list(study.sweep_coords), name=study.sweep_dim)
         ds = xr.concat(parts, dim=index, join="outer", combine_attrs="override")
-        ds[study.sweep_dim].attrs = {"long_name": f"swept config key {study.sweep_key}"}
+        ds = studies.label_sweep(ds, study)
     ds.attrs |= studies.attrs(study)
     cube.write(ds, job.output[0])
 
@@ -56,6 +56,25 @@ def study_comparison():
         tmp.write_text(compare.summary(study, table, spreads, ran) + "\n")
     with io.atomic_path(job.output.figure) as tmp:
         compare.figure(study, cubes, bases, tmp, job.params.dpi)
+
+
+def study_screen():
+    import xarray as xr
+
+    from sievedem import studies
+    from sievedem.core import plotting
+    from sievedem.studies import screening
+
+    study = studies.load_file(job.input.study)
+    stages = job.params.stages
+    cubes = {s: xr.load_dataset(p) for s, p in zip(stages, job.input.cubes, strict=True)}
+    table = screening.sensitivity(study, cubes)
+    io.write_table(table, job.output.table, job.params.fidelity, job.log[0])
+    with io.atomic_path(job.output.summary) as tmp:
+        tmp.write_text(screening.summary(study, table, cubes, job.params.fidelity) + "\n")
+    plotting.configure({"dpi": job.params.dpi})
+    with io.atomic_path(job.output.figure) as tmp:
+        screening.figure(study, table, tmp, job.params.dpi)
 
 
 def study_cost():
@@ -98,6 +117,7 @@ io.script_action(
     [
         study_cube,
         study_comparison,
+        study_screen,
         study_cost,
         study_round,
         own_outputs,

@@ -4,7 +4,9 @@ baseline config and, optionally, a sweep of one key, and each of a kind (docs/st
 - `compare`: its cubes compared with the baseline's cell by cell, as counts; a module named
   after the study (`sievedem.studies.<name>`), if there is one, reads its cubes further;
 - `computed`: made by the module named after the study, from what it reads (cubes, case
-  tables, rounds of cases of its own), instead of a comparison.
+  tables, rounds of cases of its own), instead of a comparison;
+- `screen`: several factors at once (`design:`, sievedem.designs), one config per design
+  point, read as each factor's sensitivity per cell (sievedem.studies.screen).
 
 A study's module declares `OUTPUTS` (its files in results/studies/<name>/, by key), `inputs`,
 `params` and `make` (its rule, `workflow/rules/studies.smk`) and, as it needs them, `TABLES`
@@ -25,15 +27,19 @@ from typing import Any
 
 import yaml
 
+from sievedem import designs
 from sievedem.config import ConfigError, file_problem, validate_config
 
 STUDY_DIR = "config/studies"
 KEYS = {"description", "motivation", "kind", "config", "sweep", "stages"}
-KEYS |= {"paired", "equivalence_margin_pp", "unchanged"}
+KEYS |= {"paired", "equivalence_margin_pp", "unchanged", "design"}
 REQUIRED = ("description", "motivation", "kind", "config")
-KINDS = ("compare", "computed")
+KINDS = ("compare", "computed", "screen")
 # the files a comparison writes in results/studies/<name>/
 COMPARED = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
+# the files a screen (several factors at once, sievedem.designs) writes there
+SCREENED = ("sensitivity.csv", "sensitivity.png", "summary.md", "study_cost.csv")
+DESIGN_DIM = "design_point"  # a screen's cubes' dimension: one coordinate per design point
 # the stages a study can compare, and the percentages compared in each (counts k of n)
 QUANTITIES = {"preliminary": ("passed_pct", "retained_pct"), "space": ("screened_pct",)}
 # each compared percentage's variable per replicate in its stage's cube (with its _k and _n)
@@ -67,6 +73,8 @@ class Study:
     equivalence_margin_pp: float = EQUIVALENCE_MARGIN_PP  # "equivalent": within this, by TOST
     # cells it cannot change, declared ({"cells": [{dim: value}], "why": text})
     unchanged: dict = field(default_factory=dict)
+    design: dict = field(default_factory=dict)  # a screen's factors and method (sievedem.designs)
+    design_points: tuple = ()  # a screen's points, {key: value} each, from its design
 
     @property
     def module(self):
@@ -75,8 +83,15 @@ class Study:
 
     @property
     def sweep_dim(self) -> str | None:
-        """The swept key's last part: the coordinate a sweep adds to the study's cubes."""
+        """The coordinate a sweep (the swept key's last part) or a design adds to its cubes."""
+        if self.design_points:
+            return DESIGN_DIM
         return self.sweep_key.rsplit(".", 1)[-1] if self.sweep_key else None
+
+    @property
+    def sweep_coords(self) -> tuple:
+        """The values of `sweep_dim`: the swept values, or the design points' numbers."""
+        return tuple(range(len(self.design_points))) or self.sweep_values
 
 
 @dataclass
@@ -102,6 +117,7 @@ FIELD_TYPES = {
     "paired": bool,
     "equivalence_margin_pp": (int, float),
     "unchanged": dict,
+    "design": dict,
 }
 
 
@@ -190,6 +206,8 @@ def load_file(path, where: str | None = None) -> Study:
         raise StudyError(
             f"study error: {where}: a computed study needs its module sievedem.studies.{name}"
         )
+    design = data.get("design") or {}
+    points = design_points(design, kind, bool(sweep), where)
     return Study(
         name=name,
         stages=stages,
@@ -203,7 +221,21 @@ def load_file(path, where: str | None = None) -> Study:
         paired=bool(data.get("paired", False)),
         equivalence_margin_pp=float(data.get("equivalence_margin_pp", EQUIVALENCE_MARGIN_PP)),
         unchanged=data.get("unchanged") or {},
+        design=design,
+        design_points=points,
     )
+
+
+def design_points(design: dict, kind: str, swept: bool, where: str) -> tuple:
+    """A screen's points from its design (sievedem.designs); StudyError naming the file."""
+    if (kind == "screen") != bool(design) or (design and swept):
+        raise StudyError(
+            f"study error: {where}: a screen has a design (and no sweep); only a screen has one"
+        )
+    try:
+        return tuple(designs.points(design)) if design else ()
+    except designs.DesignError as error:
+        raise StudyError(f"study error: {where}: {error}") from None
 
 
 def field_problems(data: dict) -> list[str]:
@@ -275,10 +307,10 @@ def module_of(name: str):
 
 
 def outputs(study: Study) -> tuple[str, ...]:
-    """The files a study writes in results/studies/<name>/: a comparison's (with what its
-    module reads further), or its module's."""
+    """The files a study writes in results/studies/<name>/: its kind's (with what its module
+    reads further), or, computed, its module's."""
     own = tuple(study.module.OUTPUTS.values()) if study.module else ()
-    return own if study.kind == "computed" else (*COMPARED, *own)
+    return {"computed": own, "compare": (*COMPARED, *own), "screen": (*SCREENED, *own)}[study.kind]
 
 
 def merged(baseline: dict, overlay: Mapping) -> dict:
@@ -307,28 +339,23 @@ def with_key(config: dict, dotted: str, value) -> dict:
 
 
 def variants(study: Study, baseline: dict, schema) -> list[Variant]:
-    """Every config of the study, validated as the baseline is (same schema, same cross-key
-    checks, the same one-line errors, each naming the study's file)."""
+    """Every config of the study (one per swept value or design point), validated as the
+    baseline is (same schema, same cross-key checks, the same one-line errors, each naming the
+    study's file)."""
     base = merged(baseline, study.overlay)
-    if study.kind == "compare" and not study.paired:
+    if study.kind != "computed" and not study.paired:
         base["replicate_offset"] = STUDY_FIRST_REPLICATE
-    values = study.sweep_values or (None,)
+    if study.design_points:
+        settings = [(i, point) for i, point in enumerate(study.design_points)]
+    elif study.sweep_key:
+        settings = [(v, {study.sweep_key: v}) for v in study.sweep_values]
+    else:
+        settings = [(None, {})]
     found = []
-    for value in values:
+    for value, keys in settings:
         config = base
-        if study.sweep_key:
-            try:
-                config = with_key(base, study.sweep_key, value)
-            except KeyError:
-                raise StudyError(
-                    f"study error: {study.path}: sweep key {study.sweep_key} is not a config key"
-                ) from None
-            before = key_value(base, study.sweep_key)
-            if isinstance(before, (list, dict)):
-                raise StudyError(
-                    f"study error: {study.path}: sweep key {study.sweep_key} holds "
-                    f"{json.dumps(before)}, not one number or word: a sweep sets one value"
-                )
+        for key, key_setting in keys.items():
+            config = _with_one_value(config, key, key_setting, study)
         try:
             config = validate_config(config, schema)
         except ConfigError as exc:
@@ -338,6 +365,22 @@ def variants(study: Study, baseline: dict, schema) -> list[Variant]:
             raise StudyError(f"study error: {study.path}: a study cannot change geometry.* yet")
         found.append(Variant(study, value, config))
     return found
+
+
+def _with_one_value(config: dict, key: str, value, study: Study) -> dict:
+    """`config` with a swept or designed key set, StudyError if it is not a key of one value."""
+    what = "design factor" if study.design else "sweep key"
+    try:
+        out = with_key(config, key, value)
+    except KeyError:
+        raise StudyError(f"study error: {study.path}: {what} {key} is not a config key") from None
+    before = key_value(config, key)
+    if isinstance(before, (list, dict)):
+        raise StudyError(
+            f"study error: {study.path}: {what} {key} holds {json.dumps(before)}, not one "
+            "number or word: a sweep or design sets one value"
+        )
+    return out
 
 
 def key_value(config: dict, dotted: str):
@@ -425,6 +468,25 @@ def compared_stages(study: Study, variants: list[Variant], changed) -> list[str]
     return list(study.stages) or moved
 
 
+def label_sweep(ds, study: Study):
+    """A study cube's sweep coordinate described: the swept key, or the design's points with
+    each factor's value as a coordinate along them."""
+    if not study.design_points:
+        ds[study.sweep_dim].attrs = {"long_name": f"swept config key {study.sweep_key}"}
+        return ds
+    factors = {
+        f"factor_{key.replace('.', '__')}": (
+            DESIGN_DIM,
+            [point[key] for point in study.design_points],
+            {"long_name": f"config key {key} at the design point"},
+        )
+        for key in study.design_points[0]
+    }
+    ds = ds.assign_coords(factors)
+    ds[DESIGN_DIM].attrs = {"long_name": f"design point ({study.design['method']})"}
+    return ds
+
+
 def attrs(study: Study) -> dict:
     """A study cube's global attributes: what it is and what it changed."""
     return {
@@ -432,4 +494,5 @@ def attrs(study: Study) -> dict:
         "study_description": study.description,
         "study_overlay_json": json.dumps(study.overlay, sort_keys=True),
         "study_sweep_key": study.sweep_key or "",
+        "study_design_json": json.dumps(study.design, sort_keys=True),
     }
