@@ -93,6 +93,10 @@ preliminary:
   particle_diameters_mm: [2.0, 3.0, 5.0, 6.0]            # Section 2.2.3, 25% each by number
   restitution: 0.3                                       # Table 4
   friction: 0.5                                          # Table 4
+  wall_restitution: null                                 # ours: null = restitution (Table 4 gives one)
+  wall_friction: null                                    # ours: null = friction (Table 4 gives one)
+  rolling_friction: 0.0                                  # Table 4 names none (2.4.1: "from literature")
+  wall_rolling_friction: null                            # ours: null = rolling_friction
   density_kg_m3: 2500                                    # Table 4
   poisson_ratio: 0.45                                    # Table 4
   timestep_s: 5.0e-6                                     # Table 4, Section 2.2.4

@@ -115,6 +115,9 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
         if len(found) > 1:  # one label, several inputs: the thesis study's is today's name
             folder = Path(target).parent.name
             ours = [n for n in found if n.split("/")[3] == folder]
+            if not ours:  # a template edit renamed every folder: the one it renders alike
+                script = todays_script(stage_of, validated, wildcards, work).encode()
+                ours = [n for n in found if members.get(_beside(n, "in.liggghts")) == script]
             if not ours:
                 names = ", ".join(n.split("/")[3] for n in found)
                 raise ValueError(
@@ -177,6 +180,21 @@ def study_renders(config: dict, work: Path, stage, wildcards: dict) -> bool:
     except ValueError:  # no config of the archive renders that input today
         return False
     return True
+
+
+def todays_script(stage, config: dict, wildcards: dict, work: Path) -> str:
+    """The in.liggghts today's code renders for the case of `wildcards` under `config`."""
+    from sievedem.run import liggghts
+    from sievedem.run.plan import case_params
+    from sievedem.run.stage import template_params
+
+    params = case_params(stage, config, {k: str(v) for k, v in wildcards.items()})
+    return liggghts.render((work / stage.template_path).read_text(), template_params(params))
+
+
+def _beside(member: str, name: str) -> str:
+    """The archive member `name` in the same case folder as `member`."""
+    return f"{member.rsplit('/', 1)[0]}/{name}"
 
 
 def _scalar(value):

@@ -105,6 +105,22 @@ def test_render_puts_the_case_into_the_script(repo, config):
     assert "numberbased" in script and "timestep        5e-06" in script
 
 
+def test_the_contact_model_is_table_4s_unless_the_wall_and_rolling_keys_say_otherwise(repo, config):
+    from sievedem.run import liggghts
+
+    template = (repo / "workflow/templates/preliminary.liggghts").read_text()
+    script = liggghts.render(template, stage.template_params(params(config)))
+    assert "coefficientRestitution peratomtypepair 2 0.3 0.3 0.3 0.3\n" in script
+    assert "coefficientFriction peratomtypepair 2 0.5 0.5 0.5 0.5\n" in script
+    assert "rolling" not in script.lower()  # Table 4's model, as the published cases ran
+    wall = {"wall_restitution": 0.6, "wall_friction": 0.2, "rolling_friction": 0.05}
+    script = liggghts.render(template, stage.template_params(params(config, prelim=wall)))
+    assert "coefficientRestitution peratomtypepair 2 0.3 0.6 0.6 0.6\n" in script
+    assert "coefficientFriction peratomtypepair 2 0.5 0.2 0.2 0.2\n" in script
+    assert "coefficientRollingFriction peratomtypepair 2 0.05 0.05 0.05 0.05\n" in script
+    assert script.count("tangential history rolling_friction cdt") == 2  # pairs and walls
+
+
 def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, config):
     from sievedem.run import liggghts
 
@@ -208,8 +224,8 @@ def test_presets_scale_cost_not_physics(config):
     assert smoke["n_particles"] < thesis["n_particles"] and smoke["n_steps"] < thesis["n_steps"]
     for key in (
         "timestep_s",
-        "restitution",
-        "friction",
+        "restitution_pairs",
+        "friction_pairs",
         "youngs_modulus_pa",
         "_amplitude_m",
         "_period_s",

@@ -10,7 +10,7 @@ import xarray as xr
 
 from conftest import snakemake
 
-SCREEN = """description: A tiny screen of restitution and friction on one preliminary cell.
+SCREEN = """description: A tiny screen of the contact model on one preliminary cell.
 motivation: test
 kind: screen
 stages: [preliminary]
@@ -28,7 +28,8 @@ design:
   levels: 4
   factors:
     preliminary.restitution: {range: [0.1, 0.6]}
-    preliminary.friction: {range: [0.3, 0.7]}
+    preliminary.rolling_friction: {range: [0.0, 0.1]}
+    preliminary.wall_friction: {range: [0.3, 0.7]}
 """
 
 
@@ -44,11 +45,11 @@ def test_a_screen_runs_each_point_as_a_case_and_twice_gives_the_same_sensitivity
         assert proc.returncode == 0, proc.stderr[-3000:]
         first = (folder / "sensitivity.csv").read_text()
         with xr.open_dataset(folder / "cubes/preliminary.nc") as ds:
-            assert ds.sizes["design_point"] == 6  # 2 trajectories of 2 factors + 1
+            assert ds.sizes["design_point"] == 8  # 2 trajectories of 3 factors + 1
             restitution = ds["factor_preliminary__restitution"].values.tolist()
             assert min(restitution) >= 0.1 and max(restitution) <= 0.6
             hashes = set(ds["input_sha256"].values.ravel().tolist())
-        assert len(hashes) == 6, hashes  # every point its own input
+        assert len(hashes) == 8, hashes  # every point its own input
         shutil.rmtree(folder)
         proc = snakemake(smoke_run, "-j2", target, "--config", "fidelity=smoke")
         assert proc.returncode == 0, proc.stderr[-3000:]

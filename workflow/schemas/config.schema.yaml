@@ -368,6 +368,32 @@ properties:
         type: string
         enum: [plane, below_sieve]
         default: below_sieve
+      # the contact model beyond Table 4's one restitution and friction (the screen_1800_steep
+      # study): optional, each defaulting to the input Table 4 gives
+      wall_restitution:
+        description: particle-wall restitution; null is restitution (Table 4 gives one)
+        anyOf:
+          - {type: "null"}
+          - {$ref: "#/definitions/restitution"}
+        default: null
+      wall_friction:
+        description: particle-wall friction; null is friction (Table 4 gives one)
+        anyOf:
+          - {type: "null"}
+          - {$ref: "#/definitions/friction"}
+        default: null
+      rolling_friction:
+        description: coefficient of rolling friction (rolling_friction cdt); 0 none, as Table 4
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
+      wall_rolling_friction:
+        description: particle-wall rolling friction; null is rolling_friction
+        anyOf:
+          - {type: "null"}
+          - {type: number, minimum: 0, maximum: 1}
+        default: null
       render_case:
         description: the case whose end state Figure 22 shows
         type: object

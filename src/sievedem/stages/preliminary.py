@@ -97,10 +97,8 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],
         "skin_m": prelim["neighbor_skin_mm"] * 1e-3,
         "youngs_modulus_pa": float(materials["youngs_modulus_pa"]),
-        **{
-            key: float(prelim[key])
-            for key in ("poisson_ratio", "restitution", "friction", "timestep_s", "gravity_m_s2")
-        },
+        **{key: float(prelim[key]) for key in ("poisson_ratio", "timestep_s", "gravity_m_s2")},
+        **contact_pairs(prelim),
         **feed_params(prelim, diameters, half, seeds),
         "n_particles": n_inserted,
         "feed": feed_commands(
@@ -123,6 +121,31 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "_max_oversize_below": math.floor(n_inserted * prelim["max_oversize_below_pct"] / 100),
         "_amplitude_m": stroke.tolist(),
         "_period_s": period,
+    }
+
+
+def contact_pairs(prelim: dict) -> dict:
+    """The contact coefficients per atom-type pair (1-1 particle-particle, then particle-wall):
+    Table 4 gives one restitution and one friction for both, and no rolling friction; the
+    optional `wall_*` keys set the particle-wall ones apart, and `rolling_friction` above 0
+    adds LIGGGHTS's constant directional torque model (`rolling_friction cdt`) to the pair and
+    wall contacts. At their defaults the input is the one Table 4 gives."""
+
+    def pairs(key: str) -> list[float]:
+        own = float(prelim.get(key, 0.0))
+        wall = prelim.get(f"wall_{key}")
+        wall = own if wall is None else float(wall)
+        return [own, wall, wall, wall]
+
+    rolling = pairs("rolling_friction")
+    found = {"restitution_pairs": pairs("restitution"), "friction_pairs": pairs("friction")}
+    if not any(rolling):
+        return found | {"rolling_friction_property": "", "rolling_friction_model": ""}
+    values = " ".join(repr(v) for v in rolling)
+    return found | {
+        "rolling_friction_property": "\nfix m5 all property/global coefficientRollingFriction "
+        f"peratomtypepair 2 {values}",
+        "rolling_friction_model": " rolling_friction cdt",
     }
 
 
