@@ -97,6 +97,7 @@ preliminary:
   wall_friction: null                                    # ours: null = friction (Table 4 gives one)
   rolling_friction: 0.0                                  # Table 4 names none (2.4.1: "from literature")
   wall_rolling_friction: null                            # ours: null = rolling_friction
+  youngs_modulus_pa: null                                # ours: null = materials.youngs_modulus_pa
   density_kg_m3: 2500                                    # Table 4
   poisson_ratio: 0.45                                    # Table 4
   timestep_s: 5.0e-6                                     # Table 4, Section 2.2.4

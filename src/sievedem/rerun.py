@@ -114,17 +114,14 @@ def rerun(archive_path, stage_case: str, workdir=None, keep: bool = False) -> tu
             target = found[0]  # a study's case, whose input today's code renders alike
         if len(found) > 1:  # one label, several inputs: the thesis study's is today's name
             folder = Path(target).parent.name
-            ours = [n for n in found if n.split("/")[3] == folder]
-            if not ours:  # a template edit renamed every folder: the one it renders alike
-                script = todays_script(stage_of, validated, wildcards, work).encode()
-                ours = [n for n in found if members.get(_beside(n, "in.liggghts")) == script]
+            ours = todays_case(found, members, folder, (stage_of, validated, wildcards), work)
             if not ours:
                 names = ", ".join(n.split("/")[3] for n in found)
                 raise ValueError(
                     f"{archive_path}: {stage_case} names {len(found)} archived cases ({names}), "
                     f"none of them the archive config's input today ({folder}): name one"
                 )
-            old = pd.read_csv(io.BytesIO(members[ours[0]])).iloc[0]
+            old = pd.read_csv(io.BytesIO(members[ours])).iloc[0]
         run_snakemake(work, target, stage_case)
         new = pd.read_csv(work / fidelity_folder(validated["fidelity"]) / target).iloc[0]
     finally:
@@ -180,6 +177,17 @@ def study_renders(config: dict, work: Path, stage, wildcards: dict) -> bool:
     except ValueError:  # no config of the archive renders that input today
         return False
     return True
+
+
+def todays_case(found: list[str], members: dict, folder: str, case: tuple, work) -> str | None:
+    """Of the archived case tables `found` (one label, several inputs), the one of today's
+    folder name, or, where a template edit renamed every folder, the one whose in.liggghts
+    today's code renders alike for `case` (stage, config, wildcards); None if neither."""
+    ours = [n for n in found if n.split("/")[3] == folder]
+    if not ours:
+        script = todays_script(*case, work).encode()
+        ours = [n for n in found if members.get(_beside(n, "in.liggghts")) == script]
+    return ours[0] if ours else None
 
 
 def todays_script(stage, config: dict, wildcards: dict, work: Path) -> str:

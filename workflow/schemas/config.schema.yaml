@@ -388,6 +388,12 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.0
+      youngs_modulus_pa:
+        description: the preliminary grid's own Young's modulus; null is materials.youngs_modulus_pa
+        anyOf:
+          - {type: "null"}
+          - {$ref: "#/definitions/positive"}
+        default: null
       wall_rolling_friction:
         description: particle-wall rolling friction; null is rolling_friction
         anyOf:

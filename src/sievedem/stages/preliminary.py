@@ -96,7 +96,10 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
     return {
         "domain_m": [-reach[0], reach[0], -reach[1], reach[1], -reach[2], reach[2]],
         "skin_m": prelim["neighbor_skin_mm"] * 1e-3,
-        "youngs_modulus_pa": float(materials["youngs_modulus_pa"]),
+        # the shared modulus (Table 4 and 11 give one), unless the preliminary grid sets its own
+        "youngs_modulus_pa": float(
+            prelim.get("youngs_modulus_pa") or materials["youngs_modulus_pa"]
+        ),
         **{key: float(prelim[key]) for key in ("poisson_ratio", "timestep_s", "gravity_m_s2")},
         **contact_pairs(prelim),
         **feed_params(prelim, diameters, half, seeds),
