@@ -222,7 +222,7 @@ def test_the_comparison_rows_are_the_cells_of_the_study():
     assert rows.cell.tolist() == ["sieve=square", "sieve=oval"]
     assert rows.difference_pp.round(2).tolist() == [round(100 * 22 / 96, 2), 0.0]
     assert rows.study_replicates.tolist() == [3, 3] and rows.shared_cases.tolist() == [0, 1]
-    assert rows.dispersion_from.tolist() == ["its own replicates"] * 2
+    assert rows.dispersion_from.tolist() == ["the stage's replicated cells at this count"] * 2
     assert rows.verdict.tolist() == ["differs", "inconclusive"]
     declared = studies.Study("s", "d", "m", {}, unchanged={"cells": [{"sieve": "oval"}]})
     assert compare.compare("space", ours, base, declared).verdict.tolist() == ["", "unchanged"]

@@ -1,7 +1,7 @@
 """A study's cubes against the baseline's, cell by cell, with the replicate (seed) as the unit:
 each side's pooled proportion with the spread its replicates show (a quasi-binomial dispersion,
-fitted by statsmodels' binomial GLM; where a cell has too few replicates, the one pooled over
-the stage's replicated cells at the same particle count), the difference in pp with its 95%
+fitted by statsmodels' binomial GLM per cell and pooled over the stage's replicated cells at the
+same particle count, as one quasi-binomial model of the stage would), the difference in pp with its 95%
 interval and t-test, two one-sided tests (TOST) for equivalence within a margin, the smallest
 difference the cell could detect at 80% power, and Benjamini-Hochberg q-values over the study's
 cells (statsmodels). A cell the study cannot change is `unchanged`: neither tested nor
@@ -212,11 +212,14 @@ def compare(
                 if not len(n0):
                     rows.append(row | {"verdict": "inconclusive", "dispersion_from": "no baseline"})
                     continue
-                phi, df = dispersion([k1, k0], [n1, n0])
-                source = "its own replicates"
+                # one dispersion per stage and particle count, as a quasi-binomial model of
+                # the whole stage has: pooled over every replicated cell (many df), not a
+                # cell's own two or three seeds (a t on 2 df would triple every interval)
+                phi, df = pooled.get(cell.get("n_particles"), (math.nan, 0.0))
+                source = "the stage's replicated cells at this count"
                 if not (df >= 1 and math.isfinite(phi)):
-                    phi, df = pooled.get(cell.get("n_particles"), (math.nan, 0.0))
-                    source = "the stage's replicated cells at this count"
+                    phi, df = dispersion([k1, k0], [n1, n0])
+                    source = "its own replicates"
                 if not (df >= 1 and math.isfinite(phi)):
                     phi, df, source = 1.0, math.inf, "binomial (no replicated cell)"
                 paired = study.paired and len(k1) == len(k0) >= 2
@@ -411,9 +414,10 @@ def how_compared(study: Study) -> str:
         "**How compared.** The replicate (seed) is the unit. The study's runs use "
         f"{design}. Each cell's proportion pools its replicates' counts; the spread between "
         "replicates beyond counting is a quasi-binomial dispersion (statsmodels' binomial "
-        "GLM, Pearson chi-square over its residual df; at least 1), from the cell's own "
-        "replicates or, with one per side, pooled over the stage's replicated cells at the "
-        "same particle count (`dispersion_from` says which). Study minus baseline in pp with "
+        "GLM, Pearson chi-square over its residual df; at least 1), pooled over the study's "
+        "and the baseline's replicated cells at the same particle count, as one quasi-binomial "
+        "model of the stage would (a cell's own, or binomial, only where no cell is "
+        "replicated: `dispersion_from` says which). Study minus baseline in pp with "
         "its 95% interval and t-test on that dispersion (Agresti-Caffo standard error); "
         "Benjamini-Hochberg q-values over the study's cells (statsmodels). A cell `differs` "
         f"at q < {ALPHA}, is `equivalent` when two one-sided tests put it within "
