@@ -280,14 +280,11 @@ for _line in studies.ignored(ROOT):
 
 
 def studies_of_kind(kind):
-    """A wildcard pattern matching the studies of one kind (a study file that cannot be read
-    matches none: its own targets say why)."""
+    """A wildcard pattern matching the usable studies of one kind (a study file that cannot be
+    used matches none: its own targets say why)."""
     found = []
-    for name in STUDY_FILES:
-        try:
-            found += [name] if studies.load(name, ROOT).kind == kind else []
-        except studies.StudyError:
-            continue
+    for name in USABLE_STUDIES:
+        found += [name] if study_of(name).kind == kind else []
     return "|".join(re.escape(n) for n in found) or "(?!)"
 
 
@@ -332,10 +329,19 @@ def study_cube_inputs(name, stage):
     return found
 
 
+@functools.cache
+def study_of(name):
+    """The study file `name`, loaded (its configs not yet made: study_variants)."""
+    try:
+        return studies.load(name, ROOT)
+    except studies.StudyError as error:
+        raise WorkflowError(str(error))
+
+
 def study_outputs(name):
     """The files one study makes: a comparison's, or its module's (in results/studies/<name>/,
     or elsewhere in results/ where its module says so)."""
-    return [study_file(name, f) for f in studies.outputs(study_variants(name)[0])]
+    return [study_file(name, f) for f in studies.outputs(study_of(name))]
 
 
 def study_file(name, file):
@@ -426,9 +432,13 @@ def study_problems():
     problems = {}
     for name in STUDY_FILES:
         try:
-            study_stages(name)
+            study = study_of(name)
+            if study.design:  # its configs checked at the factors' ends: sampling imports SALib
+                studies.variants(study, config, STUDY_SCHEMA, corners=True)
+            else:
+                study_stages(name)
             study_outputs(name)
-        except WorkflowError as error:
+        except (WorkflowError, studies.StudyError) as error:
             problems[name] = str(error)
     return problems
 

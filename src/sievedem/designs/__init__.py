@@ -118,6 +118,19 @@ def seed(design: dict) -> int:
     return value
 
 
+def check(design: dict) -> None:
+    """DesignError if the design cannot be used (its method, settings, seed and factors),
+    without sampling it (which imports SALib or SciPy)."""
+    factors(design), settings(design), seed(design)
+
+
+def corners(design: dict) -> list[dict]:
+    """Every factor at the low end, then at the high end: two points that check each factor's
+    key and values against the config's schema without sampling the design."""
+    found = factors(design)
+    return [{f.key: f.value(u) for f in found} for u in (0.0, 1.0)]
+
+
 def unit_points(design: dict):
     """The design's points in the unit cube (one row each, one column per factor)."""
     return method(design.get("method")).sample(len(factors(design)), settings(design), seed(design))

@@ -17,6 +17,7 @@ cases, each read by the next)."""
 from __future__ import annotations
 
 import copy
+import functools
 import importlib
 import json
 import re
@@ -74,7 +75,6 @@ class Study:
     # cells it cannot change, declared ({"cells": [{dim: value}], "why": text})
     unchanged: dict = field(default_factory=dict)
     design: dict = field(default_factory=dict)  # a screen's factors and method (sievedem.designs)
-    design_points: tuple = ()  # a screen's points, {key: value} each, from its design
 
     @property
     def module(self):
@@ -82,9 +82,14 @@ class Study:
         return module_of(self.name)
 
     @property
+    def design_points(self) -> tuple:
+        """A screen's points, {key: value} each, sampled from its design (once per design)."""
+        return _points(json.dumps(self.design, sort_keys=True)) if self.design else ()
+
+    @property
     def sweep_dim(self) -> str | None:
         """The coordinate a sweep (the swept key's last part) or a design adds to its cubes."""
-        if self.design_points:
+        if self.design:
             return DESIGN_DIM
         return self.sweep_key.rsplit(".", 1)[-1] if self.sweep_key else None
 
@@ -92,6 +97,11 @@ class Study:
     def sweep_coords(self) -> tuple:
         """The values of `sweep_dim`: the swept values, or the design points' numbers."""
         return tuple(range(len(self.design_points))) or self.sweep_values
+
+
+@functools.cache
+def _points(design_json: str) -> tuple:
+    return tuple(designs.points(json.loads(design_json)))
 
 
 @dataclass
@@ -207,7 +217,7 @@ def load_file(path, where: str | None = None) -> Study:
             f"study error: {where}: a computed study needs its module sievedem.studies.{name}"
         )
     design = data.get("design") or {}
-    points = design_points(design, kind, bool(sweep), where)
+    check_design(design, kind, bool(sweep), stages, where)
     return Study(
         name=name,
         stages=stages,
@@ -222,18 +232,19 @@ def load_file(path, where: str | None = None) -> Study:
         equivalence_margin_pp=float(data.get("equivalence_margin_pp", EQUIVALENCE_MARGIN_PP)),
         unchanged=data.get("unchanged") or {},
         design=design,
-        design_points=points,
     )
 
 
-def design_points(design: dict, kind: str, swept: bool, where: str) -> tuple:
-    """A screen's points from its design (sievedem.designs); StudyError naming the file."""
+def check_design(design: dict, kind: str, swept: bool, stages, where: str) -> None:
+    """StudyError naming the file if a screen's design cannot be used (not sampled here)."""
     if (kind == "screen") != bool(design) or (design and swept):
         raise StudyError(
             f"study error: {where}: a screen has a design (and no sweep); only a screen has one"
         )
+    if design and not stages:
+        raise StudyError(f"study error: {where}: a screen names its stages (stages: [...])")
     try:
-        return tuple(designs.points(design)) if design else ()
+        designs.check(design) if design else None
     except designs.DesignError as error:
         raise StudyError(f"study error: {where}: {error}") from None
 
@@ -338,15 +349,17 @@ def with_key(config: dict, dotted: str, value) -> dict:
     return out
 
 
-def variants(study: Study, baseline: dict, schema) -> list[Variant]:
+def variants(study: Study, baseline: dict, schema, corners: bool = False) -> list[Variant]:
     """Every config of the study (one per swept value or design point), validated as the
     baseline is (same schema, same cross-key checks, the same one-line errors, each naming the
-    study's file)."""
+    study's file); `corners`: of a screen, only its factors' low and high ends (a check that
+    does not sample the design)."""
     base = merged(baseline, study.overlay)
     if study.kind != "computed" and not study.paired:
         base["replicate_offset"] = STUDY_FIRST_REPLICATE
-    if study.design_points:
-        settings = [(i, point) for i, point in enumerate(study.design_points)]
+    if study.design:
+        points = designs.corners(study.design) if corners else study.design_points
+        settings = list(enumerate(points))
     elif study.sweep_key:
         settings = [(v, {study.sweep_key: v}) for v in study.sweep_values]
     else:
@@ -471,7 +484,7 @@ def compared_stages(study: Study, variants: list[Variant], changed) -> list[str]
 def label_sweep(ds, study: Study):
     """A study cube's sweep coordinate described: the swept key, or the design's points with
     each factor's value as a coordinate along them."""
-    if not study.design_points:
+    if not study.design:
         ds[study.sweep_dim].attrs = {"long_name": f"swept config key {study.sweep_key}"}
         return ds
     factors = {

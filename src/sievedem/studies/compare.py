@@ -1,11 +1,11 @@
 """A study's cubes against the baseline's, cell by cell, with the replicate (seed) as the unit:
 each side's pooled proportion with the spread its replicates show (a quasi-binomial dispersion,
-fitted by statsmodels' binomial GLM per cell and pooled over the stage's replicated cells at the
-same particle count, as one quasi-binomial model of the stage would), the difference in pp with its 95%
-interval and t-test, two one-sided tests (TOST) for equivalence within a margin, the smallest
-difference the cell could detect at 80% power, and Benjamini-Hochberg q-values over the study's
-cells (statsmodels). A cell the study cannot change is `unchanged`: neither tested nor
-counted."""
+fitted by statsmodels' binomial GLM per cell and pooled over the stage's replicated cells at
+the same particle count, as one quasi-binomial model of the stage would), the difference in pp
+with its 95% interval and t-test, two one-sided tests (TOST) for equivalence within a margin,
+the smallest difference the cell could detect at 80% power, and Benjamini-Hochberg q-values
+over the study's cells (statsmodels). A cell the study cannot change is `unchanged`: neither
+tested nor counted."""
 
 from __future__ import annotations
 
