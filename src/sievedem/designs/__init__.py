@@ -51,6 +51,11 @@ class Factor:
         return f"{self.key} from {self.low:g} to {self.high:g}" + (" (log)" if self.log else "")
 
 
+def unit_problem(dims: int) -> dict:
+    """SALib's problem of `dims` factors on the unit cube (this package maps it to values)."""
+    return {"num_vars": dims, "names": [f"x{i}" for i in range(dims)], "bounds": [[0, 1]] * dims}
+
+
 def method(name: str):
     """The method module `name` (one of METHODS)."""
     if name not in METHODS:

@@ -12,22 +12,23 @@ COLUMNS = ("mu_star", "mu_star_conf", "mu", "sigma")
 RESAMPLES = 1000
 
 
-def problem(dims: int) -> dict:
-    return {"num_vars": dims, "names": [f"x{i}" for i in range(dims)], "bounds": [[0, 1]] * dims}
-
-
 def sample(dims: int, settings: dict, seed: int):
     from SALib.sample import morris
 
-    return morris.sample(problem(dims), settings["trajectories"], settings["levels"], seed=seed)
+    from sievedem.designs import unit_problem
+
+    problem = unit_problem(dims)
+    return morris.sample(problem, settings["trajectories"], settings["levels"], seed=seed)
 
 
 def analyse(unit, y, settings: dict, seed: int, factors) -> list[dict]:
     from SALib.analyze import morris
 
+    from sievedem.designs import unit_problem
+
     levels = settings["levels"]
     found = morris.analyze(
-        problem(unit.shape[1]), unit, y, num_resamples=RESAMPLES, num_levels=levels, seed=seed
+        unit_problem(unit.shape[1]), unit, y, num_resamples=RESAMPLES, num_levels=levels, seed=seed
     )
     # SALib divides each effect by the step (levels / (2 (levels - 1)) of the unit range): per
     # whole range for a range; a step between choices is one switch, so that is undone there

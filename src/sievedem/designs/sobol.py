@@ -10,21 +10,21 @@ COLUMNS = ("S1", "S1_conf", "ST", "ST_conf")
 RESAMPLES = 1000
 
 
-def problem(dims: int) -> dict:
-    return {"num_vars": dims, "names": [f"x{i}" for i in range(dims)], "bounds": [[0, 1]] * dims}
-
-
 def sample(dims: int, settings: dict, seed: int):
     from SALib.sample import sobol
 
-    return sobol.sample(problem(dims), settings["samples"], calc_second_order=False, seed=seed)
+    from sievedem.designs import unit_problem
+
+    return sobol.sample(unit_problem(dims), settings["samples"], calc_second_order=False, seed=seed)
 
 
 def analyse(unit, y, settings: dict, seed: int, factors) -> list[dict]:
     from SALib.analyze import sobol
 
+    from sievedem.designs import unit_problem
+
     found = sobol.analyze(
-        problem(unit.shape[1]), y, calc_second_order=False, num_resamples=RESAMPLES, seed=seed
+        unit_problem(unit.shape[1]), y, calc_second_order=False, num_resamples=RESAMPLES, seed=seed
     )
     return [{c: float(found[c][i]) for c in COLUMNS} for i in range(unit.shape[1])]
 
