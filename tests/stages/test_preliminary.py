@@ -297,6 +297,17 @@ def test_an_oversize_particle_that_crossed_the_plane_and_stays_below_counts_once
     assert s["oversize_below_count"] == 3 and s["passed_count"] == 1
 
 
+def test_a_particle_lost_after_it_passed_is_still_fed_and_passed(config):
+    # seen at thesis fidelity (rectangular flat, 200, 90 deg): 100 passed of 99 at the end, as one
+    # undersize sphere that had crossed the plane was pinched out of the domain afterwards
+    p = params(config)
+    passed = pd.DataFrame({"id": [1, 2], "time_s": [0.1, 0.2], "diameter_m": [0.002, 0.003]})
+    final = pd.DataFrame({"id": [1, 3], "radius": [0.001, 0.003], "z": [-0.09, 0.05]})
+    s = preliminary.summarise(passed, final, p)
+    assert s["undersize_fed"] == 2 and s["passed_count"] == 2 and s["retained_count"] == 1
+    assert s["fed_count_by_size"] == [1, 1, 0, 1] and s["passed_pct"] == pytest.approx(100.0)
+
+
 def real_case(
     repo, config, tmp_path, geometry_files, preset="smoke", extra=None, prelim=None, **kw
 ):

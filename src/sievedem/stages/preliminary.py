@@ -390,8 +390,13 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
     kept = below if params["_retained_count"] == "plane" else z < 0.0
     final_size = size_class(2 * final.radius)
     lodged = (z - final.radius.to_numpy() < -LODGED_DEPTH_M) & ~below
-    fed = np.bincount(final_size, minlength=len(diameters))
     passed_size = size_class(passed.diameter_m) if len(passed) else np.zeros(0, int)
+    # the fed: the particles at the end and those that passed and were lost afterwards (pinched
+    # out of the domain below the plane); counting only the end's let passed exceed the fed
+    lost_after_passing = ~np.isin(passed.id.to_numpy(), final.id.to_numpy())
+    fed = np.bincount(
+        np.concatenate([final_size, passed_size[lost_after_passing]]), minlength=len(diameters)
+    )
     passed_by_size = np.bincount(passed_size, minlength=len(diameters))
     stroke_index = np.minimum(
         (passed.time_s.to_numpy() / params["_period_s"]).astype(int), params["_strokes"] - 1
