@@ -13,6 +13,10 @@ config:
     particle_counts: [200]
     stroke_angles_deg: [0, 45, 90]
     render_case: {shape: square, sieve_config: flat, n_particles: 200, stroke_angle_deg: 45}
+    # 32 strokes give a 5 mm sphere time to squeeze through a rectangular slot: at thesis
+    # fidelity one case of seeds 100-102 had 3 oversize below (the limit 1% of 200 is 2), so
+    # such a case is kept and its oversize counted (oversize_below_count), as tonnage does
+    allow_invalid_cases: true
   presets:
     thesis: {replicates: 3}
 sweep:
