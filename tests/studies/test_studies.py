@@ -206,7 +206,7 @@ def replicate_cube(k, n, inputs):
     for name, values in (("screened_pct_replicate_k", k), ("screened_pct_replicate_n", n)):
         data[name] = xr.Variable(["sieve", "replicate"], values)
     data["input_sha256"] = xr.Variable(["sieve", "replicate"], np.array(inputs, object))
-    return xr.Dataset(data, coords={"sieve": ["square", "oval"], "replicate": [0, 1, 2]})
+    return xr.Dataset(data, coords={"sieve": ["square", "oval"], "replicate": range(k.shape[1])})
 
 
 def test_the_comparison_rows_are_the_cells_of_the_study():
@@ -232,6 +232,20 @@ def test_the_comparison_rows_are_the_cells_of_the_study():
         "sieve=square" in text and "**What ran** (simulated by LIGGGHTS): fidelity smoke." in text
     )
     assert "no effect" not in text
+
+
+def test_one_seed_a_side_borrows_the_measured_dispersion_and_says_so():
+    study = studies.Study("s", "d", "m", {})
+    ours = replicate_cube([[40], [3]], [[100], [100]], [["a"], ["b"]])
+    base = replicate_cube([[28], [3]], [[100], [100]], [["c"], ["d"]])
+    binomial = compare.compare("space", ours, base, study)
+    wider = compare.compare("space", ours, base, study, seed_dispersion={"space_screened": 2.0})
+    assert binomial.dispersion_from[0] == "binomial (no replicated cell)"
+    assert wider.dispersion_from[0].startswith("config reproduction.seed_dispersion")
+    assert wider.dispersion[0] == 2.0
+    # the interval and the detectable difference widen by the dispersion's square root
+    assert wider.min_detectable_pp[0] == pytest.approx(math.sqrt(2) * binomial.min_detectable_pp[0])
+    assert wider.p_value[0] > binomial.p_value[0]
 
 
 @pytest.mark.workflow

@@ -75,6 +75,7 @@ rule study_comparison:
         action="study_comparison",
         stages=lambda wc: study_stages(wc.study),
         unchanged=lambda wc: study_unchanged(wc.study),
+        dispersion=config["reproduction"]["seed_dispersion"],
         dpi=config["figures"]["dpi"],
         fidelity=FIDELITY,
     script:

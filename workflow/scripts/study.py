@@ -45,7 +45,10 @@ def study_comparison():
 
     unchanged = job.params.unchanged
     table = pd.concat(
-        [compare.compare(s, cubes[s], bases[s], study, unchanged[s]) for s in stages],
+        [
+            compare.compare(s, cubes[s], bases[s], study, unchanged[s], job.params.dispersion)
+            for s in stages
+        ],
         ignore_index=True,
     )
     table = compare.verdicts(table)

@@ -186,9 +186,12 @@ def compare(
     baseline: xr.Dataset,
     study: Study,
     unchanged: list[dict] = (),
+    seed_dispersion: dict | None = None,
 ) -> pd.DataFrame:
     """`comparison.csv`'s rows for one stage (before `verdicts`): `unchanged` the cells (with
-    their `sweep_value`) whose cases the study runs as the baseline does."""
+    their `sweep_value`) whose cases the study runs as the baseline does. `seed_dispersion`
+    (config `reproduction.seed_dispersion`): what a cell of one seed a side borrows where
+    neither side holds a replicated cell (`<stage>_<quantity without _pct>`: 1.30)."""
     rows = []
     sweep = study.sweep_dim
     not_changed = {tuple(sorted(c.items())) for c in unchanged}
@@ -220,6 +223,11 @@ def compare(
                 if not (df >= 1 and math.isfinite(phi)):
                     phi, df = dispersion([k1, k0], [n1, n0])
                     source = "its own replicates"
+                measured = (seed_dispersion or {}).get(f"{stage}_{quantity.removesuffix('_pct')}")
+                if not (df >= 1 and math.isfinite(phi)) and measured:
+                    # measured on many replicated cells elsewhere: taken as known (normal)
+                    phi, df = float(measured), math.inf
+                    source = "config reproduction.seed_dispersion (measured elsewhere)"
                 if not (df >= 1 and math.isfinite(phi)):
                     phi, df, source = 1.0, math.inf, "binomial (no replicated cell)"
                 paired = study.paired and len(k1) == len(k0) >= 2
@@ -416,8 +424,10 @@ def how_compared(study: Study) -> str:
         "replicates beyond counting is a quasi-binomial dispersion (statsmodels' binomial "
         "GLM, Pearson chi-square over its residual df; at least 1), pooled over the study's "
         "and the baseline's replicated cells at the same particle count, as one quasi-binomial "
-        "model of the stage would (a cell's own, or binomial, only where no cell is "
-        "replicated: `dispersion_from` says which). Study minus baseline in pp with "
+        "model of the stage would (a cell's own where no cell at its count is replicated; "
+        "where none is, config `reproduction.seed_dispersion`, measured on replicated "
+        "preliminary cells elsewhere; binomial only where neither is: `dispersion_from` says "
+        "which). Study minus baseline in pp with "
         "its 95% interval and t-test on that dispersion (Agresti-Caffo standard error); "
         "Benjamini-Hochberg q-values over the study's cells (statsmodels). A cell `differs` "
         f"at q < {ALPHA}, is `equivalent` when two one-sided tests put it within "
