@@ -20,7 +20,7 @@ FLOORS = [
     {"geometry"},
     {"run"},
     {"stages"},
-    {"config", "config_checks", "designs"},
+    {"config", "config_checks", "designs", "optimise"},
     {"studies"},
     {"outputs"},
     {"cli", "show", "rerun"},

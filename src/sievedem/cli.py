@@ -104,8 +104,11 @@ def plan_study(path: str, root: str = ".", fidelity: str | None = None) -> str:
     added = added[~added.held]
     too_long = cost.runtime_problems(added, baseline)
     table = cost.stage_table(added, None, cores=2)
+    variants = f"{len(study.sweep_coords) or 1} variant(s)"
+    if study.kind == "optimise":
+        variants = f"{study.design['budget']} trials, priced as a Latin hypercube, 2 confirmed"
     head = (
-        f"study {study.name} ({len(study.sweep_coords) or 1} variant(s), fidelity "
+        f"study {study.name} ({variants}, fidelity "
         f"{baseline['fidelity']}): {len(added) + kept_count} case(s) not in the baseline, "
         f"{kept_count} of them already in {fidelity_folder(baseline['fidelity'])}/results/; the "
         f"{len(added)} to run predicted by the "
@@ -145,7 +148,10 @@ def _study_plan(path: str, root: str, fidelity: str | None):
     baseline = validate_config({**baseline, **({"fidelity": fidelity} if fidelity else {})}, schema)
     study = studies.load_file(path)
     table10 = thesis.table10_parameters(root / "resources/thesis/table10_best_parameters.csv")
-    found = studies.variants(study, baseline, schema)
+    if study.kind == "optimise":
+        found = studies.priced_variants(study, baseline, schema)
+    else:
+        found = studies.variants(study, baseline, schema)
     answers = cost.PlannedAnswers(table10)
     stages = studies.compared_stages(
         study,

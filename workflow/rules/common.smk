@@ -6,7 +6,7 @@ import functools
 import sys
 import os
 
-from sievedem import studies
+from sievedem import optimise, studies
 from sievedem.core import theory, thesis
 from sievedem.core.naming import canonical
 from sievedem.core.preset import preset
@@ -301,6 +301,8 @@ def study_variants(name):
 @functools.cache
 def study_stages(name):
     """The stages the study names, or those whose cases it changes: each gets a study cube."""
+    if study_of(name).kind == "optimise":  # its one stage, named (its configs come in rounds)
+        return list(study_of(name).stages)
     try:
         return studies.compared_stages(
             *study_variants(name),
@@ -319,14 +321,62 @@ def study_unchanged(name):
     }
 
 
+def study_cube_variants(name):
+    """The variants a study's cube holds: its configs, or a search's confirmation (once its
+    last round's results are known)."""
+    if study_of(name).kind == "optimise":
+        return optimise_confirm_variants(name)
+    return study_variants(name)[1]
+
+
 def study_cube_inputs(name, stage):
     """Every variant's cases (`variant<i>`) and the tables the stage's cube reads."""
-    _, variants = study_variants(name)
+    variants = study_cube_variants(name)
     inputs = CUBE_RULES[stage][0]
     found = {k: v for k, v in inputs().items() if k != "cases"}
     for i, variant in enumerate(variants):
         found[f"variant{i}"] = inputs(variant.config)["cases"]
     return found
+
+
+def optimise_proposals(name, round_):
+    """A search's round `round_` proposals table, once its checkpoint ran."""
+    return checkpoints.optimise_proposals.get(study=name, round=str(round_)).output[0]
+
+
+def optimise_trials(name, round_):
+    """The configs of a search's round `round_` trials (from its proposals table)."""
+    study = study_of(name)
+    table = studies.read_round(optimise_proposals(name, round_))
+    return studies.trial_variants(study, config, STUDY_SCHEMA, studies.round_trials(study, table))
+
+
+def optimise_round_inputs(name, round_):
+    """A round's proposals, each trial's cases (`trial<i>`) and what its stage's cube reads."""
+    stage = study_stages(name)[0]
+    inputs = CUBE_RULES[stage][0]
+    found = {k: v for k, v in inputs().items() if k != "cases"}
+    found["proposals"] = optimise_proposals(name, round_)
+    for i, variant in enumerate(optimise_trials(name, round_)):
+        found[f"trial{i}"] = inputs(variant.config)["cases"]
+    return found
+
+
+def optimise_rounds(name):
+    """Every round's results table of a search (the last ones wait for the earlier)."""
+    rounds = optimise.n_rounds(study_of(name).design)
+    return [studies.results_path(name, k) for k in range(rounds)]
+
+
+def optimise_confirm_variants(name):
+    """The best design's and the baseline design's configs, each on fresh seeds."""
+    study = study_of(name)
+    tables = [
+        studies.read_round(checkpoints.optimise_results.get(study=name, round=str(k)).output[0])
+        for k in range(optimise.n_rounds(study.design))
+    ]
+    best = studies.best_point(study, tables)
+    return studies.confirm_variants(study, config, STUDY_SCHEMA, best)
 
 
 @functools.cache

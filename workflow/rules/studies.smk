@@ -39,7 +39,9 @@ rule study_cube:
         stage="|".join(CUBE_RULES),
     params:
         action="study_cube",
-        variants=lambda wc: [CUBE_RULES[wc.stage][1](v.config) for v in study_variants(wc.study)[1]],
+        variants=lambda wc: [
+            CUBE_RULES[wc.stage][1](v.config) for v in study_cube_variants(wc.study)
+        ],
     script:
         "../scripts/study.py"
 
@@ -111,6 +113,95 @@ rule study_screen:
     params:
         action="study_screen",
         stages=lambda wc: study_stages(wc.study),
+        dpi=config["figures"]["dpi"],
+        fidelity=FIDELITY,
+    script:
+        "../scripts/study.py"
+
+
+checkpoint optimise_proposals:
+    """A search's round of trials, proposed by its sampler after the earlier rounds' results."""
+    localrule: True
+    input:
+        study=lambda wc: STUDY_FILES[wc.study],
+        history=lambda wc: optimise_rounds(wc.study)[: int(wc.round)],
+    output:
+        "results/studies/{study}/rounds/proposals{round}.csv",
+    log:
+        "results/logs/studies/{study}/proposals{round}.log",
+    wildcard_constraints:
+        study=studies_of_kind("optimise"),
+        round=r"\d+",
+    params:
+        action="optimise_proposals",
+        round=lambda wc: int(wc.round),
+        fidelity=FIDELITY,
+    script:
+        "../scripts/study.py"
+
+
+checkpoint optimise_results:
+    """A search's round read: each trial's objective and constraints from its cases."""
+    localrule: True
+    input:
+        unpack(lambda wc: optimise_round_inputs(wc.study, int(wc.round))),
+        study=lambda wc: STUDY_FILES[wc.study],
+    output:
+        "results/studies/{study}/rounds/results{round}.csv",
+    log:
+        "results/logs/studies/{study}/results{round}.log",
+    wildcard_constraints:
+        study=studies_of_kind("optimise"),
+        round=r"\d+",
+    params:
+        action="optimise_results",
+        stage=lambda wc: study_stages(wc.study)[0],
+        trials=lambda wc: [
+            CUBE_RULES[study_stages(wc.study)[0]][1](v.config)
+            for v in optimise_trials(wc.study, int(wc.round))
+        ],
+        fidelity=FIDELITY,
+    script:
+        "../scripts/study.py"
+
+
+rule study_optimise:
+    """A search read: trials.csv, best.csv (best against baseline design), convergence, summary."""
+    localrule: True
+    input:
+        study=lambda wc: STUDY_FILES[wc.study],
+        rounds=lambda wc: optimise_rounds(wc.study),
+        cubes=lambda wc: [
+            f"results/studies/{wc.study}/cubes/{s}.nc" for s in study_stages(wc.study)
+        ],
+    output:
+        trials=report(
+            "results/studies/{study}/trials.csv",
+            caption="../report/study_optimise.rst",
+            category="8 Studies",
+            subcategory="{study}",
+        ),
+        best=report(
+            "results/studies/{study}/best.csv",
+            caption="../report/study_optimise.rst",
+            category="8 Studies",
+            subcategory="{study}",
+        ),
+        figure=report(
+            "results/studies/{study}/convergence.png",
+            caption="../report/study_optimise.rst",
+            category="8 Studies",
+            subcategory="{study}",
+        ),
+        summary="results/studies/{study}/summary.md",
+    log:
+        "results/logs/studies/{study}/optimise.log",
+    wildcard_constraints:
+        study=studies_of_kind("optimise"),
+    params:
+        action="study_optimise",
+        stage=lambda wc: study_stages(wc.study)[0],
+        baseline_design=lambda wc: studies.baseline_design(study_of(wc.study), config),
         dpi=config["figures"]["dpi"],
         fidelity=FIDELITY,
     script:

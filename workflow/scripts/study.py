@@ -80,6 +80,67 @@ def study_screen():
         screening.figure(study, table, tmp, job.params.dpi)
 
 
+def optimise_proposals():
+    from sievedem import studies
+    from sievedem.studies import optimising
+
+    study = studies.load_file(job.input.study)
+    history = [studies.read_round(path) for path in job.input.history]
+    table = optimising.proposals(study, history, job.params.round)
+    io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
+
+
+def optimise_results():
+    from pathlib import Path
+
+    from sievedem import studies
+    from sievedem.run import cube
+    from sievedem.stages import registry
+    from sievedem.studies import optimising
+
+    study = studies.load_file(job.input.study)
+    stage = registry.stage(job.params.stage)
+    table = studies.read_round(job.input.proposals)
+    own = {"study", "proposals"}
+    others = {k: v for k, v in job.input.items() if not k.startswith("trial") and k not in own}
+    cases = [list(job.input[f"trial{i}"]) for i in range(len(table))]
+    cubes = [
+        cube.stage_cube(stage, {"cases": found, **others}, params)
+        for found, params in zip(cases, job.params.trials, strict=True)
+    ]
+    folders = [[Path(c).parent.name for c in found] for found in cases]
+    out = optimising.results(study, table, cubes, folders)
+    io.write_table(out, job.output[0], job.params.fidelity, job.log[0])
+
+
+def study_optimise():
+    import xarray as xr
+
+    from sievedem import studies
+    from sievedem.core import plotting
+    from sievedem.studies import compare, optimising
+
+    study = studies.load_file(job.input.study)
+    stage = job.params.stage
+    tables = [studies.read_round(path) for path in job.input.rounds]
+    trials = optimising.trials_table(study, tables)
+    io.write_table(trials, job.output.trials, job.params.fidelity, job.log[0])
+    ds = xr.load_dataset(job.input.cubes[0])
+    best = optimising.with_designs(
+        optimising.confirmed(study, ds, stage),
+        study,
+        studies.best_point(study, tables),
+        job.params.baseline_design,
+    )
+    io.write_table(best, job.output.best, job.params.fidelity, job.log[0])
+    ran = compare.what_ran({stage: ds}, job.params.fidelity)
+    with io.atomic_path(job.output.summary) as tmp:
+        tmp.write_text(optimising.summary(study, trials, best, ran) + "\n")
+    plotting.configure({"dpi": job.params.dpi})
+    with io.atomic_path(job.output.figure) as tmp:
+        optimising.figure(study, trials, tmp, job.params.dpi)
+
+
 def study_cost():
     import pandas as pd
 
@@ -121,6 +182,9 @@ io.script_action(
         study_cube,
         study_comparison,
         study_screen,
+        optimise_proposals,
+        optimise_results,
+        study_optimise,
         study_cost,
         study_round,
         own_outputs,

@@ -93,14 +93,20 @@ class Plan:
         first config whose case of these wildcards hashes to it; ValueError if none does."""
         key = (stage.name, stage.case_dir.format(**wildcards))
         if key not in self._found:
-            for config in self.configs():
-                params = case_params(stage, config, wildcards)
-                if case_hash(stage, config, params, self.root) == wildcards["case_hash"]:
-                    self._found[key] = params
-                    break
-            else:
-                raise ValueError(
-                    f"case {key[1]}: no config of this run (the baseline's or a study's in "
-                    "config/studies/) gives this case that input hash"
-                )
+            self._find(stage, wildcards, key)
+        if key not in self._found:  # a search's round proposed since: the studies read again
+            self._loaded = None
+            self._find(stage, wildcards, key)
+        if key not in self._found:
+            raise ValueError(
+                f"case {key[1]}: no config of this run (the baseline's or a study's in "
+                "config/studies/) gives this case that input hash"
+            )
         return self._found[key]
+
+    def _find(self, stage: Stage, wildcards: dict, key) -> None:
+        for config in self.configs():
+            params = case_params(stage, config, wildcards)
+            if case_hash(stage, config, params, self.root) == wildcards["case_hash"]:
+                self._found[key] = params
+                return

@@ -6,7 +6,10 @@ baseline config and, optionally, a sweep of one key, and each of a kind (docs/st
 - `computed`: made by the module named after the study, from what it reads (cubes, case
   tables, rounds of cases of its own), instead of a comparison;
 - `screen`: several factors at once (`design:`, sievedem.designs), one config per design
-  point, read as each factor's sensitivity per cell (sievedem.studies.screen).
+  point, read as each factor's sensitivity per cell (sievedem.studies.screening);
+- `optimise`: a search over several factors (`design:`, sievedem.optimise) in rounds of
+  trials, each trial a config and its cases, then the best design and the baseline's on fresh
+  seeds (sievedem.studies.optimising).
 
 A study's module declares `OUTPUTS` (its files in results/studies/<name>/, by key), `inputs`,
 `params` and `make` (its rule, `workflow/rules/studies.smk`) and, as it needs them, `TABLES`
@@ -17,6 +20,7 @@ cases, each read by the next)."""
 from __future__ import annotations
 
 import copy
+import csv
 import functools
 import importlib
 import json
@@ -28,18 +32,21 @@ from typing import Any
 
 import yaml
 
-from sievedem import designs
+from sievedem import designs, optimise
 from sievedem.config import ConfigError, file_problem, validate_config
 
 STUDY_DIR = "config/studies"
 KEYS = {"description", "motivation", "kind", "config", "sweep", "stages"}
 KEYS |= {"paired", "equivalence_margin_pp", "unchanged", "design"}
 REQUIRED = ("description", "motivation", "kind", "config")
-KINDS = ("compare", "computed", "screen")
+KINDS = ("compare", "computed", "screen", "optimise")
 # the files a comparison writes in results/studies/<name>/
 COMPARED = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
 # the files a screen (several factors at once, sievedem.designs) writes there
 SCREENED = ("sensitivity.csv", "sensitivity.png", "summary.md", "study_cost.csv")
+# the files a search (sievedem.optimise) writes there
+OPTIMISED = ("trials.csv", "best.csv", "convergence.png", "summary.md")
+CONFIRMED_DIM = "design"  # an optimise study's cube: the best design and the baseline's
 DESIGN_DIM = "design_point"  # a screen's cubes' dimension: one coordinate per design point
 # the stages a study can compare, and the percentages compared in each (counts k of n)
 QUANTITIES = {"preliminary": ("passed_pct", "retained_pct"), "space": ("screened_pct",)}
@@ -74,7 +81,8 @@ class Study:
     equivalence_margin_pp: float = EQUIVALENCE_MARGIN_PP  # "equivalent": within this, by TOST
     # cells it cannot change, declared ({"cells": [{dim: value}], "why": text})
     unchanged: dict = field(default_factory=dict)
-    design: dict = field(default_factory=dict)  # a screen's factors and method (sievedem.designs)
+    # a screen's factors and method (sievedem.designs), or a search's (sievedem.optimise)
+    design: dict = field(default_factory=dict)
 
     @property
     def module(self):
@@ -84,19 +92,33 @@ class Study:
     @property
     def design_points(self) -> tuple:
         """A screen's points, {key: value} each, sampled from its design (once per design)."""
-        return _points(json.dumps(self.design, sort_keys=True)) if self.design else ()
+        if self.kind != "screen":  # a search's points come from its rounds
+            return ()
+        return _points(json.dumps(self.design, sort_keys=True))
 
     @property
     def sweep_dim(self) -> str | None:
         """The coordinate a sweep (the swept key's last part) or a design adds to its cubes."""
+        if self.kind == "optimise":
+            return CONFIRMED_DIM
         if self.design:
             return DESIGN_DIM
         return self.sweep_key.rsplit(".", 1)[-1] if self.sweep_key else None
 
     @property
     def sweep_coords(self) -> tuple:
-        """The values of `sweep_dim`: the swept values, or the design points' numbers."""
+        """The values of `sweep_dim`: the swept values, the design points' numbers, or a
+        search's two confirmed designs."""
+        if self.kind == "optimise":
+            return CONFIRMED
         return tuple(range(len(self.design_points))) or self.sweep_values
+
+
+CONFIRMED = ("best", "baseline")  # a search's confirmed designs, in its cube's order
+# a search's trials, its best design's confirmation and the baseline design's start here:
+# seeds disjoint from the baseline's, from each other and from the compare studies' (100 on)
+TRIAL_FIRST_REPLICATE = 100
+CONFIRM_FIRST_REPLICATE = {"best": 200, "baseline": 300}
 
 
 @functools.cache
@@ -236,15 +258,20 @@ def load_file(path, where: str | None = None) -> Study:
 
 
 def check_design(design: dict, kind: str, swept: bool, stages, where: str) -> None:
-    """StudyError naming the file if a screen's design cannot be used (not sampled here)."""
-    if (kind == "screen") != bool(design) or (design and swept):
+    """StudyError naming the file if a screen's or a search's design cannot be used (not
+    sampled here)."""
+    designed = kind in ("screen", "optimise")
+    if designed != bool(design) or (design and swept):
         raise StudyError(
-            f"study error: {where}: a screen has a design (and no sweep); only a screen has one"
+            f"study error: {where}: a screen or an optimise study has a design (and no sweep); "
+            "only they have one"
         )
     if design and not stages:
-        raise StudyError(f"study error: {where}: a screen names its stages (stages: [...])")
+        raise StudyError(f"study error: {where}: a {kind} study names its stages (stages: [...])")
+    if kind == "optimise" and len(stages) != 1:
+        raise StudyError(f"study error: {where}: an optimise study names one stage")
     try:
-        designs.check(design) if design else None
+        (optimise.check if kind == "optimise" else designs.check)(design) if design else None
     except designs.DesignError as error:
         raise StudyError(f"study error: {where}: {error}") from None
 
@@ -321,7 +348,12 @@ def outputs(study: Study) -> tuple[str, ...]:
     """The files a study writes in results/studies/<name>/: its kind's (with what its module
     reads further), or, computed, its module's."""
     own = tuple(study.module.OUTPUTS.values()) if study.module else ()
-    return {"computed": own, "compare": (*COMPARED, *own), "screen": (*SCREENED, *own)}[study.kind]
+    return {
+        "computed": own,
+        "compare": (*COMPARED, *own),
+        "screen": (*SCREENED, *own),
+        "optimise": (*OPTIMISED, *own),
+    }[study.kind]
 
 
 def merged(baseline: dict, overlay: Mapping) -> dict:
@@ -364,6 +396,132 @@ def variants(study: Study, baseline: dict, schema, corners: bool = False) -> lis
         settings = [(v, {study.sweep_key: v}) for v in study.sweep_values]
     else:
         settings = [(None, {})]
+    return _configs(study, baseline, base, settings, schema)
+
+
+def trial_variants(study: Study, baseline: dict, schema, trials: list[tuple]) -> list[Variant]:
+    """A search's trials' configs, validated: `trials` (number, {key: value}) each."""
+    base = merged(baseline, study.overlay) | {"replicate_offset": TRIAL_FIRST_REPLICATE}
+    return _configs(study, baseline, base, trials, schema)
+
+
+def confirm_variants(study: Study, baseline: dict, schema, best: dict) -> list[Variant]:
+    """A search's confirmation: its best design (`best`, {key: value}) and the baseline's
+    design (the overlay alone), each on `confirm_replicates` fresh seeds of its own."""
+    from sievedem import optimise
+
+    found = []
+    for name, point in zip(CONFIRMED, (best, {}), strict=True):
+        base = merged(baseline, study.overlay)
+        base["replicate_offset"] = CONFIRM_FIRST_REPLICATE[name]
+        fidelity = base["fidelity"]
+        base["presets"][fidelity] = {
+            **base["presets"][fidelity],
+            "replicates": optimise.confirm_replicates(study.design),
+        }
+        found += _configs(study, baseline, base, [(name, point)], schema)
+    return found
+
+
+def priced_variants(study: Study, baseline: dict, schema) -> list[Variant]:
+    """What a search is priced at before it runs (its sampler's points are known only as it
+    runs): `budget` trials spread over the factors by a Latin hypercube of its seed, and the
+    confirmation with the first of them as its best."""
+    spread = {**study.design, "method": "latin_hypercube", "samples": optimise.budget(study.design)}
+    spread = {k: spread[k] for k in ("method", "seed", "samples", "factors")}
+    points = designs.points(spread)
+    found = trial_variants(study, baseline, schema, list(enumerate(points)))
+    return found + confirm_variants(study, baseline, schema, points[0])
+
+
+# --- a search's rounds on disk (sievedem.studies.optimising writes and reads them) ---
+
+ROUNDS = "results/studies/{name}/rounds"
+PROPOSALS = "proposals{round}.csv"
+RESULTS = "results{round}.csv"
+
+
+def rounds_dir(name: str, results: str = "results") -> Path:
+    return Path(ROUNDS.format(name=name).replace("results", results, 1))
+
+
+def proposals_path(name: str, round_: int) -> str:
+    return f"{ROUNDS.format(name=name)}/{PROPOSALS.format(round=round_)}"
+
+
+def results_path(name: str, round_: int) -> str:
+    return f"{ROUNDS.format(name=name)}/{RESULTS.format(round=round_)}"
+
+
+def factor_text(value) -> str:
+    """A factor's value as its table writes it: a list (a choice of several) as JSON."""
+    return json.dumps(value) if isinstance(value, (list, dict)) else as_text(value)
+
+
+def _value(factor: designs.Factor, text):
+    """A factor's value back from its table (a choice: the study file's own value)."""
+    if factor.choices:
+        return next(c for c in factor.choices if factor_text(c) == str(text))
+    return float(text)
+
+
+def factor_keys(study: Study) -> list[str]:
+    return [f.key for f in designs.factors(study.design)]
+
+
+def point_of(study: Study, row) -> dict:
+    """A trial's {key: value} from its row of a rounds table."""
+    return {f.key: _value(f, row[f.key]) for f in designs.factors(study.design)}
+
+
+def read_round(path) -> list[dict]:
+    """A rounds table's rows, as text (the csv module: a dry run imports no pandas)."""
+    with open(path, newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def round_trials(study: Study, rows: list[dict]) -> list[tuple[int, dict]]:
+    """(trial, point) of each row of a proposals or results table."""
+    return [(int(row["trial"]), point_of(study, row)) for row in rows]
+
+
+def variants_so_far(study: Study, baseline: dict, schema, results: str = "results") -> list:
+    """The configs of a search's rounds proposed so far (on disk) and, once every round has its
+    results, of its confirmation: what a case of it may be run under."""
+    folder = rounds_dir(study.name, results)
+    found, done = [], []
+    for r in range(optimise.n_rounds(study.design)):
+        path = folder / PROPOSALS.format(round=r)
+        if not path.is_file():
+            break
+        found += trial_variants(study, baseline, schema, round_trials(study, read_round(path)))
+        if (folder / RESULTS.format(round=r)).is_file():
+            done.append(read_round(folder / RESULTS.format(round=r)))
+    if len(done) == optimise.n_rounds(study.design):
+        found += confirm_variants(study, baseline, schema, best_point(study, done))
+    return found
+
+
+def best_point(study: Study, tables: list[list[dict]]) -> dict:
+    """The best feasible trial's point (the first of equals); the best of all if none is."""
+    rows = [row for table in tables for row in table]
+    feasible = [row for row in rows if row["feasible"] == "True"]
+    best = None
+    for row in feasible or rows:
+        value = float(row["objective"])
+        if best is None or optimise.better(study.design, value, float(best["objective"])):
+            best = row
+    return point_of(study, best)
+
+
+def baseline_design(study: Study, baseline: dict) -> dict:
+    """The factors' values in the baseline's design (the baseline with the overlay)."""
+    overlaid = merged(baseline, study.overlay)
+    return {key: key_value(overlaid, key) for key in factor_keys(study)}
+
+
+def _configs(study: Study, baseline: dict, base: dict, settings, schema) -> list[Variant]:
+    """One validated config per setting (value, {key: value}) on `base`."""
     found = []
     for value, keys in settings:
         config = base
@@ -388,7 +546,8 @@ def _with_one_value(config: dict, key: str, value, study: Study) -> dict:
     except KeyError:
         raise StudyError(f"study error: {study.path}: {what} {key} is not a config key") from None
     before = key_value(config, key)
-    if isinstance(before, (list, dict)):
+    # a list key takes a list (a choice among lists: which sieves, say), nothing else
+    if isinstance(before, dict) or (isinstance(before, list) and not isinstance(value, list)):
         raise StudyError(
             f"study error: {study.path}: {what} {key} holds {json.dumps(before)}, not one "
             "number or word: a sweep or design sets one value"
@@ -404,15 +563,19 @@ def key_value(config: dict, dotted: str):
     return node
 
 
-def all_variants(baseline: dict, root=".") -> list[dict]:
-    """The configs of every usable study in `config/studies/` (a `Plan`'s other configs): a
-    broken study file is left out here, so that it stops only the targets that name it (its
-    own, which load it and say why)."""
+def all_variants(baseline: dict, root=".", results="results") -> list[dict]:
+    """The configs of every usable study in `config/studies/` (a `Plan`'s other configs), a
+    search's those of its rounds so far (in `results`): a broken study file is left out here,
+    so that it stops only the targets that name it (its own, which load it and say why)."""
     schema = Path(root) / "workflow/schemas/config.schema.yaml"
     found = []
     for name in names(root):
         try:
-            found += [v.config for v in variants(load(name, root), baseline, schema)]
+            study = load(name, root)
+            if study.kind == "optimise":
+                found += [v.config for v in variants_so_far(study, baseline, schema, results)]
+            else:
+                found += [v.config for v in variants(study, baseline, schema)]
         except StudyError:
             continue
     return found
@@ -484,6 +647,11 @@ def compared_stages(study: Study, variants: list[Variant], changed) -> list[str]
 def label_sweep(ds, study: Study):
     """A study cube's sweep coordinate described: the swept key, or the design's points with
     each factor's value as a coordinate along them."""
+    if study.kind == "optimise":
+        ds[CONFIRMED_DIM].attrs = {
+            "long_name": "the search's best design and the baseline's, on fresh seeds each"
+        }
+        return ds
     if not study.design:
         ds[study.sweep_dim].attrs = {"long_name": f"swept config key {study.sweep_key}"}
         return ds

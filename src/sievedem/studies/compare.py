@@ -180,6 +180,22 @@ def pooled_dispersion(cubes: list[xr.Dataset], stage: str, quantity: str) -> dic
     return {key: (chi2 / dfs, dfs) for key, (chi2, dfs) in by_count.items()}
 
 
+def _dispersion_of(pooled, study: tuple, baseline: tuple, measured) -> tuple:
+    """A cell's dispersion, its df and where it comes from: one per stage and particle count,
+    as a quasi-binomial model of the whole stage has, pooled over every replicated cell (many
+    df), not a cell's own two or three seeds (a t on 2 df would triple every interval); else
+    its own seeds; else the one `measured` elsewhere (config, taken as known); else binomial."""
+    phi, df = pooled or (math.nan, 0.0)
+    if df >= 1 and math.isfinite(phi):
+        return phi, df, "the stage's replicated cells at this count"
+    phi, df = dispersion([study[0], baseline[0]], [study[1], baseline[1]])
+    if df >= 1 and math.isfinite(phi):
+        return phi, df, "its own replicates"
+    if measured:
+        return float(measured), math.inf, "config reproduction.seed_dispersion (measured elsewhere)"
+    return 1.0, math.inf, "binomial (no replicated cell)"
+
+
 def compare(
     stage: str,
     study_ds: xr.Dataset,
@@ -215,21 +231,10 @@ def compare(
                 if not len(n0):
                     rows.append(row | {"verdict": "inconclusive", "dispersion_from": "no baseline"})
                     continue
-                # one dispersion per stage and particle count, as a quasi-binomial model of
-                # the whole stage has: pooled over every replicated cell (many df), not a
-                # cell's own two or three seeds (a t on 2 df would triple every interval)
-                phi, df = pooled.get(cell.get("n_particles"), (math.nan, 0.0))
-                source = "the stage's replicated cells at this count"
-                if not (df >= 1 and math.isfinite(phi)):
-                    phi, df = dispersion([k1, k0], [n1, n0])
-                    source = "its own replicates"
                 measured = (seed_dispersion or {}).get(f"{stage}_{quantity.removesuffix('_pct')}")
-                if not (df >= 1 and math.isfinite(phi)) and measured:
-                    # measured on many replicated cells elsewhere: taken as known (normal)
-                    phi, df = float(measured), math.inf
-                    source = "config reproduction.seed_dispersion (measured elsewhere)"
-                if not (df >= 1 and math.isfinite(phi)):
-                    phi, df, source = 1.0, math.inf, "binomial (no replicated cell)"
+                phi, df, source = _dispersion_of(
+                    pooled.get(cell.get("n_particles")), (k1, n1), (k0, n0), measured
+                )
                 paired = study.paired and len(k1) == len(k0) >= 2
                 diff, low, high, p, tost, mdd = cell_test(
                     (k1, n1), (k0, n0), phi, df, study.equivalence_margin_pp, paired
@@ -411,12 +416,12 @@ def summary(
     return "\n".join(lines)
 
 
-def how_compared(study: Study) -> str:
+def how_compared(study: Study, seeds: str = "replicates from 100 on") -> str:
     """The summary's paragraph on the statistics: the replicate as the unit, the verdicts."""
     design = (
         "the baseline's seeds on purpose (paired: each replicate against its own)"
         if study.paired
-        else "seeds of their own (replicates from 100 on), so no run is in both samples"
+        else f"seeds of their own ({seeds}), so no run is in both samples"
     )
     return (
         "**How compared.** The replicate (seed) is the unit. The study's runs use "
