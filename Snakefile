@@ -138,7 +138,7 @@ onstart:
 
     if problem := claim.claim(".", os.getpid(), " ".join(sys.argv)):
         sys.exit(problem)
-    cases = [job for job in workflow.dag.needrun_jobs() if "case_dir" in job.rule.params.keys()]
+    cases = case_jobs()
     if cases and (problem := start_problem()):
         sys.exit(problem)
     if cases and (problems := runtime_problems()):

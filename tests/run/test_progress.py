@@ -32,3 +32,16 @@ def test_the_runs_own_process_prints_the_lines_the_jobs_record(tmp_path, capsys)
         "sievedem: [1/2] space/a_h1",
         "sievedem: [2/2] space/b_h2",
     ]
+
+
+def test_cases_a_checkpoint_adds_count_in_the_total_once_they_are_known(tmp_path):
+    cases = ["results/sims/space/a_h1/case.csv"]
+    progress.start(tmp_path, cases, {cases[0]: 60.0}, cores=1)
+    later = {"results/sims/space/b_h2/case.csv": 60.0, "results/sims/space/c_h3/case.csv": 60.0}
+    progress.add(tmp_path, later)
+    progress.add(tmp_path, later)  # known twice: counted once
+    assert progress.finished(tmp_path, cases[0]).startswith("[1/3] space/a_h1 done")
+    line = progress.finished(tmp_path, "results/sims/space/b_h2/case.csv")
+    assert line.startswith("[2/3] space/b_h2 done") and "min left" in line
+    progress.add(tmp_path, {"results/sims/space/b_h2/case.csv": 60.0})  # done: not again
+    assert progress.finished(tmp_path, "results/sims/space/c_h3/case.csv").startswith("[3/3]")

@@ -506,26 +506,42 @@ def runtime_problems():
     return cost.runtime_problems(priced, config)
 
 
-def start_progress(cases):
-    """The run's case jobs and the cost model's prediction of each, for the progress lines
-    (sievedem/run/progress.py); a case the baseline's plan lacks (a study's) counts at the
-    mean of those it has."""
+def case_jobs():
+    """The run's LIGGGHTS case jobs known now (checkpoints add more as they finish)."""
+    return [job for job in workflow.dag.needrun_jobs() if "case_dir" in job.rule.params.keys()]
+
+
+def priced(jobs):
+    """Each case job's table and the cost model's prediction of its CPU seconds, from its own
+    parameters (a study's case as the baseline's)."""
     import pandas as pd
 
     from sievedem.outputs import cost
+
+    if not jobs:
+        return {}
+    rows = pd.DataFrame(
+        [cost.case_row(job.params.stage, job.params.case, dict(job.wildcards)) for job in jobs]
+    )
+    seconds = cost.price(rows, pd.read_csv(in_workflow("resources/cost_model.csv")))
+    seconds = seconds.fillna(seconds.mean() if seconds.notna().any() else 0.0)
+    return dict(zip([str(job.output[0]) for job in jobs], seconds))
+
+
+def start_progress(cases):
+    """The progress lines (sievedem/run/progress.py): the run's case jobs priced now, and
+    those the checkpoints add priced as they become known."""
     from sievedem.run import progress
 
-    tables, predicted = [str(job.output[0]) for job in cases], {}
-    if tables:  # priced by the cost model (none yet: no plan to price)
-        priced = cost.plan(config, TABLE10, ROOT)
-        priced["predicted_cpu_s"] = cost.price(
-            priced, pd.read_csv(in_workflow("resources/cost_model.csv"))
-        )
-        by_folder = dict(zip(priced.case, priced.predicted_cpu_s.fillna(0.0)))
-        mean = float(priced.predicted_cpu_s.mean()) if len(priced) else 0.0
-        predicted = {t: by_folder.get(os.path.basename(os.path.dirname(t)), mean) for t in tables}
-    progress.say(progress.start(".", tables, predicted, workflow.cores))
-    return progress.Follower(".").start()
+    predicted, seen = priced(cases), {id(job) for job in cases}
+
+    def discover():
+        new = [job for job in case_jobs() if id(job) not in seen]
+        seen.update(id(job) for job in new)
+        return priced(new)
+
+    progress.say(progress.start(".", list(predicted), predicted, workflow.cores))
+    return progress.Follower(".", discover=discover).start()
 
 
 def say_where_results_are(follower=None):

@@ -240,19 +240,24 @@ def case_rows(config: dict, cases, root=".") -> pd.DataFrame:
     preset = preset_of(config)
     rows = []
     for name, stage, wc in cases:
-        p = stage.case_params(config, preset, wc)
-        steps = p.get("n_steps") or p["fill_steps"] + p["impact_steps"] + p["rest_steps"]
-        fam = {**wc, "frame": config["preliminary"]["frame"]} if name == "preliminary" else wc
-        rows.append(
-            {
-                "stage": name,
-                "family": family(name, fam),
-                "steps": int(steps),
-                "bodies": int(p.get("n_particles", 1)),
-                "case": stage.folder.format(**case_wildcards(stage, config, wc, root)),
-            }
-        )
+        row = case_row(name, stage.case_params(config, preset, wc), wc)
+        rows.append(row | {"case": stage.folder.format(**case_wildcards(stage, config, wc, root))})
     return pd.DataFrame(rows)
+
+
+def case_row(name: str, params: dict, wildcards: dict) -> dict:
+    """One case's stage, family, steps and bodies, what the cost model prices, from its
+    template parameters (a case rule's `case` param) and wildcards."""
+    steps = params.get("n_steps") or sum(
+        params.get(k, 0) for k in ("fill_steps", "impact_steps", "rest_steps")
+    )
+    fam = {**wildcards, "frame": params.get("_frame", "box")}
+    return {
+        "stage": name,
+        "family": family(name, fam),
+        "steps": int(steps),
+        "bodies": int(params.get("n_particles", 1)),
+    }
 
 
 def added(

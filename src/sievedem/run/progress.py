@@ -42,6 +42,7 @@ def start(root, cases: list[str], predicted_s: dict[str, float], cores: int) -> 
             "started": time.time(),
             "cores": max(1, cores),
             "pending": {case: predicted_s.get(case, 0.0) for case in cases},
+            "known": list(cases),
             "done": 0,
             "done_predicted_s": 0.0,
         }
@@ -53,6 +54,19 @@ def start(root, cases: list[str], predicted_s: dict[str, float], cores: int) -> 
     )
 
 
+def add(root, predicted_s: dict[str, float]) -> None:
+    """Case jobs a checkpoint added, now known (table path: predicted CPU seconds): counted in
+    the total and the time left from now on."""
+    with _locked(root) as box:
+        state = box["state"]
+        if state is None:
+            return
+        known = set(state["known"])
+        new = {case: s for case, s in predicted_s.items() if case not in known}
+        state["pending"].update(new)
+        state["known"] += list(new)
+
+
 def finished(root, case: str) -> str | None:
     """One line for a case job that ended well (None outside a run that recorded its start)."""
     with _locked(root) as box:
@@ -60,8 +74,9 @@ def finished(root, case: str) -> str | None:
         if state is None:
             return None
         predicted = state["pending"].pop(case, None)
-        if predicted is None:  # a case a checkpoint added after the start
+        if predicted is None:  # a case a checkpoint added, done before it was known
             predicted = 0.0
+            state["known"].append(case)
         state["done"] += 1
         state["done_predicted_s"] += predicted
         total = state["done"] + len(state["pending"])
@@ -87,8 +102,9 @@ class Follower:
     """The run's own process: prints each line the jobs `record` as it comes (`poll_s`), and
     what is left when the run ends (`stop`)."""
 
-    def __init__(self, root, poll_s: float = 2.0):
-        self.path, self.poll_s, self.offset = Path(root) / LINES, poll_s, 0
+    def __init__(self, root, poll_s: float = 2.0, discover=None):
+        self.root, self.path, self.poll_s, self.offset = root, Path(root) / LINES, poll_s, 0
+        self.discover = discover  # () -> {table: predicted s} of the case jobs known now
         self._stopped = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
@@ -98,6 +114,11 @@ class Follower:
 
     def _run(self) -> None:
         while not self._stopped.wait(self.poll_s):
+            if self.discover is not None:
+                try:  # the DAG grows as checkpoints finish; a read mid-change waits a poll
+                    add(self.root, self.discover())
+                except RuntimeError:
+                    pass
             self.print_new()
 
     def print_new(self) -> None:
