@@ -7,7 +7,8 @@
 # in DIR: they must find every case SLURM ran done (none is run again) and run the rest.
 # What goes through SLURM: every cube but the preliminary grid's, so every case rule (the drop
 # test, the calibration's checkpointed rounds and the held-out check, the tube, the space case)
-# and one preliminary case (Figure 22's); the grid's other 167 cases would only repeat that
+# and one preliminary case (Figure 22's), and a tiny screen and a tiny search (their rounds'
+# checkpoints too: tests/studies/designs/); the grid's other 167 cases would only repeat that
 # case's path, at about 4.5 s of job step each (a Snakemake start per case), and left CI near
 # 26 of its 30 minutes. SLURM_SMOKE_TARGETS="FILE ..." sends those targets instead (`all`: the
 # whole smoke study, 727 s here on 2026-12-23 against 257 s locally).
@@ -81,11 +82,16 @@ say "cluster up: $(sinfo -h -o '%P %D %c %m %t')"
 work=${1:-$(mktemp -d)/wf}
 mkdir -p "$work"
 for part in Snakefile workflow config resources profiles; do cp -r "$REPO/$part" "$work/"; done
+# one small design of each kind (a screen, a search), as the tests then read them again
+cp "$REPO"/tests/studies/designs/*.yaml "$work/config/studies/"
 cd "$work"
 start=$(date +%s)
 targets=${SLURM_SMOKE_TARGETS:-results/cubes/drop_test.nc results/cubes/calibration.nc \
-  results/cubes/tube.nc results/cubes/space.nc results/cubes/preliminary_snapshot.nc}
+  results/cubes/tube.nc results/cubes/space.nc results/cubes/preliminary_snapshot.nc \
+  results/studies/tiny_screen/sensitivity.csv results/studies/tiny_search/trials.csv}
 # shellcheck disable=SC2086  (the targets are words)
 "$REPO/tools/snakemake-slurm" $targets --config fidelity=smoke
 say "smoke study through SLURM done in $(( $(date +%s) - start )) s in $work"
+# the designs' files go again (their tests write them back): no other test sees two more studies
+rm config/studies/tiny_screen.yaml config/studies/tiny_search.yaml
 test -s runs/smoke/results/cubes/space.nc && test -s runs/smoke/results/cubes/drop_test.nc

@@ -10,31 +10,15 @@ import shutil
 import signal
 import subprocess
 import time
+from pathlib import Path
 
 import pytest
 
 from conftest import SNAKEMAKE, snakemake
 from sievedem import optimise, studies
 
-SEARCH = """description: A tiny search of the space case's plate speed and sieve for iron ore.
-motivation: test
-kind: optimise
-stages: [space]
-config:
-  space: {sieves: [square]}
-design:
-  factors:
-    space.sieve_speed_m_s: {range: [0.5, 2.0]}
-    space.sieves: {choices: [[square], [rectangular]]}
-  objective: {quantity: screened_pct, cells: {particle_type: iron_ore}, goal: maximise}
-  constraints:
-    - {quantity: stray_count, cells: {particle_type: iron_ore}, max: 5}
-  budget: 4
-  batch: 2
-  sampler: tpe
-  seed: 7
-  confirm_replicates: 2
-"""
+# the smoke design CI also sends through SLURM (.ci/slurm_smoke.sh)
+SEARCH = (Path(__file__).parent / "designs/tiny_search.yaml").read_text()
 
 DESIGN = {
     "factors": {"a.x": {"range": [0.0, 1.0]}, "a.shape": {"choices": [["sq"], ["rect"]]}},
