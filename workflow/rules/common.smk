@@ -464,10 +464,26 @@ def study_archive_files():
         files += [path, *study_outputs(name)]
         if hasattr(study.module, "archived"):  # the case tables its module reads
             files += study.module.archived(StudyContext(name))
+        if study.kind == "optimise":  # its rounds' tables and every trial's cases too
+            variants = optimise_archived(name)
+            files += optimise_round_files(name)
         for stage in study_stages(name):
             files.append(f"results/studies/{name}/cubes/{stage}.nc")
             files += [c for v in variants for c in STAGE_CASES[stage](v.config)]
     return sorted(set(files))
+
+
+def optimise_round_files(name):
+    """A search's proposals and results tables, every round's."""
+    rounds = optimise.n_rounds(study_of(name).design)
+    return [studies.proposals_path(name, k) for k in range(rounds)] + optimise_rounds(name)
+
+
+def optimise_archived(name):
+    """A search's every config: each round's trials, then the confirmation."""
+    rounds = optimise.n_rounds(study_of(name).design)
+    trials = [v for k in range(rounds) for v in optimise_trials(name, k)]
+    return trials + optimise_confirm_variants(name)
 
 
 def archived_study(name):

@@ -15,7 +15,7 @@ if FROM_ARCHIVE:
             "results/logs/studies/{study}/unpack_{file}.log",
         wildcard_constraints:
             study="|".join(re.escape(n) for n in archive.study_names(FROM_ARCHIVE)),
-            file=r"cubes/\w+\.nc|study_cost\.csv",
+            file=r"cubes/\w+\.nc|study_cost\.csv|rounds/\w+\.csv",
         params:
             action="unpack",
         script:
@@ -23,6 +23,8 @@ if FROM_ARCHIVE:
 
     ruleorder: unpack_study_file > study_cube
     ruleorder: unpack_study_file > study_added_cost
+    ruleorder: unpack_study_file > optimise_proposals
+    ruleorder: unpack_study_file > optimise_results
 
 
 rule study_cube:
