@@ -17,9 +17,11 @@ import textwrap
 
 from sievedem import designs, optimise
 from sievedem.studies import (
+    BY_REPLICATE,
     CONFIRM_FIRST_REPLICATE,
     CONFIRMED,
     CONFIRMED_DIM,
+    QUANTITIES,
     Study,
     as_text,
     factor_keys,
@@ -121,25 +123,47 @@ def trials_table(study: Study, tables: list[list[dict]]):
 
 
 def confirmed(study: Study, ds, stage: str):
-    """`best.csv`'s rows: the objective's cells, the best design against the baseline's, each
-    on fresh seeds of its own, with the compare studies' statistics (sievedem.studies.compare)."""
+    """`best.csv`'s rows: the objective over its cells, the best design against the
+    baseline's, each on fresh seeds of its own, with the compare studies' statistics
+    (sievedem.studies.compare). Each design's counts are pooled over the dimensions its
+    objective does not name (a design may change them: its sieve), as the search's objective is."""
     from sievedem.studies import compare
 
     target = optimise.objective(study.design)
     plain = dataclasses.replace(study, kind="compare", design={}, sweep_key=None)
-    best, base = (ds.sel({CONFIRMED_DIM: name}, drop=True) for name in CONFIRMED)
+    best, base = (_pooled(ds.sel({CONFIRMED_DIM: n}, drop=True), stage, target) for n in CONFIRMED)
     rows = compare.verdicts(compare.compare(stage, best, base, plain))
     rows = rows[rows.quantity == target["quantity"]]
-    wanted = {d: v if isinstance(v, list) else [v] for d, v in target["cells"].items()}
+    wanted = {
+        d: {as_text(v) for v in (c if isinstance(c, list) else [c])}
+        for d, c in target["cells"].items()
+    }
     keep = [
         all(
-            any(as_text(c) == part.split("=", 1)[1] for c in wanted.get(part.split("=", 1)[0], []))
-            or part.split("=", 1)[0] not in wanted
-            for part in cell.split(";")
+            value in wanted.get(dim, {value})
+            for dim, value in (p.split("=", 1) for p in cell.split(";"))
         )
         for cell in rows.cell
     ]
     return rows[keep].reset_index(drop=True)
+
+
+def _pooled(ds, stage: str, target: dict):
+    """A design's replicate counts of each compared quantity, summed over the dimensions the
+    objective's cells do not name (and the pooled counts from them)."""
+    import xarray as xr
+
+    out = {}
+    for quantity in QUANTITIES[stage]:
+        name = BY_REPLICATE[quantity]
+        if f"{name}_k" not in ds:
+            continue
+        k, n = ds[f"{name}_k"], ds[f"{name}_n"]
+        free = [d for d in k.dims if d != "replicate" and d not in target["cells"]]
+        k, n = k.sum(free, min_count=1), n.sum(free, min_count=1)
+        out |= {f"{name}_k": k, f"{name}_n": n}
+        out |= {f"{quantity}_k": k.sum("replicate"), f"{quantity}_n": n.sum("replicate")}
+    return xr.Dataset(out)
 
 
 def with_designs(rows, study: Study, best: dict, baseline: dict):
