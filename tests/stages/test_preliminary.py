@@ -306,6 +306,9 @@ def test_a_particle_lost_after_it_passed_is_still_fed_and_passed(config):
     s = preliminary.summarise(passed, final, p)
     assert s["undersize_fed"] == 2 and s["passed_count"] == 2 and s["retained_count"] == 1
     assert s["fed_count_by_size"] == [1, 1, 0, 1] and s["passed_pct"] == pytest.approx(100.0)
+    # the case table's own checks hold: the fed by size sum to the particles accounted for
+    assert s["n_inserted"] == sum(s["fed_count_by_size"]) == 3
+    assert s["lost_count"] == p["n_particles"] - 2  # lost: every particle not there at the end
 
 
 def real_case(

@@ -410,7 +410,8 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
     )
     undersize_fed = int(fed[undersize].sum())
     return {
-        "n_inserted": int(len(final)),
+        # the particles accounted for (their sizes known): what the fed counts by size sum to
+        "n_inserted": int(fed.sum()),
         "undersize_fed": undersize_fed,
         "passed_count": int(under_passed.sum()),
         "retained_count": retained,
@@ -422,6 +423,8 @@ def summarise(passed: pd.DataFrame, final: pd.DataFrame, params: dict) -> dict:
         "oversize_below_count": len(oversize_below),
         "lodged_count": int(lodged.sum()),
         "lodged_oversize_count": int((lodged & ~undersize[final_size]).sum()),
+        # every particle not in the domain at the end, whether it passed before or not
+        "lost_count": int(params["n_particles"] - len(final)),
     }
 
 
@@ -470,7 +473,6 @@ def parse(name: str, folder: Path, params: dict, result) -> dict:
     summary = summarise(
         dumps.read_massflow(folder / PASSED), dumps.read_dump(folder / FINAL), params
     )
-    summary["lost_count"] = params["n_particles"] - summary["n_inserted"]
     summary |= first_contacts(dumps.read_dump_frames(folder / CONTACT), params)
     check(name, summary, params["_allow_invalid"], params["_max_oversize_below"])
     return {k: json.dumps(v) if isinstance(v, list) else v for k, v in summary.items()}
