@@ -153,7 +153,11 @@ def test_the_shipped_studies_load_and_validate(repo, baseline):
     for name in studies.names(repo):
         study = studies.load(name, repo)
         assert study.description and study.motivation
-        assert studies.variants(study, baseline, repo / SCHEMA)
+        if study.kind == "optimise":  # its configs come in rounds: its priced stand-ins
+            assert studies.variants(study, baseline, repo / SCHEMA) == []
+            assert studies.priced_variants(study, baseline, repo / SCHEMA)
+        else:
+            assert studies.variants(study, baseline, repo / SCHEMA)
 
 
 def test_a_cell_is_compared_as_counts_with_an_interval_and_a_test():
