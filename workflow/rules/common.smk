@@ -344,10 +344,18 @@ def optimise_proposals(name, round_):
     return checkpoints.optimise_proposals.get(study=name, round=str(round_)).output[0]
 
 
+def round_table(path):
+    """A round's table as rows, or None where it is not written: `--unlock` answers a
+    checkpoint with its output's path before any run made it."""
+    return studies.read_round(path) if os.path.exists(path) else None
+
+
 def optimise_trials(name, round_):
     """The configs of a search's round `round_` trials (from its proposals table)."""
     study = study_of(name)
-    table = studies.read_round(optimise_proposals(name, round_))
+    table = round_table(optimise_proposals(name, round_))
+    if table is None:
+        return []
     return studies.trial_variants(study, config, STUDY_SCHEMA, studies.round_trials(study, table))
 
 
@@ -372,9 +380,11 @@ def optimise_confirm_variants(name):
     """The best design's and the baseline design's configs, each on fresh seeds."""
     study = study_of(name)
     tables = [
-        studies.read_round(checkpoints.optimise_results.get(study=name, round=str(k)).output[0])
+        round_table(checkpoints.optimise_results.get(study=name, round=str(k)).output[0])
         for k in range(optimise.n_rounds(study.design))
     ]
+    if any(table is None for table in tables):
+        return []
     best = studies.best_point(study, tables)
     return studies.confirm_variants(study, config, STUDY_SCHEMA, best)
 
