@@ -341,21 +341,26 @@ def study_cube_inputs(name, stage):
 
 def optimise_proposals(name, round_):
     """A search's round `round_` proposals table, once its checkpoint ran."""
-    return checkpoints.optimise_proposals.get(study=name, round=str(round_)).output[0]
+    return written(checkpoints.optimise_proposals, study=name, round=str(round_))
 
 
-def round_table(path):
-    """A round's table as rows, or None where it is not written: `--unlock` answers a
-    checkpoint with its output's path before any run made it."""
-    return studies.read_round(path) if os.path.exists(path) else None
+def written(checkpoint, **wildcards):
+    """A checkpoint's output once the file is there: Snakemake's record that it made the
+    output outlives the file (a search's folder deleted, then resumed), and `get` then answers
+    with a path to nothing; the checkpoint is then incomplete, and runs."""
+    from snakemake.exceptions import IncompleteCheckpointException
+    from snakemake.io import checkpoint_target
+
+    path = checkpoint.get(**wildcards).output[0]
+    if not os.path.exists(path):
+        raise IncompleteCheckpointException(checkpoint.rule, checkpoint_target(path))
+    return path
 
 
 def optimise_trials(name, round_):
     """The configs of a search's round `round_` trials (from its proposals table)."""
     study = study_of(name)
-    table = round_table(optimise_proposals(name, round_))
-    if table is None:
-        return []
+    table = studies.read_round(optimise_proposals(name, round_))
     return studies.trial_variants(study, config, STUDY_SCHEMA, studies.round_trials(study, table))
 
 
@@ -380,11 +385,9 @@ def optimise_confirm_variants(name):
     """The best design's and the baseline design's configs, each on fresh seeds."""
     study = study_of(name)
     tables = [
-        round_table(checkpoints.optimise_results.get(study=name, round=str(k)).output[0])
+        studies.read_round(written(checkpoints.optimise_results, study=name, round=str(k)))
         for k in range(optimise.n_rounds(study.design))
     ]
-    if any(table is None for table in tables):
-        return []
     best = studies.best_point(study, tables)
     return studies.confirm_variants(study, config, STUDY_SCHEMA, best)
 
