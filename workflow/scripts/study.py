@@ -133,7 +133,8 @@ def study_optimise():
         job.params.baseline_design,
     )
     io.write_table(best, job.output.best, job.params.fidelity, job.log[0])
-    ran = compare.what_ran({stage: ds}, job.params.fidelity)
+    best_design = ds.sel({studies.CONFIRMED_DIM: studies.CONFIRMED[0]})
+    ran = "each design: " + compare.what_ran({stage: best_design}, job.params.fidelity)
     with io.atomic_path(job.output.summary) as tmp:
         tmp.write_text(optimising.summary(study, trials, best, ran) + "\n")
     plotting.configure({"dpi": job.params.dpi})

@@ -302,6 +302,19 @@ def _ran(ds: xr.Dataset, sel: dict, sweep_dim: str) -> str:
     return f" ({span} ran)"
 
 
+def _replicates_run(ds: xr.Dataset) -> int:
+    """The replicates a cube holds runs of (a coordinate with data in some variable: a cube of
+    several designs on seeds of their own holds each design's beside the others')."""
+    if "replicate" not in ds.dims:
+        return 1
+    found = [
+        int(np.isfinite(da).any([d for d in da.dims if d != "replicate"]).sum())
+        for da in ds.data_vars.values()
+        if "replicate" in da.dims and np.issubdtype(da.dtype, np.number)
+    ]
+    return max(found, default=ds.sizes["replicate"])
+
+
 def what_ran(cubes: dict[str, xr.Dataset], fidelity: str) -> str:
     """What a study's cases were: its fidelity, and per stage the bodies each case inserted (the
     counts that ran, beside the nominal ones a fidelity scales) and the replicates."""
@@ -312,7 +325,7 @@ def what_ran(cubes: dict[str, xr.Dataset], fidelity: str) -> str:
             continue
         inserted = ds[name].values.astype(float)
         inserted = inserted[np.isfinite(inserted)]
-        replicates = ds.sizes.get("replicate", 1)
+        replicates = _replicates_run(ds)
         nominal = (
             f" (nominal n_particles {_text(ds.n_particles.values.min())}-"
             f"{_text(ds.n_particles.values.max())})"
