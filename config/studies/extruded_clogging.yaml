@@ -7,6 +7,9 @@ motivation: >-
   The baseline's own cases at these cells (one seed; no case is added): `lodged_count` and
   `lodged_oversize_count` are counted from each case's final positions.
 stages: [preliminary]
+# the baseline's own cases are what it reads (its overlay only narrows the grid): its seeds on
+# purpose, so that no case is added (on seeds of its own it ran 72, every cell `unchanged`)
+paired: true
 config:
   preliminary:
     sieve_configs: [flat, extruded]
