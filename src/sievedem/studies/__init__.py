@@ -436,21 +436,21 @@ def priced_variants(study: Study, baseline: dict, schema) -> list[Variant]:
 
 # --- a search's rounds on disk (sievedem.studies.optimising writes and reads them) ---
 
-ROUNDS = "results/studies/{name}/rounds"
+ROUNDS = "studies/{name}/rounds"  # in a results folder
 PROPOSALS = "proposals{round}.csv"
 RESULTS = "results{round}.csv"
 
 
 def rounds_dir(name: str, results: str = "results") -> Path:
-    return Path(ROUNDS.format(name=name).replace("results", results, 1))
+    return Path(results) / ROUNDS.format(name=name)
 
 
 def proposals_path(name: str, round_: int) -> str:
-    return f"{ROUNDS.format(name=name)}/{PROPOSALS.format(round=round_)}"
+    return str(rounds_dir(name) / PROPOSALS.format(round=round_))
 
 
 def results_path(name: str, round_: int) -> str:
-    return f"{ROUNDS.format(name=name)}/{RESULTS.format(round=round_)}"
+    return str(rounds_dir(name) / RESULTS.format(round=round_))
 
 
 def factor_text(value) -> str:
