@@ -34,17 +34,22 @@ set-resources:
 # Bundles of cases, one SLURM job each (a Snakemake group job): a 1-CPU case of 1-20 s is not
 # worth a job of its own. Each case still starts its own Snakemake inside the group job (an
 # `srun` step each: that is the job-step plugin's design). The group names hold wildcards, so
-# that each bundle is bounded by construction (21 preliminary cases of one sieve, the 8 tube
-# cases of one particle type and pair, ...): one fixed `group-components` number would not do,
-# since Snakemake merges the components again at every DAG update (each calibration round), and
-# after a few rounds every case was in one group job.
+# that each bundle is bounded by construction: one fixed `group-components` number would not do,
+# since Snakemake merges the components again at every DAG update (each calibration or search
+# round), and after a few rounds every case was in one group job. A name also holds the
+# replicate (and, where the cases of one variant share it, the case hash), because a case that
+# a checkpoint adds under the name of a group already running is merged into it and Snakemake
+# submits the merged group again beside the running one: the same case twice at once in one
+# folder (a search's trials, seeds from 100, beside the baseline's space cases, seeds from 0;
+# CI, 2026-12-24). So a bundle is the 4 space cases of one particle type and variant, the 4 tube
+# cases of one pair and release, the 21 preliminary cases of one sieve and replicate.
 groups:
   drop_test_case: drop_test
-  preliminary_case: "preliminary_{shape}_{sieve_config}"
-  tube_case: "tube_{particle_type}_e{restitution}_mu{friction}"
-  space_case: "space_{particle_type}"
+  preliminary_case: "preliminary_{shape}_{sieve_config}_r{replicate}"
+  tube_case: "tube_{particle_type}_e{restitution}_mu{friction}_r{replicate}_{case_hash}"
+  space_case: "space_{particle_type}_r{replicate}_{case_hash}"
 group-components:  # a group's unconnected cases in one job: every case its name holds
   drop_test: 1000
-  "preliminary_{shape}_{sieve_config}": 1000
-  "tube_{particle_type}_e{restitution}_mu{friction}": 1000
-  "space_{particle_type}": 1000
+  "preliminary_{shape}_{sieve_config}_r{replicate}": 1000
+  "tube_{particle_type}_e{restitution}_mu{friction}_r{replicate}_{case_hash}": 1000
+  "space_{particle_type}_r{replicate}_{case_hash}": 1000
