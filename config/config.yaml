@@ -159,6 +159,10 @@ calibration:
   confirm: {pairs: 2, replicates: 3}                     # our choice: the best 2 rerun, 3 seeds pooled
   heldout_seeds: 3                                       # our choice: fresh seeds at the selected pairs
   region: {seeds: 1, extra_seeds: 2, uncertain_p: [0.01, 0.2]}  # our choice (config/README.md)
+  # the calibrate study's posterior (sievedem.calibrate, docs/calibration.md): pairs of batch drops
+  # on every sieve (4 tube cases each), the first spread by a Halton sequence, then rounds chosen
+  # where the posterior is and the surrogate is unsure; draws carried into the tube and space case
+  posterior: {budget_pairs: 15, initial_pairs: 7, batch_pairs: 4, draws: 20, seed: 2026, credible: 0.95, grid_points: 41}  # our choice (config/README.md)
 
 # The zero-g space case (Section 2.5).
 space:

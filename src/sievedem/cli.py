@@ -158,7 +158,7 @@ def _study_plan(path: str, root: str, fidelity: str | None):
         found,
         lambda st, cfg: not same_cases(registry.stage(st), cfg, baseline, answers),
     )
-    computed = study.module if study.kind == "computed" else None
+    computed = study.module if study.own_made else None
     added = cost.added([v.config for v in found], baseline, table10, stages, root, computed)
     added["predicted_cpu_s"] = cost.price(added, pd.read_csv(root / "resources/cost_model.csv"))
     results = root / fidelity_folder(baseline["fidelity"])  # where that fidelity's runs are

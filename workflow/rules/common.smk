@@ -443,7 +443,7 @@ def study_module(name):
 def own_rule_studies():
     """The studies whose module has a rule of its own: computed ones, and compared ones read
     further."""
-    return [n for n in STUDY_FILES if studies.module_of(n) is not None]
+    return [n for n in STUDY_FILES if n in USABLE_STUDIES and study_of(n).module is not None]
 
 
 def study_config(name):
@@ -508,7 +508,7 @@ def archived_study(name):
 def study_problems():
     """The study files that cannot be used, by name: one line each (their targets then match
     no rule, so that the other studies and the baseline run)."""
-    problems = {}
+    problems, claimed = {}, {}
     for name in STUDY_FILES:
         try:
             study = study_of(name)
@@ -516,7 +516,13 @@ def study_problems():
                 studies.variants(study, config, STUDY_SCHEMA, corners=True)
             else:
                 study_stages(name)
-            study_outputs(name)
+            clash = [f for f in study_outputs(name) if f in claimed]
+            if clash:  # a kind's tables in results/tables/ (calibrate's): one study makes them
+                raise WorkflowError(
+                    f"study error: {STUDY_FILES[name]}: it would write {clash[0]}, as study "
+                    f"{claimed[clash[0]]} does: one {study.kind} study at a time"
+                )
+            claimed.update({f: name for f in study_outputs(name)})
         except (WorkflowError, studies.StudyError) as error:
             problems[name] = str(error)
     return problems

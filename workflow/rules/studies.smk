@@ -251,13 +251,16 @@ checkpoint study_round:
                 StudyContext(wc.study), wc.part, int(wc.round)
             )
         ),
+        study=lambda wc: STUDY_FILES[wc.study],
     output:
         "results/studies/{study}/rounds/{part}_round{round}.csv",
     log:
         "results/logs/studies/{study}/{part}_round{round}.log",
     params:
         action="study_round",
-        settings=lambda wc: study_module(wc.study).round_params(StudyContext(wc.study)),
+        settings=lambda wc: study_module(wc.study).round_params(
+            StudyContext(wc.study), wc.part, int(wc.round)
+        ),
         fidelity=FIDELITY,
     script:
         "../scripts/study.py"
@@ -276,7 +279,7 @@ for _name in [n for n in own_rule_studies() if archived_study(n)]:
         input:
             FROM_ARCHIVE,
         output:
-            [study_file(_name, f) for f in studies.module_of(_name).OUTPUTS.values()],
+            [study_file(_name, f) for f in study_of(_name).module.OUTPUTS.values()],
         log:
             f"results/logs/studies/{_name}/unpack.log",
         params:
@@ -286,7 +289,7 @@ for _name in [n for n in own_rule_studies() if archived_study(n)]:
 
 
 for _name in [n for n in own_rule_studies() if not archived_study(n)]:
-    _module = studies.module_of(_name)
+    _module = study_of(_name).module
 
     rule:
         """A study's own outputs, made by its module (sievedem.studies.<name>.make)."""

@@ -488,6 +488,20 @@ properties:
             minItems: 2
             maxItems: 2
             items: {$ref: "#/definitions/unit_interval"}
+      posterior:
+        type: object
+        additionalProperties: false
+        default: {budget_pairs: 15, initial_pairs: 7, batch_pairs: 4, draws: 20, seed: 2026,
+                  credible: 0.95, grid_points: 41}
+        required: [budget_pairs, initial_pairs, batch_pairs, draws, seed, credible, grid_points]
+        properties:
+          budget_pairs: {type: integer, minimum: 2}
+          initial_pairs: {type: integer, minimum: 2}
+          batch_pairs: {type: integer, minimum: 1}
+          draws: {type: integer, minimum: 2}
+          seed: {type: integer, minimum: 0}
+          credible: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          grid_points: {type: integer, minimum: 3}
 
   space:
     type: object

@@ -162,7 +162,7 @@ def study_cost():
 def study_round():
     from sievedem import studies
 
-    module = studies.module_of(job.wildcards.study)
+    module = studies.load_file(job.input.study).module
     table = module.round_table(job.input, job.params.settings)
     io.write_table(table, job.output[0], job.params.fidelity, job.log[0])
 

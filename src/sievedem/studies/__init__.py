@@ -9,7 +9,10 @@ baseline config and, optionally, a sweep of one key, and each of a kind (docs/st
   point, read as each factor's sensitivity per cell (sievedem.studies.screening);
 - `optimise`: a search over several factors (`design:`, sievedem.optimise) in rounds of
   trials, each trial a config and its cases, then the best design and the baseline's on fresh
-  seeds (sievedem.studies.optimising).
+  seeds (sievedem.studies.optimising);
+- `calibrate`: the calibration as a posterior (config `calibration.posterior`,
+  sievedem.calibrate), made by the kind's own module (sievedem.studies.calibrating) as a
+  computed study is by its own.
 
 A study's module declares `OUTPUTS` (its files in results/studies/<name>/, by key), `inputs`,
 `params` and `make` (its rule, `workflow/rules/studies.smk`) and, as it needs them, `TABLES`
@@ -39,7 +42,10 @@ STUDY_DIR = "config/studies"
 KEYS = {"description", "motivation", "kind", "config", "sweep", "stages"}
 KEYS |= {"paired", "equivalence_margin_pp", "unchanged", "design"}
 REQUIRED = ("description", "motivation", "kind", "config")
-KINDS = ("compare", "computed", "screen", "optimise")
+KINDS = ("compare", "computed", "screen", "optimise", "calibrate")
+# kinds made by a module of their own (its OUTPUTS, inputs, params, make, rounds): a computed
+# study's is named after it, a kind's is the kind's
+OWN_MODULE = {"computed": None, "calibrate": "calibrating"}
 # the files a comparison writes in results/studies/<name>/
 COMPARED = ("comparison.csv", "comparison.png", "summary.md", "study_cost.csv")
 # the files a screen (several factors at once, sievedem.designs) writes there
@@ -86,8 +92,15 @@ class Study:
 
     @property
     def module(self):
-        """The module named after the study (`sievedem.studies.<name>`), or None."""
-        return module_of(self.name)
+        """The module named after the study (`sievedem.studies.<name>`), else its kind's own
+        (OWN_MODULE), or None."""
+        kind_module = OWN_MODULE.get(self.kind)
+        return module_of(self.name) or (module_of(kind_module) if kind_module else None)
+
+    @property
+    def own_made(self) -> bool:
+        """Whether its module makes all its files (no study cube, no comparison)."""
+        return self.kind in OWN_MODULE
 
     @property
     def design_points(self) -> tuple:
@@ -350,6 +363,7 @@ def outputs(study: Study) -> tuple[str, ...]:
     own = tuple(study.module.OUTPUTS.values()) if study.module else ()
     return {
         "computed": own,
+        "calibrate": own,
         "compare": (*COMPARED, *own),
         "screen": (*SCREENED, *own),
         "optimise": (*OPTIMISED, *own),
@@ -387,7 +401,7 @@ def variants(study: Study, baseline: dict, schema, corners: bool = False) -> lis
     study's file); `corners`: of a screen, only its factors' low and high ends (a check that
     does not sample the design)."""
     base = merged(baseline, study.overlay)
-    if study.kind != "computed" and not study.paired:
+    if not study.own_made and not study.paired:
         base["replicate_offset"] = STUDY_FIRST_REPLICATE
     if study.design:
         points = designs.corners(study.design) if corners else study.design_points
@@ -625,7 +639,7 @@ def compared_stages(study: Study, variants: list[Variant], changed) -> list[str]
     `changed(stage, config)` says whether a config's cases of a stage differ from the
     baseline's. StudyError if a named stage, or every stage, is one it does not change: the
     comparison would set the baseline beside itself."""
-    if study.kind == "computed":  # its module reads what it needs: no study cube
+    if study.own_made:  # its module reads what it needs: no study cube
         return []
     moved = [  # seeds aside: a study's own replicates start elsewhere
         s for s in QUANTITIES if any(changed(s, same_seeds(v.config)) for v in variants)

@@ -77,7 +77,7 @@ def round_inputs(ctx, particle_type: str, k: int) -> dict:
     return {"cases": cases, **{name: ctx.thesis_data(name) for name in EXPERIMENT}}
 
 
-def round_params(ctx) -> dict:
+def round_params(ctx, particle_type: str, k: int) -> dict:
     return {"tube": ctx.study_config["tube"], "sieves": ctx.study_config["tube"]["sieves"]}
 
 
