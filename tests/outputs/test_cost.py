@@ -130,6 +130,18 @@ def test_a_study_with_a_rule_of_its_own_is_priced_by_the_cases_that_rule_reads(r
     assert region.case.str.contains("_batch_").all() and region.case.is_unique
 
 
+def test_the_posterior_is_priced_at_its_budget_and_draws(repo):
+    """The calibrate study: per type 15 pairs x 4 sieves of batch drops (the adaptive rounds'
+    pairs stand-ins), 20 draws x (4 single drops + 4 space cases); none of them the baseline's."""
+    study, baseline, table10, variants = study_inputs(repo, "calibration_posterior")
+    added = cost.added(variants, baseline, table10, (), repo, study.module)
+    assert added.groupby("stage").size().to_dict() == {
+        "calibration": 4 * 60, "tube": 4 * 80, "space": 4 * 80
+    }  # fmt: skip
+    assert added[added.stage == "calibration"].case.str.contains("_batch_.*_r500_h").all()
+    assert added[added.stage != "calibration"].case.str.contains(r"_r6\d\d_h").all()
+
+
 def test_a_study_of_a_space_pair_is_planned_at_that_pair(repo):
     """The plan names the cases the workflow runs, so that `study_cost.csv` finds them."""
     _, baseline, table10, variants = study_inputs(repo, "reading_space_iron_ore_pair")

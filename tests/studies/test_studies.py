@@ -311,16 +311,22 @@ def test_a_broken_or_misnamed_study_file_stops_only_its_own_targets(workdir):
     (folder / "tubes_only.yaml").write_text(
         GOOD.replace("space: {sieve_speed_m_s: 2.0}", "tube: {sieves: [oval]}")
     )
+    # a second calibrate study would write the shipped one's tables in results/tables/
+    (folder / "posterior_again.yaml").write_text(
+        "description: d\nmotivation: m\nkind: calibrate\nconfig: {}\n"
+    )
     said = [
         "config/studies/broken.yaml line 2, column 13: not valid YAML",
         "config/studies/fast.yml is not read",
         "config/studies/tubes_only.yaml: its config changes no case of preliminary or space",
+        "config/studies/posterior_again.yaml: it would write "
+        "results/tables/calibration_posterior.csv, as study calibration_posterior does",
     ]
     for target in ("results/cubes/space.nc", "results/studies/tonnage/comparison.csv"):
         proc = snakemake(workdir, "-n", target, "--config", "fidelity=smoke")
         assert proc.returncode == 0, proc.stderr[-2000:]
         assert all(line in proc.stderr for line in said), proc.stderr[:2000]
-    for name in ("broken", "tubes_only", "nothere", "fast"):
+    for name in ("broken", "tubes_only", "nothere", "fast", "posterior_again"):
         proc = snakemake(workdir, "-n", f"results/studies/{name}/comparison.csv")
         said = proc.stdout + proc.stderr
         assert proc.returncode == 1 and "Traceback" not in said, said[-2000:]

@@ -205,15 +205,16 @@ def round_table(inputs, params):
 
 
 def cases(config: dict, table10: dict) -> list[tuple[str, str, dict]]:
-    """What the plan prices: the spread, the adaptive rounds' pairs as the Halton sequence's next
-    points (unknown before they run), the draws at Table 10's pair."""
+    """What the plan prices, as (stage in the cost table, stage, wildcards): the spread, the
+    adaptive rounds' pairs as the Halton sequence's next points (unknown before they run), the
+    draws at Table 10's pair."""
     found = []
     s = settings(config)
     for pt in parts(config):
         pairs = calibrate.spread(s, ranges(config), s["budget_pairs"])
-        found += [("posterior", "tube", wc) for wc in _batch(config, pt, pairs)]
+        found += [("calibration", "tube", wc) for wc in _batch(config, pt, pairs)]
         draws = [tuple(float(v) for v in table10[pt])] * s["draws"]
-        found += [("predictive", st, wc) for st, wc in _draw_wildcards(config, pt, draws)]
+        found += [(st, st, wc) for st, wc in _draw_wildcards(config, pt, draws)]
     return found
 
 
