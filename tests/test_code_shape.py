@@ -20,7 +20,7 @@ FLOORS = [
     {"geometry"},
     {"run"},
     {"stages"},
-    {"config", "config_checks", "designs", "optimise"},
+    {"config", "config_checks", "designs", "optimise", "calibrate"},
     {"studies"},
     {"outputs"},
     {"cli", "show", "rerun"},

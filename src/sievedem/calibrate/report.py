@@ -66,31 +66,46 @@ def type_result(
     pt, design, grid_runs, single, space_runs, drops, experiment, thesis_csv, pair10, params
 ):
     """Everything the study reports of one particle type."""
-    import pandas as pd
-    from scipy.special import expit
-
     settings, sieves = params["posterior"], params["sieves"]
     level = settings["credible"]
     rng = np.random.default_rng(settings["seed"])
     support, w, models, rho, latent, batches = fit(design, drops, pt, params)
-    inside = calibrate.credible(w, level)
+    noise = {s: m.seed_noise for s, m in models.items()}
+    pairs, grid_inside = _grid_region(grid_runs, sieves, noise, batches, rho, level)
     threshold = calibrate.density_threshold(w, level)
+    result = TypeResult(
+        pt, support, w, calibrate.credible(w, level), rho,
+        design[list(calibrate.AXES)].drop_duplicates().to_numpy(),
+        calibrate.hpd_level(w, _index(support, pair10)), pairs, grid_inside,
+        np.array([w[_index(support, p)] >= threshold for p in pairs], bool),
+    )  # fmt: skip
+    result.predictive += _left_out(rng, pt, support, latent, batches, rho, sieves)
+    result.predictive += _carried(rng, pt, single, space_runs, experiment, thesis_csv, rho, params)
+    for part, stage, runs in (
+        ("posterior", "tube", design),
+        ("predictive", "tube", single),
+        ("predictive", "space", space_runs),
+    ):
+        result.cost.append(_cost(pt, part, stage, runs))
+    return result
 
-    # the grid's runs scored by the same likelihood (their own counts in place of a surrogate)
+
+def _grid_region(grid_runs, sieves, noise, batches, rho, level):
+    """The grid's pairs run on every sieve and its own credible set: its runs scored by the
+    same likelihood, their own counts in place of a surrogate."""
     complete = grid_runs.groupby(["restitution", "friction"]).sieve.nunique() == len(sieves)
     pairs = np.array([p for p, ok in complete.items() if ok], float)
-    noise = {s: m.seed_noise for s, m in models.items()}
     counted = calibrate.counted_latent(grid_runs, pairs, sieves, noise)
     grid_w = calibrate.weights(calibrate.log_posterior(pairs, counted, batches, rho, sieves))
-    grid_inside = calibrate.credible(grid_w, level)
-    posterior_inside = np.array([w[_index(support, p)] >= threshold for p in pairs], bool)
+    return pairs, calibrate.credible(grid_w, level)
 
-    result = TypeResult(
-        pt, support, w, inside, rho, design[list(calibrate.AXES)].drop_duplicates().to_numpy(),
-        calibrate.hpd_level(w, _index(support, pair10)), pairs, grid_inside, posterior_inside,
-    )  # fmt: skip
 
-    # a sieve left out: the posterior of the others predicts its pooled batches
+def _left_out(rng, pt, support, latent, batches, rho, sieves) -> list[dict]:
+    """Each sieve left out: the posterior of the others predicts its pooled batches through
+    its surrogate (the DEM's latent mean at posterior draws, then the experiment's scatter)."""
+    from scipy.special import expit
+
+    rows = []
     for held in sieves:
         others = [s for s in sieves if s != held]
         w_held = calibrate.weights(calibrate.log_posterior(support, latent, batches, rho, others))
@@ -99,69 +114,36 @@ def type_result(
         p = expit(mean + np.sqrt(var) * rng.standard_normal(len(picks)))
         k, n = batches[held]
         predicted = likelihood.simulate_pct(rng, p, int(n[0]), rho, batches=len(n))
-        result.predictive.append(
-            _row(
-                "leave_one_sieve_out",
-                pt,
-                held,
-                "batch",
-                100 * k.sum() / n.sum(),
-                predicted,
-                len(picks),
-            )  # fmt: skip
-        )
+        rows.append(_row("leave_one_sieve_out", pt, held, "batch", 100 * k.sum() / n.sum(),
+                         predicted, len(picks)))  # fmt: skip
+    return rows
 
-    # the draws carried forward: the tube's single drops and the space case
+
+def _carried(rng, pt, single, space_runs, experiment, thesis_csv, rho, params) -> list[dict]:
+    """The draws' runs carried forward: the single drops against the experiment (Table 22's
+    column, with its scatter) and the thesis's DEM (Table 18), the space case against Table 21
+    (each of the thesis's body counts)."""
+    import pandas as pd
+
     table18 = pd.read_csv(thesis_csv["table18"]).set_index(["row", "sieve"]).value_pct
     table21 = pd.read_csv(thesis_csv["table21"]).set_index(["row", "sieve"]).value_pct
     bodies = params["tube"]["iron_ore_count" if pt == "iron_ore" else "pellet_count"]
-    for s in sieves:
+    rows = []
+    for s in params["sieves"]:
         runs = single[single.sieve == s]
         p = np.repeat(_observed(runs, "passed_count", "n_released"), PREDICTED_PER_DRAW)
         k, n = experiment[(pt, s, "single")]
-        result.predictive.append(
-            _row(
-                "table22",
-                pt,
-                s,
-                "single",
-                100 * k / n,
-                likelihood.simulate_pct(rng, p, n, rho),
-                len(runs),
-            )  # fmt: skip
-        )
-        result.predictive.append(
-            _row(
-                "table18",
-                pt,
-                s,
-                "single",
-                table18[(pt, s)],
-                likelihood.simulate_pct(rng, p, bodies, 0.0),
-                len(runs),
-            )  # fmt: skip
-        )
+        rows.append(_row("table22", pt, s, "single", 100 * k / n,
+                         likelihood.simulate_pct(rng, p, n, rho), len(runs)))  # fmt: skip
+        rows.append(_row("table18", pt, s, "single", table18[(pt, s)],
+                         likelihood.simulate_pct(rng, p, bodies, 0.0), len(runs)))  # fmt: skip
     for s in params["space_sieves"]:
         runs = space_runs[space_runs.sieve == s]
         p = np.repeat(_observed(runs, "screened_count", "n_inserted"), PREDICTED_PER_DRAW)
-        result.predictive.append(
-            _row(
-                "table21",
-                pt,
-                s,
-                "space",
-                table21[(pt, s)],
-                likelihood.simulate_pct(rng, p, params["space_count"], 0.0),
-                len(runs),
-            )  # fmt: skip
-        )
-    for part, stage, runs in (
-        ("posterior", "tube", design),
-        ("predictive", "tube", single),
-        ("predictive", "space", space_runs),
-    ):
-        result.cost.append(_cost(pt, part, stage, runs))
-    return result
+        rows.append(_row("table21", pt, s, "space", table21[(pt, s)],
+                         likelihood.simulate_pct(rng, p, params["space_count"], 0.0),
+                         len(runs)))  # fmt: skip
+    return rows
 
 
 def fit(runs, drops, pt: str, params: dict):
