@@ -11,6 +11,7 @@ from sievedem.core.preset import fidelity_folder
 
 min_version("9.0")
 scheduler.coalesce_wakeups()  # one timed wake-up at a time (sievedem/scheduler.py)
+scheduler.count_lone_jobs()  # -j N means N jobs, lone checkpoints too (same module)
 quoting.quote_script_interpreter()  # a folder whose path has a space (sievedem/quoting.py)
 
 # the workflow's own config (of this folder, also when it is used as a module), named with its

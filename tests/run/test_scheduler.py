@@ -1,11 +1,15 @@
-"""The workaround that keeps Snakemake's scheduler from multiplying its timed wake-ups."""
+"""The workarounds that keep Snakemake's scheduler from multiplying its timed wake-ups and from
+running more jobs than -j after a lone checkpoint."""
 
+import subprocess
 import threading
 import time
 from types import SimpleNamespace
 
+import pytest
 from snakemake.scheduling.job_scheduler import JobScheduler
 
+from conftest import SNAKEMAKE
 from sievedem.run import scheduler
 
 
@@ -38,3 +42,48 @@ def test_it_applies_only_to_the_pinned_snakemake_releases(repo, capsys, monkeypa
     monkeypatch.setattr(scheduler, "_warned", False)
     assert not scheduler.coalesce_wakeups() and not scheduler.coalesce_wakeups()
     assert capsys.readouterr().err.count("not applied: Snakemake 10.0.0") == 1  # warned once
+
+
+TOY = """
+from sievedem.run import scheduler
+scheduler.count_lone_jobs()
+
+checkpoint rounds:  # each round alone: the lone-job path
+    input: lambda wc: [] if wc.k == "0" else [f"r/{int(wc.k) - 1}.txt", *cases(int(wc.k) - 1)]
+    output: "r/{k}.txt"
+    shell: "echo {wildcards.k} > {output}"
+
+def cases(k):
+    return [f"c/{k}_{i}.txt" for i in range(4)]
+
+rule case:
+    output: "c/{name}.txt"
+    shell: "date +%s.%N > {output}.start; sleep 1; date +%s.%N > {output}"
+
+def everything(wc):
+    for k in range(3):
+        checkpoints.rounds.get(k=str(k))
+    return [c for k in range(3) for c in cases(k)]
+
+rule all:
+    input: everything
+    default_target: True
+"""
+
+
+@pytest.mark.workflow
+def test_lone_checkpoints_do_not_add_cores(tmp_path):
+    """Three checkpointed rounds of 1 s jobs at -j2: never more than two jobs at once (without
+    the workaround, Snakemake 9.16.3 ran 4 here, one more after each lone round)."""
+    (tmp_path / "Snakefile").write_text(TOY)
+    proc = subprocess.run([SNAKEMAKE, "-j2", "-q"], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    events = []
+    for done in (tmp_path / "c").glob("*.txt"):
+        events += [(float(done.with_suffix(".txt.start").read_text()), 1),
+                   (float(done.read_text()), -1)]  # fmt: skip
+    running = peak = 0
+    for _, step in sorted(events):
+        running += step
+        peak = max(peak, running)
+    assert len(events) == 24 and peak == 2

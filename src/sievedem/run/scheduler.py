@@ -1,4 +1,5 @@
-"""A workaround for Snakemake's scheduler (9.x) that keeps its main process cheap.
+"""Two workarounds for Snakemake's scheduler (9.x): one keeps its main process cheap, one keeps
+`-j N` at N jobs.
 
 After every pass that could not start all ready jobs, Snakemake's JobScheduler arms a
 `threading.Timer` (the `max-jobs-per-timespan` span, 1 s by default) to wake itself again. Each
@@ -8,6 +9,12 @@ times a second, each pass re-evaluating every ready job's params and stat-ing th
 Measured in a thesis-fidelity run: the main process at 48% of a core after 290 jobs (of 2),
 with 145,000 timer threads started. One pending wake-up is enough (a second one only repeats
 the same pass), and as a daemon it does not hold the process at exit.
+
+When exactly one job is ready, `JobScheduler.job_selector` returns it from the greedy selector
+without taking its cores from the free resources, and gives them back when it ends: each such
+job (a lone checkpoint, typically: the calibration's rounds, a search's) adds a core for good.
+Measured: a toy workflow of 4 checkpointed rounds at `-j2` ran 7 jobs at once; the calibrate
+study at thesis fidelity 7 cases at once on 2 cores. A lone job's cores are taken as any other's.
 """
 
 from __future__ import annotations
@@ -70,4 +77,31 @@ def coalesce_wakeups() -> bool:
 
     schedule_reevaluation.coalesced = True
     JobScheduler._schedule_reevalutation = schedule_reevaluation
+    return True
+
+
+def count_lone_jobs() -> bool:
+    """Let a lone ready job take its cores like any other (see above); False (and nothing
+    changed) if already patched or the Snakemake release is not one this is written for."""
+    import snakemake
+
+    version = getattr(snakemake, "__version__", "unknown")
+    if not applies_to(version):
+        _warn_once(f"Snakemake {version} is outside {APPLIES_FROM} to {APPLIES_BEFORE}")
+        return False
+    from snakemake.scheduling.job_scheduler import JobScheduler
+
+    original = JobScheduler.job_selector
+    if getattr(original, "counts_lone_jobs", False):
+        return False
+
+    def job_selector(self, jobs):
+        selected = original(self, jobs)
+        if len(jobs) == 1 and selected:  # the path that returns before taking resources
+            with self._lock:
+                self.update_available_resources(selected)
+        return selected
+
+    job_selector.counts_lone_jobs = True
+    JobScheduler.job_selector = job_selector
     return True
