@@ -142,3 +142,12 @@ def test_the_posterior_runs_in_rounds_of_cases_and_is_carried_forward(smoke_run)
     assert cost.cases.tolist() == [12, 8, 8]
     again = snakemake(smoke_run, "-n", *args)
     assert "Nothing to be done" in again.stdout + again.stderr, again.stdout
+
+
+def test_the_saturated_model_is_the_best_any_probability_does():
+    """The likelihood-ratio test's reference: no probability explains the batches better."""
+    k, n = np.array([43, 54, 80]), np.array([200, 200, 200])
+    best = likelihood.saturated(k, n, 0.0087)
+    probe = np.log(np.array([0.2, 0.295, 0.35]) / (1 - np.array([0.2, 0.295, 0.35])))
+    at = likelihood.log_likelihood(k, n, probe, np.zeros(3), 0.0087)
+    assert best >= at.max() - 1e-9 and best - at.max() < 0.01  # near the pooled 29.5%

@@ -58,6 +58,17 @@ def log_likelihood(k, n, mean_logit, var_logit, rho: float) -> np.ndarray:
     return logsumexp(total + log_w, axis=-1)
 
 
+def saturated(k, n, rho: float) -> float:
+    """log p(one sieve's batches) at their own best probability (the saturated model)."""
+    from scipy.optimize import minimize_scalar
+
+    k, n = np.asarray(k), np.asarray(n)
+    fit = minimize_scalar(
+        lambda p: -_log_pmf(k, n, p, rho).sum(), bounds=(1e-6, 1 - 1e-6), method="bounded"
+    )
+    return float(-fit.fun)
+
+
 def simulate_pct(rng, p, size: int, rho: float, batches: int = 1) -> np.ndarray:
     """Observations (%) of `batches` batches of `size` each, pooled, at probabilities `p`: the
     predictive draws of what an experiment (rho: its own scatter) or a run (rho 0) would count."""

@@ -26,7 +26,7 @@ class TypeResult:
     design: np.ndarray  # the pairs run for the posterior
     table10_hpd: float
     grid_pairs: np.ndarray
-    grid_inside: np.ndarray  # the grid's own credible set
+    grid_inside: np.ndarray  # the grid's consistent pairs (a likelihood-ratio test)
     posterior_inside: np.ndarray  # the posterior's region at the grid's pairs
     predictive: list = field(default_factory=list)
     cost: list = field(default_factory=list)
@@ -91,13 +91,19 @@ def type_result(
 
 
 def _grid_region(grid_runs, sieves, noise, batches, rho, level):
-    """The grid's pairs run on every sieve and its own credible set: its runs scored by the
-    same likelihood, their own counts in place of a surrogate."""
+    """The grid's pairs run on every sieve and its set of consistent pairs: each pair's own
+    runs scored by the same likelihood (their counts in place of a surrogate) against the
+    saturated model (each sieve's probability free), a likelihood-ratio test on one degree of
+    freedom per sieve; consistent when p > 1 - `level`."""
+    from scipy.stats import chi2
+
     complete = grid_runs.groupby(["restitution", "friction"]).sieve.nunique() == len(sieves)
     pairs = np.array([p for p, ok in complete.items() if ok], float)
     counted = calibrate.counted_latent(grid_runs, pairs, sieves, noise)
-    grid_w = calibrate.weights(calibrate.log_posterior(pairs, counted, batches, rho, sieves))
-    return pairs, calibrate.credible(grid_w, level)
+    fitted = sum(likelihood.log_likelihood(*batches[s], *counted[s], rho) for s in sieves)
+    saturated = sum(likelihood.saturated(*batches[s], rho) for s in sieves)
+    p_value = chi2.sf(2 * (saturated - fitted), len(sieves))
+    return pairs, p_value > 1 - level
 
 
 def _left_out(rng, pt, support, latent, batches, rho, sieves) -> list[dict]:
@@ -213,8 +219,8 @@ def extent(r: TypeResult, axis: int) -> tuple[float, float]:
 
 def figure(r: TypeResult | None, pt: str, pair10, fidelity: str, path) -> None:
     """The posterior on its support (shade), its credible region (red line), the pairs run for
-    it (white), the grid's pairs (black: inside the grid's own credible set, hollow: outside),
-    Table 10's pair (square)."""
+    it (white), the grid's pairs (black: consistent with the experiment by their own runs,
+    hollow: not), Table 10's pair (square)."""
     import matplotlib.pyplot as plt
 
     from sievedem.core.plotting import save
@@ -236,9 +242,9 @@ def figure(r: TypeResult | None, pt: str, pair10, fidelity: str, path) -> None:
                label="pairs run for the posterior")  # fmt: skip
     g = r.grid_pairs
     ax.scatter(g[r.grid_inside, 1], g[r.grid_inside, 0], s=14, c="black",
-               label="grid pairs in the grid's own region")  # fmt: skip
+               label="grid pairs consistent by their own runs")  # fmt: skip
     ax.scatter(g[~r.grid_inside, 1], g[~r.grid_inside, 0], s=14, facecolors="none",
-               edgecolors="0.6", label="grid pairs outside it")  # fmt: skip
+               edgecolors="0.6", label="grid pairs rejected (p < 0.05)")  # fmt: skip
     ax.plot(pair10[1], pair10[0], marker="s", ms=10, mfc="none", mec="cyan", mew=2, ls="none",
             label=f"Table 10 (highest-density level {r.table10_hpd:.2f})")  # fmt: skip
     fig.colorbar(shade, ax=ax, label="posterior weight per support point")
@@ -285,6 +291,7 @@ def summary(head: list[str], found: dict, tables: dict, fidelity: str) -> str:
         "",
         "Table 10's level: the posterior mass denser than its pair (above 0.95: outside the",
         "region). Grid agreement: the grid pairs on which the posterior's region and the grid's",
-        "own region (its runs scored by the same likelihood) agree.",
+        "consistent pairs (each pair's own runs scored by the same likelihood, a likelihood-ratio",
+        "test against each sieve's probability free, p > 0.05) agree.",
     ]
     return "\n".join(lines)
