@@ -219,8 +219,8 @@ def extent(r: TypeResult, axis: int) -> tuple[float, float]:
 
 def figure(r: TypeResult | None, pt: str, pair10, fidelity: str, path) -> None:
     """The posterior on its support (shade), its credible region (red line), the pairs run for
-    it (white), the grid's pairs (black: consistent with the experiment by their own runs,
-    hollow: not), Table 10's pair (square)."""
+    it (white), the grid's pairs (green: consistent with the experiment by their own runs,
+    grey crosses: rejected), Table 10's pair (square)."""
     import matplotlib.pyplot as plt
 
     from sievedem.core.plotting import save
@@ -241,10 +241,10 @@ def figure(r: TypeResult | None, pt: str, pair10, fidelity: str, path) -> None:
     ax.scatter(r.design[:, 1], r.design[:, 0], s=40, c="white", edgecolors="black",
                label="pairs run for the posterior")  # fmt: skip
     g = r.grid_pairs
-    ax.scatter(g[r.grid_inside, 1], g[r.grid_inside, 0], s=14, c="black",
+    ax.scatter(g[r.grid_inside, 1], g[r.grid_inside, 0], s=22, c="lime", edgecolors="black",
                label="grid pairs consistent by their own runs")  # fmt: skip
-    ax.scatter(g[~r.grid_inside, 1], g[~r.grid_inside, 0], s=14, facecolors="none",
-               edgecolors="0.6", label="grid pairs rejected (p < 0.05)")  # fmt: skip
+    ax.scatter(g[~r.grid_inside, 1], g[~r.grid_inside, 0], s=22, marker="x", c="0.75",
+               label="grid pairs rejected (p < 0.05)")  # fmt: skip
     ax.plot(pair10[1], pair10[0], marker="s", ms=10, mfc="none", mec="cyan", mew=2, ls="none",
             label=f"Table 10 (highest-density level {r.table10_hpd:.2f})")  # fmt: skip
     fig.colorbar(shade, ax=ax, label="posterior weight per support point")
