@@ -15,7 +15,9 @@ def test_the_slurm_groups_bundle_each_stage_by_its_own_wildcards(repo):
     assert set(profile["groups"]) == set(by_rule)
     for rule, group in profile["groups"].items():
         names = {f for _, f, _, _ in string.Formatter().parse(group) if f}
-        assert names <= set(by_rule[rule].wildcards), (rule, group)
+        stage = by_rule[rule]
+        hashed = {"case_hash"} if "{case_hash}" in stage.case_dir else set()  # the folder's hash
+        assert names <= set(stage.wildcards) | hashed, (rule, group)
         assert profile["group-components"][group] >= 100  # every case the name holds
     assert profile["cores"] == 1
     assert "--workflow-profile none" in (repo / "tools/snakemake-slurm").read_text()
