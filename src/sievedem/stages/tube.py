@@ -511,6 +511,21 @@ def wildcards(pairs: dict, sieves, releases, replicates) -> list[dict]:
     ]
 
 
+def batch_wildcards(config: dict, particle_type: str, pairs, replicates) -> list[dict]:
+    """Batch drops of one particle type on every sieve at `pairs` ((restitution, friction)
+    numbers, named as case folders name them) and seeds `replicates`."""
+    from sievedem.core.naming import wildcard
+
+    return [
+        wc
+        for e, mu in pairs
+        for wc in wildcards(
+            {particle_type: (wildcard(e), wildcard(mu))}, config["tube"]["sieves"], ["batch"],
+            replicates,
+        )
+    ]  # fmt: skip
+
+
 def thesis_cases(config: dict, table10: dict) -> list[dict]:
     """Both releases at Table 10's pairs, every sieve and seed."""
     from sievedem.core.preset import preset

@@ -67,16 +67,7 @@ def _round_pairs(path, role: str) -> list[tuple[float, float]]:
 
 
 def _batch(config, particle_type: str, pairs) -> list[dict]:
-    return [
-        wc
-        for e, mu in pairs
-        for wc in tube.wildcards(
-            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))},
-            config["tube"]["sieves"],
-            ["batch"],
-            [DESIGN_REPLICATE],
-        )
-    ]
+    return tube.batch_wildcards(config, particle_type, pairs, [DESIGN_REPLICATE])
 
 
 def _draw_wildcards(config, particle_type: str, draws) -> list[tuple[str, dict]]:

@@ -7,7 +7,7 @@ where the first verdict was uncertain; its table is results/tables/calibration_r
 from __future__ import annotations
 
 from sievedem import studies
-from sievedem.stages import calibration, calibration_check, tube
+from sievedem.stages import calibration_check, tube
 
 TABLE = "results/tables/calibration_region.csv"
 OUTPUTS = {
@@ -45,16 +45,7 @@ def round_wildcards(config: dict, particle_type: str, pairs, k: int) -> list[dic
         if k == 0
         else range(region["seeds"], region["seeds"] + region["extra_seeds"])
     )
-    return [
-        wc
-        for e, mu in pairs
-        for wc in tube.wildcards(
-            {particle_type: (calibration.wildcard(e), calibration.wildcard(mu))},
-            config["tube"]["sieves"],
-            ["batch"],
-            seeds,
-        )
-    ]
+    return tube.batch_wildcards(config, particle_type, pairs, seeds)
 
 
 def round_cases(ctx, particle_type: str, k: int) -> list[str]:
