@@ -3,6 +3,7 @@ the surrogate, the credible region and the rounds' pairs."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -89,6 +90,41 @@ def test_surrogate_recovers_a_known_probability_surface():
     assert model.predict(points[:1])[1][0] < far
 
 
+def _repeated(rng, phi: float, cells: int = 8, seeds: int = 5, n: int = 100) -> pd.DataFrame:
+    """Batch runs on `seeds` seeds at each of `cells` pairs, counts scattering `phi` times the
+    binomial variance (beta-binomial)."""
+    rows = []
+    for c in range(cells):
+        p = 0.15 + 0.5 * c / cells
+        size = (n - phi) / (phi - 1) if phi > 1 else None  # a + b giving that phi
+        for _ in range(seeds):
+            q = rng.beta(p * size, (1 - p) * size) if size else p
+            rows.append({"restitution": 0.1 * (c + 1), "friction": 0.5, "sieve": "square",
+                         "passed_count": rng.binomial(n, q), "n_released": n})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def test_seed_dispersion_measures_the_runs_scatter_beyond_counting():
+    """Repeated runs scattering 3 times the binomial variance give phi near 3; binomial runs
+    give 1 (never below counting); runs of one seed a pair give nothing to measure (1, 0 df)."""
+    rng = np.random.default_rng(7)
+    phi, df = calibrate.seed_dispersion(_repeated(rng, 3.0, cells=40), ["square"])
+    assert df == 40 * 4 and phi == pytest.approx(3.0, rel=0.25)
+    assert calibrate.seed_dispersion(_repeated(rng, 1.0), ["square"])[0] == pytest.approx(1, abs=0.3)
+    assert calibrate.seed_dispersion(_repeated(rng, 3.0, seeds=1), ["square"]) == (1.0, 0)
+
+
+def test_seed_dispersion_widens_the_surrogate_at_its_runs():
+    """The same runs read with a seed dispersion of 4 leave the DEM's mean less certain at the
+    runs than read as counting only: a single seed is not taken for the mean."""
+    rng = np.random.default_rng(1)
+    points = np.array(calibrate.spread(SETTINGS, RANGES, 15))
+    k, n = rng.binomial(200, 0.3, len(points)), np.full(len(points), 200)
+    counting = surrogate.fit(points, k, n, seed=0, dispersion=1.0).predict(points)[1]
+    scattered = surrogate.fit(points, k, n, seed=0, dispersion=4.0).predict(points)[1]
+    assert (scattered > counting).all()
+
+
 def test_next_pairs_go_where_the_posterior_is_and_keep_apart():
     support = calibrate.grid(RANGES, 41)
     w = calibrate.weights(-(((support - [0.6, 0.3]) / 0.1) ** 2).sum(axis=1))
@@ -140,6 +176,10 @@ def test_the_posterior_runs_in_rounds_of_cases_and_is_carried_forward(smoke_run)
     assert agreement.grid_pairs.tolist() == [14]  # the 5-point checkerboard and Table 10's pair
     cost = pd.read_csv(results / "studies/calibration_posterior/study_cost.csv")
     assert cost.cases.tolist() == [12, 8, 8]
+    summary = (results / "studies/calibration_posterior/summary.md").read_text()
+    row = next(line for line in summary.splitlines() if line.startswith("| yellow pellet"))
+    df = int(re.search(r"\| [\d.]+ \((\d+)\) \|", row).group(1))
+    assert df > 0  # the seed scatter measured on the baseline's repeated seeds
     again = snakemake(smoke_run, "-n", *args)
     assert "Nothing to be done" in again.stdout + again.stderr, again.stdout
 

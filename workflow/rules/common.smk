@@ -423,6 +423,7 @@ class StudyContext:
         self.study_config = self.variants[0].config
         self.table10 = TABLE10
 
+    answers = ANSWERS  # the baseline's checkpoints (its calibrated pairs)
     case_path = staticmethod(case_path)
     thesis_data = staticmethod(thesis_data)
 

@@ -71,14 +71,33 @@ def experiment_batches(drops, particle_type: str, sieves) -> dict:
     }
 
 
-def surrogates(runs, sieves, seed: int) -> dict:
+def seed_dispersion(runs, sieves) -> tuple[float, int]:
+    """The DEM's seed scatter of batch counts: the quasi-binomial dispersion of `runs` (a table
+    of replicated batch drops) about each (pair, sieve) cell's own mean, and its degrees of
+    freedom; never below 1 (counting scatter, which every run has), 1 with none."""
+    groups = [
+        (g.passed_count.to_numpy(), g.n_released.to_numpy())
+        for _, g in runs[runs.sieve.isin(sieves)].groupby([*AXES, "sieve"])
+        if len(g) > 1
+    ]
+    if not groups:
+        return 1.0, 0
+    phi, df = likelihood.quasi_dispersion(groups)
+    return max(phi, 1.0), df
+
+
+def surrogates(runs, sieves, seed: int, dispersion: float) -> dict:
     """One surrogate per sieve from the batch runs (a table with restitution, friction, sieve,
-    passed_count, n_released)."""
+    passed_count, n_released), each run's variance `dispersion` times counting."""
     found = {}
     for s in sieves:
         g = runs[runs.sieve == s]
         found[s] = surrogate.fit(
-            g[list(AXES)].to_numpy(float), g.passed_count.to_numpy(), g.n_released.to_numpy(), seed
+            g[list(AXES)].to_numpy(float),
+            g.passed_count.to_numpy(),
+            g.n_released.to_numpy(),
+            seed,
+            dispersion,
         )
     return found
 
@@ -96,10 +115,10 @@ def latent_at(models: dict, points) -> dict:
     return {s: m.predict(points) for s, m in models.items()}
 
 
-def counted_latent(runs, points, sieves, seed_noise: dict) -> dict:
+def counted_latent(runs, points, sieves, dispersion: float) -> dict:
     """Each sieve's latent at grid pairs from their own runs instead of a surrogate: the
-    empirical logit of the runs pooled, its counting variance plus the seed scatter
-    (`seed_noise`, per run) over the runs: how the grid's runs are scored alike."""
+    empirical logit of the runs pooled and its counting variance times the seed `dispersion`:
+    how the grid's runs are scored alike."""
     found = {}
     for s in sieves:
         means, variances = [], []
@@ -109,7 +128,7 @@ def counted_latent(runs, points, sieves, seed_noise: dict) -> dict:
             ]
             m, v = surrogate.empirical_logit(g.passed_count.sum(), g.n_released.sum())
             means.append(float(m))
-            variances.append(float(v) + seed_noise[s] / max(len(g), 1))
+            variances.append(dispersion * float(v))
         found[s] = (np.array(means), np.array(variances))
     return found
 

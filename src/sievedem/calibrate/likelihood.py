@@ -24,22 +24,32 @@ def _log_pmf(k, n, p, rho):
     return betabinom.logpmf(k, n, p * size, (1 - p) * size)
 
 
-def batch_dispersion(batches: list[tuple[np.ndarray, np.ndarray]]) -> float:
-    """The intra-batch correlation rho (0: binomial) from the batches' scatter about each
-    sieve's own mean: the quasi-binomial dispersion phi (Pearson chi2 of a binomial GLM of
-    sieve, statsmodels, over its degrees of freedom), rho = (phi - 1) / (n - 1) for
-    batches of n (a beta-binomial's variance is phi times the binomial's); no less than 0.
-    `batches`: one (passed, dropped) pair of arrays per sieve. Pearson's moment estimate, not
-    the beta-binomial's maximum likelihood: with three batches a sieve, profiling out each
-    sieve's mean biases the latter low (iron ore: 0.004 against 0.009)."""
+def quasi_dispersion(groups: list[tuple[np.ndarray, np.ndarray]]) -> tuple[float, int]:
+    """The quasi-binomial dispersion phi of counts about each group's own mean (Pearson chi2
+    of a binomial GLM of group, statsmodels, over its degrees of freedom) and those degrees
+    of freedom; phi 1 is binomial scatter. `groups`: one (passed, dropped) pair of arrays each;
+    a group of one count adds no degree of freedom."""
     import statsmodels.api as sm
 
-    k = np.concatenate([np.asarray(b[0], float) for b in batches])
-    n = np.concatenate([np.asarray(b[1], float) for b in batches])
-    sieve = np.concatenate([np.full(len(b[0]), i) for i, b in enumerate(batches)])
-    design = (sieve[:, None] == np.arange(len(batches))[None, :]).astype(float)
+    k = np.concatenate([np.asarray(g[0], float) for g in groups])
+    n = np.concatenate([np.asarray(g[1], float) for g in groups])
+    group = np.concatenate([np.full(len(g[0]), i) for i, g in enumerate(groups)])
+    design = (group[:, None] == np.arange(len(groups))[None, :]).astype(float)
     fit = sm.GLM(np.column_stack([k, n - k]), design, family=sm.families.Binomial()).fit()
-    phi = fit.pearson_chi2 / fit.df_resid  # statsmodels' scale "X2" is this over n for counts
+    df = int(round(fit.df_resid))
+    # statsmodels' scale "X2" is this over n for counts
+    return (float(fit.pearson_chi2 / df), df) if df > 0 else (1.0, 0)
+
+
+def batch_dispersion(batches: list[tuple[np.ndarray, np.ndarray]]) -> float:
+    """The intra-batch correlation rho (0: binomial) from the batches' scatter about each
+    sieve's own mean: rho = (phi - 1) / (n - 1) for batches of n (a beta-binomial's variance is
+    phi times the binomial's), phi by `quasi_dispersion`; no less than 0. `batches`: one
+    (passed, dropped) pair of arrays per sieve. Pearson's moment estimate, not the
+    beta-binomial's maximum likelihood: with three batches a sieve, profiling out each
+    sieve's mean biases the latter low (iron ore: 0.004 against 0.009)."""
+    phi, _ = quasi_dispersion(batches)
+    n = np.concatenate([np.asarray(b[1], float) for b in batches])
     return float(max(phi - 1.0, 0.0) / (n.mean() - 1.0))
 
 

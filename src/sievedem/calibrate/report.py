@@ -23,6 +23,7 @@ class TypeResult:
     weights: np.ndarray
     inside: np.ndarray  # the credible region on the support
     rho: float
+    seed_dispersion: tuple[float, int]  # the DEM's (phi, degrees of freedom)
     design: np.ndarray  # the pairs run for the posterior
     table10_hpd: float
     grid_pairs: np.ndarray
@@ -63,18 +64,22 @@ def _observed(runs, k_col: str, n_col: str) -> np.ndarray:
 
 
 def type_result(
-    pt, design, grid_runs, single, space_runs, drops, experiment, thesis_csv, pair10, params
+    pt, runs: dict, drops, experiment, thesis_csv, pair10, params
 ):
-    """Everything the study reports of one particle type."""
+    """Everything the study reports of one particle type from its `runs` (tables: design,
+    repeated, grid, single, space)."""
     settings, sieves = params["posterior"], params["sieves"]
     level = settings["credible"]
     rng = np.random.default_rng(settings["seed"])
-    support, w, models, rho, latent, batches = fit(design, drops, pt, params)
-    noise = {s: m.seed_noise for s, m in models.items()}
-    pairs, grid_inside = _grid_region(grid_runs, sieves, noise, batches, rho, level)
+    design, single, space_runs = runs["design"], runs["single"], runs["space"]
+    found = fit(design, runs["repeated"], drops, pt, params)
+    support, w, latent, batches, rho = (found[k] for k in ("support", "w", "latent", "batches", "rho"))
+    pairs, grid_inside = _grid_region(
+        runs["grid"], sieves, found["dispersion"][0], batches, rho, level
+    )
     threshold = calibrate.density_threshold(w, level)
     result = TypeResult(
-        pt, support, w, calibrate.credible(w, level), rho,
+        pt, support, w, calibrate.credible(w, level), rho, found["dispersion"],
         design[list(calibrate.AXES)].drop_duplicates().to_numpy(),
         calibrate.hpd_level(w, _index(support, pair10)), pairs, grid_inside,
         np.array([w[_index(support, p)] >= threshold for p in pairs], bool),
@@ -90,7 +95,7 @@ def type_result(
     return result
 
 
-def _grid_region(grid_runs, sieves, noise, batches, rho, level):
+def _grid_region(grid_runs, sieves, dispersion, batches, rho, level):
     """The grid's pairs run on every sieve and its set of consistent pairs: each pair's own
     runs scored by the same likelihood (their counts in place of a surrogate) against the
     saturated model (each sieve's probability free), a likelihood-ratio test on one degree of
@@ -99,7 +104,7 @@ def _grid_region(grid_runs, sieves, noise, batches, rho, level):
 
     complete = grid_runs.groupby(["restitution", "friction"]).sieve.nunique() == len(sieves)
     pairs = np.array([p for p, ok in complete.items() if ok], float)
-    counted = calibrate.counted_latent(grid_runs, pairs, sieves, noise)
+    counted = calibrate.counted_latent(grid_runs, pairs, sieves, dispersion)
     fitted = sum(likelihood.log_likelihood(*batches[s], *counted[s], rho) for s in sieves)
     saturated = sum(likelihood.saturated(*batches[s], rho) for s in sieves)
     p_value = chi2.sf(2 * (saturated - fitted), len(sieves))
@@ -152,17 +157,21 @@ def _carried(rng, pt, single, space_runs, experiment, thesis_csv, rho, params) -
     return rows
 
 
-def fit(runs, drops, pt: str, params: dict):
-    """The posterior of type `pt` from its batch runs: (support, weights, surrogates, rho, the
-    surrogates' latent on the support, the experiment's batches)."""
+def fit(runs, repeated, drops, pt: str, params: dict) -> dict:
+    """The posterior of type `pt` from its batch runs, the DEM's seed dispersion measured on
+    `repeated` (batch drops on several seeds a pair): support, w (weights), latent (the
+    surrogates' on the support), batches (the experiment's), rho, dispersion (phi, df)."""
     settings, sieves = params["posterior"], params["sieves"]
     batches = calibrate.experiment_batches(drops, pt, sieves)
     rho = likelihood.batch_dispersion(list(batches.values()))
-    models = calibrate.surrogates(runs, sieves, settings["seed"])
+    dispersion = calibrate.seed_dispersion(repeated, sieves)
+    models = calibrate.surrogates(runs, sieves, settings["seed"], dispersion[0])
     support = calibrate.grid(params["ranges"], settings["grid_points"])
     latent = calibrate.latent_at(models, support)
     w = calibrate.weights(calibrate.log_posterior(support, latent, batches, rho, sieves))
-    return support, w, models, rho, latent, batches
+    return dict(
+        support=support, w=w, latent=latent, batches=batches, rho=rho, dispersion=dispersion
+    )
 
 
 def _cost(pt, part, stage, runs) -> dict:
@@ -267,10 +276,10 @@ def summary(head: list[str], found: dict, tables: dict, fidelity: str) -> str:
         "thesis's values are transcribed. Coverage: how many of a table's cells lie inside the",
         "95% predictive interval (of runs the fit did not use, except the left-out sieves).",
         "",
-        "| particle type | rho (experiment) | pairs run | restitution (95%) | friction (95%) "
-        "| Table 10's level | grid agreement | single drops (Table 22) | Table 18 | Table 21 "
+        "| particle type | rho (experiment) | phi (DEM seeds, df) | pairs run | restitution (95%) "
+        "| friction (95%) | Table 10's level | grid agreement | single drops (Table 22) | Table 18 | Table 21 "
         "| sieve left out |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]  # fmt: skip
     agreement = tables["agreement"].set_index("particle_type")
     for pt, r in found.items():
@@ -282,13 +291,17 @@ def summary(head: list[str], found: dict, tables: dict, fidelity: str) -> str:
 
         a = agreement.loc[pt]
         lines.append(
-            f"| {pt.replace('_', ' ')} | {r.rho:.3f} | {len(r.design)} | {e0:g}-{e1:g} "
+            f"| {pt.replace('_', ' ')} | {r.rho:.3f} | {r.seed_dispersion[0]:.2f} "
+            f"({r.seed_dispersion[1]}) | {len(r.design)} | {e0:g}-{e1:g} "
             f"| {m0:g}-{m1:g} | {r.table10_hpd:.2f} | {int(a.agreeing_pairs)} / "
             f"{int(a.grid_pairs)} ({100 * a.agreement:.0f}%) | {cov('table22')} "
             f"| {cov('table18')} | {cov('table21')} | {cov('leave_one_sieve_out')} |"
         )
     lines += [
         "",
+        "rho: the experiment's intra-batch correlation (Tables 14-17); phi: the DEM's seed",
+        "scatter over counting, measured on the calibration's repeated seeds (its confirmation",
+        "and held-out batch drops, the search's own first seed left out), floored at 1.",
         "Table 10's level: the posterior mass denser than its pair (above 0.95: outside the",
         "region). Grid agreement: the grid pairs on which the posterior's region and the grid's",
         "consistent pairs (each pair's own runs scored by the same likelihood, a likelihood-ratio",

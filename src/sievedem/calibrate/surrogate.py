@@ -1,6 +1,9 @@
 """The DEM's passing probability on one sieve as a function of (restitution, friction): a
-Gaussian process (scikit-learn) on the empirical logit of the runs' counts, each run's counting
-variance given, the seed scatter beyond counting learnt as white noise."""
+Gaussian process (scikit-learn) on the empirical logit of the runs' counts. Each run's variance
+is its counting variance times the DEM's seed dispersion, measured on replicated runs the
+posterior does not use (`calibrate.seed_dispersion`), not learnt from single-seed runs: with one
+seed a pair, a learnt white noise cannot tell seed scatter from trend and went to its lower
+bound (iron ore at thesis fidelity), reading 14 runs as exact up to counting."""
 
 from __future__ import annotations
 
@@ -23,29 +26,23 @@ class Surrogate:
     process: object
     offset: float
 
-    @property
-    def seed_noise(self) -> float:
-        """The fitted white-noise variance (logit scale): scatter of one run beyond counting."""
-        return float(self.process.kernel_.k2.noise_level)
-
     def predict(self, points) -> tuple[np.ndarray, np.ndarray]:
         """Latent mean and variance at `points` ((m, 2) restitution, friction)."""
         mean, sd = self.process.predict(np.asarray(points, float), return_std=True)
-        return mean + self.offset, np.maximum(sd**2 - self.seed_noise, 1e-12)
+        return mean + self.offset, np.maximum(sd**2, 1e-12)
 
 
-def fit(points, k, n, seed: int) -> Surrogate:
-    """The process through runs at `points` ((m, 2)), `k` of `n` passed each."""
+def fit(points, k, n, seed: int, dispersion: float = 1.0) -> Surrogate:
+    """The process through runs at `points` ((m, 2)), `k` of `n` passed each, a run's variance
+    `dispersion` times its counting variance."""
     from sklearn.gaussian_process import GaussianProcessRegressor
-    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel
 
     y, counting = empirical_logit(k, n)
     offset = float(y.mean())
-    kernel = ConstantKernel(1.0, (1e-3, 1e2)) * RBF([0.3, 0.3], (0.05, 10.0)) + WhiteKernel(
-        0.01, (1e-6, 1.0)
-    )
+    kernel = ConstantKernel(1.0, (1e-3, 1e2)) * RBF([0.3, 0.3], (0.05, 10.0))
     process = GaussianProcessRegressor(
-        kernel, alpha=counting, n_restarts_optimizer=4, random_state=seed
+        kernel, alpha=dispersion * counting, n_restarts_optimizer=4, random_state=seed
     )
     process.fit(np.asarray(points, float), y - offset)
     return Surrogate(process, offset)

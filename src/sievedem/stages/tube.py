@@ -563,6 +563,14 @@ def heldout_cases(config: dict, pairs: dict) -> list[dict]:
     return wildcards(pairs, config["tube"]["sieves"], RELEASES, heldout_seeds(config))
 
 
+def repeated_batch_cases(config: dict, pairs: dict, pooled: dict) -> list[dict]:
+    """The batch drops the calibration repeats on seeds of their own at its selected pairs (the
+    confirmation's seeds after the first, and the held-out check's): where the DEM's seed
+    scatter is measured. The first seed is left out: the search chose its pair on that run."""
+    found = calibrated_cases(config, pairs, pooled) + heldout_cases(config, pairs)
+    return [wc for wc in found if wc["release"] == "batch" and int(wc["replicate"]) > 0]
+
+
 def cases(config: dict, answers) -> list[tuple[str, dict]]:
     """Every tube case: both releases at Table 10's pairs; the calibration's (its search's
     batch runs, both releases at its calibrated pairs, and its held-out seeds there)."""

@@ -133,10 +133,23 @@ def grid_cases(ctx, particle_type: str) -> list[str]:
     ]
 
 
+def repeated_cases(ctx, particle_type: str) -> list[str]:
+    """The baseline's batch drops on several seeds at the calibration's selected pair (the
+    seed scatter's measure; the posterior selects nothing on them)."""
+    pairs, pooled = ctx.answers.calibrated(ctx.study_config)
+    return [
+        ctx.case_path(tube.STAGE, wc)
+        for wc in tube.repeated_batch_cases(
+            ctx.study_config, {particle_type: pairs[particle_type]}, pooled
+        )
+    ]
+
+
 def round_inputs(ctx, particle_type: str, k: int) -> dict:
     last = min(k, n_rounds(ctx.study_config) - 1)
     return {
         "cases": design_cases(ctx, particle_type, last),
+        "repeated": repeated_cases(ctx, particle_type),
         "drops": ctx.thesis_data("table14_17_batch_drops"),
     }
 
@@ -171,11 +184,14 @@ def round_table(inputs, params):
     s, k = params["posterior"], params["round"]
     runs = _read_cases(inputs["cases"])
     drops = pd.read_csv(inputs["drops"])
-    support, w, _, _, latent, _ = report.fit(runs, drops, params["particle_type"], params)
+    found = report.fit(
+        runs, _read_cases(inputs["repeated"]), drops, params["particle_type"], params
+    )
+    support, w = found["support"], found["w"]
     if k + 1 < len(params["sizes"]):
         done = runs[list(calibrate.AXES)].drop_duplicates().to_numpy(float)
         pairs, role = (
-            calibrate.next_pairs(support, w, latent, done, params["sizes"][k + 1]),
+            calibrate.next_pairs(support, w, found["latent"], done, params["sizes"][k + 1]),
             "proposed",
         )
     else:
@@ -222,6 +238,7 @@ def inputs(ctx) -> dict:
     for pt in parts(config):
         found[f"draws_{pt}"] = ctx.round(pt, last)
         found[f"design_{pt}"] = design_cases(ctx, pt, last)
+        found[f"repeated_{pt}"] = repeated_cases(ctx, pt)
         found[f"single_{pt}"] = draw_cases(ctx, pt, "tube")
         found[f"space_{pt}"] = draw_cases(ctx, pt, "space")
         found[f"grid_{pt}"] = grid_cases(ctx, pt)
@@ -269,12 +286,13 @@ def make(study, inputs, params, outputs, fidelity, log) -> None:
     plotting.configure({"dpi": params["dpi"]})
     found = {}
     for pt in params["types"]:
+        runs = {
+            part: _read_cases(inputs[f"{part}_{pt}"])
+            for part in ("design", "repeated", "grid", "single", "space")
+        }
         found[pt] = report.type_result(
             pt,
-            _read_cases(inputs[f"design_{pt}"]),
-            _read_cases(inputs[f"grid_{pt}"]),
-            _read_cases(inputs[f"single_{pt}"]),
-            _read_cases(inputs[f"space_{pt}"]),
+            runs,
             drops,
             experiment,
             {"table18": inputs["table18"], "table21": inputs["table21"]},
