@@ -52,6 +52,10 @@ def test_the_stage_table_measures_wall_from_first_start_to_last_end():
     table = cost.stage_table(plan, measured, cores=2).set_index("stage")
     # 156 s of LIGGGHTS in 130 s on 2 cores: 40% of the core time ran none
     assert table.loc["total", "measured_outside_liggghts_pct"] == pytest.approx(40.0)
+    # the jobs' own time: 52 + 78 of LIGGGHTS in 60 + 90 s of preliminary jobs
+    assert table.loc["preliminary", "measured_job_outside_liggghts_pct"] == pytest.approx(
+        100 * (1 - 130 / 150)
+    )
     assert list(table.columns) == cost.COLUMNS[1:]
     assert table.loc["preliminary", "predicted_wall_min"] == pytest.approx(1.0)  # 120 s on 2
     assert table.loc["preliminary", "measured_wall_min"] == pytest.approx(100 / 60)

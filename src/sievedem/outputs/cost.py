@@ -29,6 +29,7 @@ COLUMNS = [
     "measured_cpu_h",
     "measured_wall_min",
     "measured_outside_liggghts_pct",
+    "measured_job_outside_liggghts_pct",
 ]
 
 
@@ -153,7 +154,9 @@ def stage_table(plan: pd.DataFrame, measured: pd.DataFrame | None, cores: int = 
     """One row per stage and a total: jobs, predicted CPU-h and wall (at `cores`), measured
     CPU-h and wall (from the stage's first case start to its last case end; the total from
     the run's first case to its last), and the share of that span's core time in which no
-    LIGGGHTS ran (`outside_liggghts`)."""
+    LIGGGHTS ran (`outside_liggghts`: for a stage whose cases interleave with others', mostly
+    those others), and the share of its jobs' own time outside LIGGGHTS
+    (`job_outside_liggghts`)."""
     rows = []
     for stage in [s for s in STAGES if s in set(plan.stage)]:
         p = plan[plan.stage == stage]
@@ -174,6 +177,9 @@ def _row(stage: str, p: pd.DataFrame, m: pd.DataFrame | None, cores: int) -> dic
         "measured_wall_min": (m.end.max() - m.start.min()) / 60 if has else math.nan,
         "measured_outside_liggghts_pct": (
             100 * outside_liggghts(m, cores) if has and "liggghts_s" in m else math.nan
+        ),
+        "measured_job_outside_liggghts_pct": (
+            100 * job_outside_liggghts(m) if has and "liggghts_s" in m else math.nan
         ),
     }
 
@@ -313,6 +319,13 @@ def runtime_problems(priced: pd.DataFrame, config: dict) -> list[str]:
                 "smaller cases"
             )
     return found
+
+
+def job_outside_liggghts(measured: pd.DataFrame) -> float:
+    """The share of the jobs' own wall time (each case job's start to end) in which its
+    LIGGGHTS did not run: start-up, rendering, parsing. Unlike `outside_liggghts` it does not
+    count other stages' jobs running between a stage's first and last case."""
+    return 1.0 - measured.liggghts_s.sum() / (measured.end - measured.start).sum()
 
 
 def outside_liggghts(measured: pd.DataFrame, cores: int = 2) -> float:
