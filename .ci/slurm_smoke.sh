@@ -5,12 +5,14 @@
 # cluster profile) on a copy of the workflow in DIR (default: a new temporary folder) and stops
 # the daemons by their PIDs, whatever happens. The tests then run the smoke study again locally
 # in DIR: they must find every case SLURM ran done (none is run again) and run the rest.
-# What goes through SLURM: every cube but the preliminary grid's, so every case rule (the drop
-# test, the calibration's checkpointed rounds and the held-out check, the tube, the space case)
-# and one preliminary case (Figure 22's), and a tiny screen and a tiny search (their rounds'
-# checkpoints too: tests/studies/designs/); the grid's other 167 cases would only repeat that
-# case's path, at about 4.5 s of job step each (a Snakemake start per case), and left CI near
-# 26 of its 30 minutes. SLURM_SMOKE_TARGETS="FILE ..." sends those targets instead (`all`: the
+# What goes through SLURM: every case rule (the drop test, the calibration's checkpointed
+# rounds of tube cases, the space case) and one preliminary case (Figure 22's), and a tiny
+# screen and a tiny search (their rounds' checkpoints too: tests/studies/designs/). The other
+# cases only repeat those rules' path at about 4 s of SLURM job each (a Snakemake start per
+# case, and the executor's status checks backing off by 10 s while no job ends), so they run
+# locally in the tests: the preliminary grid's other 167 cases, and the tube cube's cases
+# beyond the calibration's (Table 10's pairs, the calibrated pair, the held-out seeds: about
+# 60 at smoke; with them CI took 1721 s of its 30 minutes on 2026-12-24). SLURM_SMOKE_TARGETS="FILE ..." sends those targets instead (`all`: the
 # whole smoke study, 727 s here on 2026-12-23 against 257 s locally).
 # Usage: .ci/slurm_smoke.sh [DIR]
 set -euo pipefail
@@ -87,7 +89,7 @@ cp "$REPO"/tests/studies/designs/*.yaml "$work/config/studies/"
 cd "$work"
 start=$(date +%s)
 targets=${SLURM_SMOKE_TARGETS:-results/cubes/drop_test.nc results/cubes/calibration.nc \
-  results/cubes/tube.nc results/cubes/space.nc results/cubes/preliminary_snapshot.nc \
+  results/cubes/space.nc results/cubes/preliminary_snapshot.nc \
   results/studies/tiny_screen/sensitivity.csv results/studies/tiny_search/trials.csv}
 # shellcheck disable=SC2086  (the targets are words)
 "$REPO/tools/snakemake-slurm" $targets --config fidelity=smoke
