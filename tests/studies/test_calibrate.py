@@ -110,7 +110,9 @@ def test_seed_dispersion_measures_the_runs_scatter_beyond_counting():
     rng = np.random.default_rng(7)
     phi, df = calibrate.seed_dispersion(_repeated(rng, 3.0, cells=40), ["square"])
     assert df == 40 * 4 and phi == pytest.approx(3.0, rel=0.25)
-    assert calibrate.seed_dispersion(_repeated(rng, 1.0), ["square"])[0] == pytest.approx(1, abs=0.3)
+    assert calibrate.seed_dispersion(_repeated(rng, 1.0), ["square"])[0] == pytest.approx(
+        1, abs=0.3
+    )
     assert calibrate.seed_dispersion(_repeated(rng, 3.0, seeds=1), ["square"]) == (1.0, 0)
 
 
@@ -174,6 +176,9 @@ def test_the_posterior_runs_in_rounds_of_cases_and_is_carried_forward(smoke_run)
     assert (predictive[predictive.table != "leave_one_sieve_out"].draws == 2).all()
     agreement = pd.read_csv(results / "studies/calibration_posterior/grid_agreement.csv")
     assert agreement.grid_pairs.tolist() == [14]  # the 5-point checkerboard and Table 10's pair
+    assert list(agreement.columns[:4]) == ["particle_type", "grid_pairs", "agreeing_pairs",
+                                           "agreement"]  # fmt: skip
+    assert 0 <= agreement.smoothed_agreeing_pairs[0] <= 14
     cost = pd.read_csv(results / "studies/calibration_posterior/study_cost.csv")
     assert cost.cases.tolist() == [12, 8, 8]
     summary = (results / "studies/calibration_posterior/summary.md").read_text()

@@ -29,6 +29,7 @@ class TypeResult:
     grid_pairs: np.ndarray
     grid_inside: np.ndarray  # the grid's consistent pairs (a likelihood-ratio test)
     posterior_inside: np.ndarray  # the posterior's region at the grid's pairs
+    smoothed_inside: np.ndarray  # the grid's runs through the same surrogates: its region there
     predictive: list = field(default_factory=list)
     cost: list = field(default_factory=list)
 
@@ -63,9 +64,7 @@ def _observed(runs, k_col: str, n_col: str) -> np.ndarray:
     return ((runs[k_col] + 0.5) / (runs[n_col] + 1)).to_numpy(float)
 
 
-def type_result(
-    pt, runs: dict, drops, experiment, thesis_csv, pair10, params
-):
+def type_result(pt, runs: dict, drops, experiment, thesis_csv, pair10, params):
     """Everything the study reports of one particle type from its `runs` (tables: design,
     repeated, grid, single, space)."""
     settings, sieves = params["posterior"], params["sieves"]
@@ -73,16 +72,20 @@ def type_result(
     rng = np.random.default_rng(settings["seed"])
     design, single, space_runs = runs["design"], runs["single"], runs["space"]
     found = fit(design, runs["repeated"], drops, pt, params)
-    support, w, latent, batches, rho = (found[k] for k in ("support", "w", "latent", "batches", "rho"))
+    support, w, latent = found["support"], found["w"], found["latent"]
+    batches, rho = found["batches"], found["rho"]
     pairs, grid_inside = _grid_region(
         runs["grid"], sieves, found["dispersion"][0], batches, rho, level
     )
     threshold = calibrate.density_threshold(w, level)
+    smoothed = fit(runs["grid"], runs["repeated"], drops, pt, params)["w"]
+    smoothed_threshold = calibrate.density_threshold(smoothed, level)
     result = TypeResult(
         pt, support, w, calibrate.credible(w, level), rho, found["dispersion"],
         design[list(calibrate.AXES)].drop_duplicates().to_numpy(),
         calibrate.hpd_level(w, _index(support, pair10)), pairs, grid_inside,
         np.array([w[_index(support, p)] >= threshold for p in pairs], bool),
+        np.array([smoothed[_index(support, p)] >= smoothed_threshold for p in pairs], bool),
     )  # fmt: skip
     result.predictive += _left_out(rng, pt, support, latent, batches, rho, sieves)
     result.predictive += _carried(rng, pt, single, space_runs, experiment, thesis_csv, rho, params)
@@ -212,6 +215,10 @@ def tables(found: dict, level: float) -> dict:
                 "grid_pairs": len(r.grid_pairs),
                 "agreeing_pairs": int((r.grid_inside == r.posterior_inside).sum()),
                 "agreement": float((r.grid_inside == r.posterior_inside).mean()),
+                # a second reading: the grid's runs through the same surrogates, its 95% region
+                "smoothed_grid_pairs_inside": int(r.smoothed_inside.sum()),
+                "smoothed_agreeing_pairs": int((r.smoothed_inside == r.posterior_inside).sum()),
+                "smoothed_agreement": float((r.smoothed_inside == r.posterior_inside).mean()),
             }
             for r in found.values()
         ]
@@ -277,8 +284,8 @@ def summary(head: list[str], found: dict, tables: dict, fidelity: str) -> str:
         "95% predictive interval (of runs the fit did not use, except the left-out sieves).",
         "",
         "| particle type | rho (experiment) | phi (DEM seeds, df) | pairs run | restitution (95%) "
-        "| friction (95%) | Table 10's level | grid agreement | single drops (Table 22) | Table 18 | Table 21 "
-        "| sieve left out |",
+        "| friction (95%) | Table 10's level | grid agreement | single drops (Table 22) "
+        "| Table 18 | Table 21 | sieve left out |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]  # fmt: skip
     agreement = tables["agreement"].set_index("particle_type")
@@ -305,6 +312,8 @@ def summary(head: list[str], found: dict, tables: dict, fidelity: str) -> str:
         "Table 10's level: the posterior mass denser than its pair (above 0.95: outside the",
         "region). Grid agreement: the grid pairs on which the posterior's region and the grid's",
         "consistent pairs (each pair's own runs scored by the same likelihood, a likelihood-ratio",
-        "test against each sieve's probability free, p > 0.05) agree.",
+        "test against each sieve's probability free, p > 0.05) agree. A second reading",
+        "(grid_agreement.csv, smoothed_*): the grid's runs through the same surrogates give a",
+        "posterior of their own; the grid pairs on which its 95% region and ours agree.",
     ]
     return "\n".join(lines)
