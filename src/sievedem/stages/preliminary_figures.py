@@ -180,8 +180,8 @@ def efficiency_figure(ds: xr.Dataset, shape: str, path) -> None:
         f"(preset '{fidelity}', one seed a case)\n"
         "Retained: undersize below the sieve at the end, the thesis's manual count (Appendix "
         "E's second table), not the oversize a sieve retains.\nThe band is the count's "
-        "binomial interval only; "
-        "seed to seed, cases vary by 4-5 pp (docs/studies.md).",
+        "binomial interval only; seed to seed, cases scatter up to 1.3 (passed) and 1.7 "
+        "(retained) times its variance (1800 particles, docs/studies.md).",
         fontsize=10,
     )
     fig.tight_layout(rect=(0, 0.08, 1, 1))
