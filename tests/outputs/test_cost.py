@@ -155,3 +155,20 @@ def test_a_study_of_a_space_pair_is_planned_at_that_pair(repo):
     # seeds (replicates 100-102), none of them the baseline's
     assert len(ore) == 12 and ore.case.str.contains("_e0.9_mu0.8_r10[012]_h").all()
     assert len(added) == 12 + 3 * 4 * 3 and not added.case.str.contains("_r[0-9]_h").any()
+
+
+def test_throughput_is_particle_steps_per_cpu_second_per_stage():
+    measured = pd.DataFrame(
+        {
+            "stage": ["tube", "tube", "space"],
+            "steps": [1000, 3000, 500],
+            "bodies": [50, 10, 100],
+            "liggghts_cpu_s": [1.0, 1.0, 5.0],
+            "cpu_s": [2.0, 2.0, 10.0],
+        }
+    )
+    table = cost.throughput(measured).set_index("stage")
+    assert table.loc["tube", "particle_steps"] == 80_000
+    assert table.loc["tube", "per_liggghts_cpu_s"] == pytest.approx(40_000)
+    assert table.loc["tube", "per_job_cpu_s"] == pytest.approx(20_000)
+    assert table.loc["space", "per_liggghts_cpu_s"] == pytest.approx(10_000)

@@ -86,6 +86,7 @@ def measured_cases(results: str | Path, table10: dict[str, tuple[str, str]]) -> 
                     "cpu_s": float(case.get("job_cpu_time_s", timing["s"])),
                     "wall_s": float(timing["s"]),
                     "liggghts_s": float(case.get("wall_time_s", math.nan)),
+                    "liggghts_cpu_s": float(case.get("cpu_time_s", math.nan)),
                     "start": end - float(timing["s"]),
                     "end": end,
                 }
@@ -319,6 +320,25 @@ def runtime_problems(priced: pd.DataFrame, config: dict) -> list[str]:
                 "smaller cases"
             )
     return found
+
+
+def throughput(measured: pd.DataFrame) -> pd.DataFrame:
+    """Per stage: cases, particle-steps (bodies x steps, summed) and particle-steps per CPU
+    second of LIGGGHTS alone and of the whole case jobs: a figure another build, setting or
+    simulator can be compared on, case for case."""
+    rows = []
+    for stage, g in measured.groupby("stage", sort=False):
+        particle_steps = float((g.steps * g.bodies).sum())
+        rows.append(
+            {
+                "stage": stage,
+                "cases": len(g),
+                "particle_steps": particle_steps,
+                "per_liggghts_cpu_s": particle_steps / g.liggghts_cpu_s.sum(),
+                "per_job_cpu_s": particle_steps / g.cpu_s.sum(),
+            }
+        )
+    return pd.DataFrame(rows)
 
 
 def job_outside_liggghts(measured: pd.DataFrame) -> float:
