@@ -1,6 +1,7 @@
 """The LIGGGHTS runner: templates, real runs, and every way a run can fail."""
 
 import math
+import time
 from pathlib import Path
 
 import pytest
@@ -177,9 +178,22 @@ def test_a_run_with_no_thermo_rows_fails(tmp_path):
 
 def test_a_hanging_run_is_killed_at_its_time_limit(tmp_path):
     script = liggghts.render(BOX, params(steps=100_000_000), "hangs")
-    with pytest.raises(LiggghtsError, match=r"case hangs: LIGGGHTS killed after 2 s, its time"):
+    with pytest.raises(LiggghtsError, match=r"case hangs: LIGGGHTS killed after 2 s of CPU, its"):
         liggghts.run_case("hangs", tmp_path / "case", script, timeout_s=2)
     assert not (tmp_path / "case" / "log.liggghts").exists()
+
+
+def test_the_time_limit_counts_cpu_and_a_run_that_uses_none_is_stopped_as_stuck(tmp_path):
+    """A case waiting for a core is not killed at its limit in wall time (a busy machine), but
+    a process that uses no CPU is stopped after WALL_BACKSTOP times the limit, and says so."""
+    fake = tmp_path / "liggghts"
+    fake.write_text("#!/bin/sh\necho 'LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)'\nexec sleep 60\n")
+    fake.chmod(0o755)
+    start = time.perf_counter()
+    with pytest.raises(LiggghtsError, match=r"case idle: LIGGGHTS killed after 2 s of wall time "
+                       r"\(10x its CPU time limit\) without reaching that limit: stuck"):  # fmt: skip
+        liggghts.run_case("idle", tmp_path / "case", "run 1", executable=str(fake), timeout_s=0.2)
+    assert 2 <= time.perf_counter() - start < 10  # not at 0.2 s of wall time
 
 
 def test_a_run_killed_by_a_signal_says_so(tmp_path):

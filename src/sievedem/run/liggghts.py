@@ -7,6 +7,7 @@ So an interrupted or failed run never leaves a file that Snakemake would accept 
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import math
 import os
@@ -234,10 +235,14 @@ def launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, fl
     if ended:
         _write_log(stdout_log, stdout, stderr)
         raise LiggghtsError(
-            f"case {case}: LIGGGHTS killed after {timeout_s:.0f} s, its time limit (the rule's "
-            "expected runtime with headroom: case_runtime_min in the config, or the profile's "
-            "resources)"
+            f"case {case}: LIGGGHTS killed after {timeout_s:.0f} s of CPU, its time limit (the "
+            "rule's expected runtime with headroom: case_runtime_min in the config, or the "
+            "profile's resources)"
             if ended == "timeout"
+            else f"case {case}: LIGGGHTS killed after {WALL_BACKSTOP * timeout_s:.0f} s of wall "
+            f"time ({WALL_BACKSTOP}x its CPU time limit) without reaching that limit: stuck "
+            "without running"
+            if ended == "stuck"
             else f"case {case}: LIGGGHTS stopped: its Snakemake run (pid {owner}) ended"
         )
     wall, cpu = time.perf_counter() - start, children_cpu_s() - cpu_start
@@ -254,22 +259,40 @@ def launch(case, work: Path, executable, stdout_log, timeout_s) -> tuple[str, fl
 
 
 POLL_S = 1.0  # how often a running case looks at its time limit and its Snakemake run
+# The limit counts LIGGGHTS's own CPU time, so that a case waiting for a core on a busy machine
+# is not killed (seen: iron-ore batch drops of 20 s CPU killed at 300 s wall beside three other
+# runs); a run that uses no CPU for this many times the limit in wall time is stuck and killed.
+WALL_BACKSTOP = 10
+
+
+def process_cpu_s(pid: int) -> float:
+    """The CPU seconds (user and system) process `pid` has used so far (Linux's /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def _wait(proc, start: float, timeout_s, owner) -> tuple[str, str, str | None]:
-    """`proc`'s output once it ends, and why it was stopped: None (it ended), "timeout", or
+    """`proc`'s output once it ends, and why it was stopped: None (it ended), "timeout" (its
+    CPU time passed `timeout_s`), "stuck" (its wall time passed WALL_BACKSTOP times that), or
     "orphaned" (the Snakemake run `owner` ended)."""
     while True:
         try:
             stdout, stderr = proc.communicate(timeout=POLL_S)
             return stdout, stderr, None
         except subprocess.TimeoutExpired:
-            late = timeout_s is not None and time.perf_counter() - start > timeout_s
-            orphaned = owner is not None and os.getppid() != owner
-            if late or orphaned:
+            ended = None
+            if timeout_s is not None:
+                with contextlib.suppress(OSError):  # it ended meanwhile
+                    if process_cpu_s(proc.pid) > timeout_s:
+                        ended = "timeout"
+                if time.perf_counter() - start > WALL_BACKSTOP * timeout_s:
+                    ended = ended or "stuck"
+            if owner is not None and os.getppid() != owner:
+                ended = "orphaned"
+            if ended:
                 proc.kill()
                 stdout, stderr = proc.communicate()
-                return stdout, stderr, "timeout" if late else "orphaned"
+                return stdout, stderr, ended
 
 
 def snakemake_parent() -> int | None:
