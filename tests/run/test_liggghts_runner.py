@@ -190,8 +190,8 @@ def test_the_time_limit_counts_cpu_and_a_run_that_uses_none_is_stopped_as_stuck(
     fake.write_text("#!/bin/sh\necho 'LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)'\nexec sleep 60\n")
     fake.chmod(0o755)
     start = time.perf_counter()
-    with pytest.raises(LiggghtsError, match=r"case idle: LIGGGHTS killed after 2 s of wall time "
-                       r"\(10x its CPU time limit\) without reaching that limit: stuck"):  # fmt: skip
+    stuck = r"case idle: LIGGGHTS killed after 2 s of wall time \(10x its CPU time limit\)"
+    with pytest.raises(LiggghtsError, match=stuck + " without reaching that limit: stuck"):
         liggghts.run_case("idle", tmp_path / "case", "run 1", executable=str(fake), timeout_s=0.2)
     assert 2 <= time.perf_counter() - start < 10  # not at 0.2 s of wall time
 
