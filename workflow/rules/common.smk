@@ -436,6 +436,11 @@ class StudyContext:
         return done.output[0]
 
 
+def previous_round(name, part, k):
+    """Round k-1's table of a study run in rounds (none before the first)."""
+    return [StudyContext(name).round(part, k - 1)] if k > 0 else []
+
+
 def study_module(name):
     """The module named after a study (sievedem.studies.<name>), or None."""
     return study_variants(name)[0].module

@@ -252,6 +252,8 @@ checkpoint study_round:
             )
         ),
         study=lambda wc: STUDY_FILES[wc.study],
+        # the round before, whose table chose this round's cases: a rerun of it reruns this one
+        previous=lambda wc: previous_round(wc.study, wc.part, int(wc.round)),
     output:
         "results/studies/{study}/rounds/{part}_round{round}.csv",
     log:
