@@ -134,8 +134,11 @@ class WorkflowAnswers:
             for pt in CAL_TYPES
         }
 
+    def best_table(self):
+        return checkpoints.calibration_best.get().output[0]
+
     def calibrated(self, cfg):
-        best = checkpoints.calibration_best.get().output[0]
+        best = self.best_table()
         pairs = calibration.calibrated_pairs(best, CAL["method"])
         return pairs, calibration.calibrated_replicates(best, CAL["method"])
 
@@ -434,6 +437,13 @@ class StudyContext:
         """Round k's table for `part`, once that checkpoint has run."""
         done = checkpoints.study_round.get(study=self.name, part=part, round=str(k))
         return done.output[0]
+
+
+def round_answers(name):
+    """The baseline checkpoints' tables a study's rounds read (its module's ROUND_ANSWERS:
+    names of WorkflowAnswers' tables)."""
+    tables = getattr(study_module(name), "ROUND_ANSWERS", ())
+    return [getattr(ANSWERS, table)() for table in tables]
 
 
 def previous_round(name, part, k):

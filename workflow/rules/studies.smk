@@ -254,6 +254,10 @@ checkpoint study_round:
         study=lambda wc: STUDY_FILES[wc.study],
         # the round before, whose table chose this round's cases: a rerun of it reruns this one
         previous=lambda wc: previous_round(wc.study, wc.part, int(wc.round)),
+        # the baseline's checkpoints the module's inputs read, each its own input, so that
+        # Snakemake finds every checkpoint these inputs wait on in one pass (with them only
+        # inside round_inputs, one at a time, a round once ran with its inputs unresolved)
+        answers=lambda wc: round_answers(wc.study),
     output:
         "results/studies/{study}/rounds/{part}_round{round}.csv",
     log:

@@ -27,6 +27,7 @@ REPORTED = {
     for key in OUTPUTS
     if key.startswith("figure_")
 }
+ROUND_ANSWERS = ("best_table",)  # its rounds read the baseline's calibrated pairs
 DESIGN_REPLICATE = 500  # the posterior's runs: one seed, apart from every other study's
 DRAW_FIRST_REPLICATE = 600  # the predictive runs: draw i on seed 600 + i
 
