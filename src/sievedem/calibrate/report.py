@@ -241,7 +241,7 @@ def figure(r: TypeResult | None, pt: str, pair10, fidelity: str, path) -> None:
 
     from sievedem.core.plotting import save
 
-    fig, ax = plt.subplots(figsize=(6.4, 5.2))
+    fig, ax = plt.subplots(figsize=(6.4, 6.0))
     name = pt.replace("_", " ")
     if r is None:
         ax.text(0.5, 0.5, f"{name}: not calibrated at {fidelity} fidelity\n(the preset's "
@@ -269,7 +269,9 @@ def figure(r: TypeResult | None, pt: str, pair10, fidelity: str, path) -> None:
     ax.set_title(f"{name}: the posterior (fitted) from {len(r.design)} pairs of batch drops\n"
                  f"(simulated by LIGGGHTS, {fidelity} fidelity); red line: its 95% region",
                  fontsize=9)  # fmt: skip
-    ax.legend(fontsize=7, loc="upper right", framealpha=0.8)
+    # below the axes: inside, it hid the pairs at high restitution
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
+    fig.subplots_adjust(bottom=0.22)
     save(fig, path)
 
 
