@@ -73,11 +73,19 @@ def slice_of(*keys):
     return canonical(section)
 
 
+def calibration_slice():
+    """The calibration section the baseline reads: not `posterior`, the calibrate study's
+    settings (an edit of them once reran the baseline's calibration cube and what follows)."""
+    return canonical({k: v for k, v in config["calibration"].items() if k != "posterior"})
+
+
 def plan_config():
     """The config the cost plan reads: not the figures, the theory or the time limits, nor the
-    archive or the studies a run names (so naming them reruns no cost table)."""
+    archive or the studies a run names (so naming them reruns no cost table), nor the
+    calibrate study's settings."""
     skip = ("figures", "theory", "case_runtime_min", "from_archive", "studies")
-    return canonical({k: v for k, v in config.items() if k not in skip})
+    found = {k: v for k, v in config.items() if k not in skip}
+    return canonical(found | {"calibration": calibration_slice()})
 
 
 def short_commit():

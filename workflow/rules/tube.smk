@@ -122,7 +122,7 @@ rule calibration_cube:
     params:
         action="calibration_cube",
         preset=PRESET,
-        section=slice_of("calibration"),
+        section=calibration_slice(),
         sieves=TUBE_SIEVES,
     script:
         "../scripts/tube.py"
