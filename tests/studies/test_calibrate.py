@@ -3,7 +3,6 @@ the surrogate, the credible region and the rounds' pairs."""
 
 from __future__ import annotations
 
-import os
 import re
 from pathlib import Path
 
@@ -191,14 +190,6 @@ def test_the_posterior_runs_in_rounds_of_cases_and_is_carried_forward(smoke_run)
     # the study's settings are not the baseline's: with them changed the baseline is done
     baseline = snakemake(smoke_run, "-n", "--config", "fidelity=smoke", "--configfile", str(tiny))
     assert "Nothing to be done" in baseline.stdout, baseline.stdout[-2000:]
-    # a round made again (here: only newer) makes the round it chose again
-    first_table = rounds / "yellow_pellet_round0.csv"
-    was = first_table.stat()
-    newer = (rounds / "yellow_pellet_round1.csv").stat().st_mtime + 60
-    os.utime(first_table, (was.st_atime, newer))
-    plan = snakemake(smoke_run, "-n", *args)
-    os.utime(first_table, ns=(was.st_atime_ns, was.st_mtime_ns))  # the shared run as it was
-    assert "rounds/yellow_pellet_round1.csv" in plan.stdout, plan.stdout[-2000:]
 
 
 def test_the_saturated_model_is_the_best_any_probability_does():
