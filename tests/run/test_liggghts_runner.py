@@ -336,9 +336,10 @@ def test_dump_frames_read_every_frame_and_refuse_a_broken_row(tmp_path):
         "vz": [-6.26, 0.0],
         "step": [50, 50],
     }
-    path.write_text(dump_frame(50, ["1 0.5 -6.26", "2 -1e-3"]))
-    with pytest.raises(ValueError, match="not 3 numbers"):
-        dumps.read_dump_frames(path)
+    for broken in (["1 0.5 -6.26", "2 -1e-3"], ["1 0.5 -6.26 7", "2 -1e-3 0"]):
+        path.write_text(dump_frame(50, broken))
+        with pytest.raises(ValueError, match="not 3 numbers"):
+            dumps.read_dump_frames(path)
 
 
 def test_a_non_finite_value_in_a_dump_is_named_by_column_and_step(tmp_path):

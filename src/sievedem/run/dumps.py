@@ -37,29 +37,33 @@ def read_dump(path):
 
 def read_dump_frames(path):
     """Every frame of a `dump custom` file as one DataFrame, with the frame's `step` column."""
+    import io
+
     import numpy as np
     import pandas as pd
 
-    lines = Path(path).read_text().splitlines()
-    rows, steps, columns, i = [], [], [], 0
-    while i < len(lines):
-        if not lines[i].startswith("ITEM: TIMESTEP"):
-            i += 1
-            continue
-        n = int(lines[i + 3])
-        columns = lines[i + 8].split()[2:]  # after the box bounds: "ITEM: ATOMS id ..."
-        rows += lines[i + 9 : i + 9 + n]
-        steps += [int(lines[i + 1])] * n
-        i += 9 + n
-    if not rows:
+    chunks, steps, columns = [], [], []
+    for frame in Path(path).read_bytes().split(b"ITEM: TIMESTEP\n")[1:]:
+        # step, "ITEM: NUMBER OF ATOMS", n, the box bounds (4 lines), "ITEM: ATOMS id ...", rows
+        head = frame.split(b"\n", 8)
+        columns = head[7].decode().split()[2:]
+        n = int(head[2])
+        if n:
+            chunks.append(head[8] if head[8].endswith(b"\n") else head[8] + b"\n")
+            steps.append(np.full(n, int(head[0])))
+    if not chunks:
         return pd.DataFrame(columns=[*columns, "step"])
-    # numpy's C text parser: half the time of float() on every word (an iron-ore track, 28 MB,
-    # in 0.4 s)
-    values = np.fromstring(" ".join(rows), sep=" ")
-    if values.size != len(rows) * len(columns):
+    rows = b"".join(chunks)
+    # every row "v1 v2 ... vn \n", as LIGGGHTS writes it: n spaces a row, so a short or a long
+    # row shows in the count, which pandas's C reader (a fifth of numpy's fromstring time on an
+    # iron-ore track; the same doubles) would fill or refuse without saying which
+    step = np.concatenate(steps)
+    if rows.count(b" ") != step.size * len(columns) or rows.count(b"\n") != step.size:
         raise ValueError(f"{path}: a row of the dump is not {len(columns)} numbers")
-    data = values.reshape(len(rows), len(columns))
-    return pd.DataFrame(data, columns=columns).assign(step=np.array(steps))
+    data = pd.read_csv(
+        io.BytesIO(rows), sep=" ", header=None, usecols=range(len(columns)), dtype=float
+    ).set_axis(columns, axis=1)
+    return data.assign(step=step)
 
 
 def read_bodies(path):

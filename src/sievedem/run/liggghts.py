@@ -421,7 +421,11 @@ def check_finite(case: str, rows: list[dict[str, float]], files: Iterable[Path])
 def non_finite_in(path: Path) -> str | None:
     """Where the first NaN or infinity of a LIGGGHTS output file is: in a dump its column and
     time step, elsewhere its line; None when every number is finite."""
-    text = Path(path).read_text(errors="replace")
+    data = Path(path).read_bytes()
+    lowered = data.lower()  # bytes' own scans: the regex over a 29 MB track took 1.2 s
+    if b"nan" not in lowered and b"inf" not in lowered:
+        return None
+    text = data.decode(errors="replace")
     found = NON_FINITE.search(text)
     if found is None:
         return None
