@@ -286,6 +286,7 @@ geometry:
   iron_ore:                        # Sections 2.4.1.3, 2.4.1.5, 2.4.2, Table 19
     scales: [1.0, 1.25, 1.5, 2.0]  # Section 2.4.2
     edge_sphere_mm: 0.56           # Section 2.4.1.5: the smallest sphere of the clumps
+    mass_monte_carlo_points: 1000000  # LIGGGHTS's ntry for each clump's mass and inertia (config/README)
     # Slabs: a chain of core spheres (diameter = thickness) spanning the length, and small edge
     # spheres widening it; sized to Table 19's scale-1 min and max bounding spheres.
     templates:

@@ -168,11 +168,7 @@ def test_a_tiny_pellet_drop_reaches_the_sieve_and_adds_up(repo, tmp_path, setup,
 def test_iron_ore_drops_use_every_clump_in_equal_numbers(setup):
     cfg, _, rig_params, _ = setup
     ore = cfg["geometry"]["iron_ore"]
-    clumps = [
-        {"file": iron_ore.multisphere_name(n, s), "n_spheres": 9}
-        for n in range(1, 4)
-        for s in ore["scales"]
-    ]
+    clumps = iron_ore.clump_files(ore)
     wc = {
         "particle_type": "iron_ore",
         "sieve": "oval",
@@ -193,6 +189,9 @@ def test_iron_ore_drops_use_every_clump_in_equal_numbers(setup):
         wc,
     )
     assert p["n_particles"] == 204  # 200 cannot split 12 ways: 17 of each type
+    # LIGGGHTS's Monte Carlo for each clump's mass properties takes config's points
+    points = ore["mass_monte_carlo_points"]
+    assert p["templates"].count(f" ntry {points} ") == len(clumps) == 12
     assert p["particle_rate"] == pytest.approx(204 / cfg["tube"]["release_window_s"])
     smoke = dict(cfg["presets"]["smoke"], fidelity="smoke")
     args = (cfg["particle_types"]["iron_ore"], "iron_ore", cfg["tube"], cfg["materials"])

@@ -732,6 +732,12 @@ properties:
             uniqueItems: true
             items: {$ref: "#/definitions/positive"}
           edge_sphere_mm: {$ref: "#/definitions/length_mm"}
+          mass_monte_carlo_points:
+            description: LIGGGHTS's Monte Carlo points for each clump's volume, centre and inertia (ntry)
+            type: integer
+            minimum: 1000
+            maximum: 100000000
+            default: 1000000
           templates:
             type: array
             minItems: 1

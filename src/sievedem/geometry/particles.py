@@ -22,8 +22,8 @@ def template_params(particle: dict, particle_type: str, clumps: list[dict], seed
     if particle_type == "iron_ore":
         templates = "\n".join(
             f"fix pts{i} all particletemplate/multisphere {seeds[i]} atom_type {i} density "
-            f"constant {rho} nspheres {c['n_spheres']} ntry 1000000 spheres file {c['file']} "
-            f"scale 1.0 type {i}"
+            f"constant {rho} nspheres {c['n_spheres']} ntry {c['mc_points']} spheres file "
+            f"{c['file']} scale 1.0 type {i}"
             for i, c in enumerate(clumps, start=1)
         )
         n_types, integrator, body = len(clumps), "fix integrate all multisphere", "id mol"
