@@ -60,6 +60,7 @@ particle_types:
     poisson_ratio: 0.283           # Section 2.4.1.5 (Li et al., 2017), Table 11
     restitution_measured: 0.56     # Table 6, Table 11
     friction_measured: 0.71        # Table 7, Table 11
+    mass_monte_carlo_points: 1000000  # LIGGGHTS's ntry for each clump's mass and inertia (config/README)
 
 # Theory: Equations 1-10, no simulation.
 theory:
@@ -286,7 +287,6 @@ geometry:
   iron_ore:                        # Sections 2.4.1.3, 2.4.1.5, 2.4.2, Table 19
     scales: [1.0, 1.25, 1.5, 2.0]  # Section 2.4.2
     edge_sphere_mm: 0.56           # Section 2.4.1.5: the smallest sphere of the clumps
-    mass_monte_carlo_points: 1000000  # LIGGGHTS's ntry for each clump's mass and inertia (config/README)
     # Slabs: a chain of core spheres (diameter = thickness) spanning the length, and small edge
     # spheres widening it; sized to Table 19's scale-1 min and max bounding spheres.
     templates:

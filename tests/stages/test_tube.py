@@ -190,7 +190,7 @@ def test_iron_ore_drops_use_every_clump_in_equal_numbers(setup):
     )
     assert p["n_particles"] == 204  # 200 cannot split 12 ways: 17 of each type
     # LIGGGHTS's Monte Carlo for each clump's mass properties takes config's points
-    points = ore["mass_monte_carlo_points"]
+    points = cfg["particle_types"]["iron_ore"]["mass_monte_carlo_points"]
     assert p["templates"].count(f" ntry {points} ") == len(clumps) == 12
     assert p["particle_rate"] == pytest.approx(204 / cfg["tube"]["release_window_s"])
     smoke = dict(cfg["presets"]["smoke"], fidelity="smoke")

@@ -145,6 +145,12 @@ definitions:
       poisson_ratio: {$ref: "#/definitions/poisson_ratio"}
       restitution_measured: {$ref: "#/definitions/restitution"}
       friction_measured: {$ref: "#/definitions/friction"}
+      mass_monte_carlo_points:
+        description: clumps (iron ore) only; LIGGGHTS's Monte Carlo points for each clump's volume, centre and inertia (ntry)
+        type: integer
+        minimum: 1000
+        maximum: 100000000
+        default: 1000000
 
 properties:
   from_archive:
@@ -732,12 +738,6 @@ properties:
             uniqueItems: true
             items: {$ref: "#/definitions/positive"}
           edge_sphere_mm: {$ref: "#/definitions/length_mm"}
-          mass_monte_carlo_points:
-            description: LIGGGHTS's Monte Carlo points for each clump's volume, centre and inertia (ntry)
-            type: integer
-            minimum: 1000
-            maximum: 100000000
-            default: 1000000
           templates:
             type: array
             minItems: 1

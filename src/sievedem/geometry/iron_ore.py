@@ -22,17 +22,13 @@ from sievedem.core.io import atomic_path
 
 
 def clump_files(iron_ore_config: dict) -> list[dict]:
-    """The 12 multisphere files (name, sphere count, LIGGGHTS's Monte Carlo points for its mass
-    properties) in template x scale order, as the tube and space stages load them."""
+    """The 12 multisphere files (name, sphere count) in template x scale order, as the tube and
+    space stages load them."""
     out = []
     for number, template in enumerate(iron_ore_config["templates"], start=1):
         n = len(template_spheres(template, iron_ore_config["edge_sphere_mm"]))
         out += [
-            {
-                "file": multisphere_name(number, scale),
-                "n_spheres": n,
-                "mc_points": iron_ore_config["mass_monte_carlo_points"],
-            }
+            {"file": multisphere_name(number, scale), "n_spheres": n}
             for scale in iron_ore_config["scales"]
         ]
     return out

@@ -20,9 +20,10 @@ def template_params(particle: dict, particle_type: str, clumps: list[dict], seed
     """
     rho = particle["density_kg_m3"]
     if particle_type == "iron_ore":
+        points = particle["mass_monte_carlo_points"]  # LIGGGHTS's Monte Carlo of its mass
         templates = "\n".join(
             f"fix pts{i} all particletemplate/multisphere {seeds[i]} atom_type {i} density "
-            f"constant {rho} nspheres {c['n_spheres']} ntry {c['mc_points']} spheres file "
+            f"constant {rho} nspheres {c['n_spheres']} ntry {points} spheres file "
             f"{c['file']} scale 1.0 type {i}"
             for i, c in enumerate(clumps, start=1)
         )
