@@ -5,19 +5,23 @@ clump files it names, from any run; thesis fidelity is what the issue measured) 
 or setting changed at a time (removed where that is meaningful, or replaced by a cheaper
 equivalent; a variant marked `cost only` is not a valid run, it measures what a part costs),
 and prints LIGGGHTS's own loop time and its breakdown (Pair: particle-particle contact; Neigh:
-neighbour lists; Other: the fixes, mesh walls included), summed over the case's runs, beside
-the case as run. One core, one run after another; on a busy machine repeat (`--repeat`) and
-read only large differences.
+neighbour lists; Other: the fixes, mesh walls included), summed over the case's runs, and the
+process's CPU (the set-up before the loop included: a clump's Monte Carlo), beside the case as
+run. One core, one run after another; on a busy machine repeat (`--repeat`) and read only large
+differences. `--profile` (needs `perf`, Debian's linux-perf) samples the case as run and sums
+LIGGGHTS's functions into the parts of a case (`PARTS`): where "Other" goes, as shares of the
+samples, which a drifting machine leaves alone.
 
     .venv/bin/python bench/fix_costs.py results/sims/preliminary/square_flat_n1800_a90_r0_h*/ \
         results/sims/tube/iron_ore_rectangular_batch_e0.2_mu0.7_r0_h*/ \
-        results/sims/space/iron_ore_square_e0.2_mu0.7_r0_h*/ [--repeat 2] [--only skin]
+        results/sims/space/iron_ore_square_e0.2_mu0.7_r0_h*/ [--repeat 2] [--only skin] [--profile]
 """
 
 from __future__ import annotations
 
 import argparse
 import re
+import resource
 import shutil
 import subprocess
 import tempfile
@@ -89,6 +93,22 @@ def _without_wall_mesh(mesh: str) -> Callable[[str], str | None]:
     return edit
 
 
+def _without_zero_gravity(script: str) -> str | None:
+    """No `fix gravity` of magnitude 0 (it adds m x 0 to every force each step)."""
+    found = re.compile(r"^fix gravity all gravity 0(?:\.0*)? vector .*\n", re.M)
+    return found.sub("", script) if found.search(script) else None
+
+
+def _with_neigh_modify(words: str) -> Callable[[str], str | None]:
+    """`words` added to the `neigh_modify` line."""
+    found = re.compile(r"^(neigh_modify\s+.*?)\s*$", re.M)
+
+    def edit(script: str) -> str | None:
+        return found.sub(rf"\1 {words}", script, count=1) if found.search(script) else None
+
+    return edit
+
+
 def _constant_inertia(script: str) -> str | None:
     """The box frame's inertial force at a constant 1 m/s^2 instead of the per-step variable
     (cost only: the stroke is gone)."""
@@ -104,6 +124,9 @@ VARIANTS = [
     ),  # the count is the result; here only its cost
     Variant("no contact dump", _drop(("dump            contact", "dump_modify     contact"))),
     Variant("no time-step check", _drop(("fix dt_check",), ("f_dt_check[1]",))),
+    Variant("no zero-g gravity fix", _without_zero_gravity),
+    Variant("clump Monte Carlo x0.2", _scaled(r"( ntry )(\d+)", 0.2)),
+    Variant("neighbour pages /10", _with_neigh_modify("page 10000 one 1000")),
     Variant("neighbour skin x0.5", _scale_setting("neighbor", 0.5)),
     Variant("neighbour skin x2", _scale_setting("neighbor", 2.0)),
     Variant("thermo every x10", _scale_setting("thermo", 10)),
@@ -112,6 +135,48 @@ VARIANTS = [
     Variant("sieve not a wall", _without_wall_mesh("sieve"), valid=False),
     Variant("box not a wall", _without_wall_mesh("box"), valid=False),
 ]
+
+
+# LIGGGHTS's functions (perf's symbols, by substring) summed into the parts of a case
+PARTS = {
+    "particle contacts": ("PairStyles::Granular", "ContactModels::"),
+    "particle neighbour lists": ("Neighbor::",),
+    "mesh neighbour lists": ("FixNeighlistMesh",),
+    "wall contacts": ("TriMesh::resolve", "FixWallGran", "Walls::Granular"),
+    "wall contact history": ("FixContactHistoryMesh", "memset"),
+    "moving mesh": ("MultiNodeMesh", "MeshMover", "FixMoveMesh"),
+    "integration": ("FixNVESphere", "FixMultisphere", "Multisphere::", "MathExtra::"),
+    "gravity and inertia": ("FixGravity", "Variable::"),
+    "clump set-up Monte Carlo": ("FixTemplateMultisphere", "FixTemplateMultiplespheres", "RanPark"),
+    "insertion": ("FixInsert",),
+    "dumps and thermo": ("Dump", "printf", "Thermo", "Output"),
+}
+
+
+def profile(case: Path, script: str, work: Path) -> dict[str, float]:
+    """% of perf's samples of the case's LIGGGHTS run in each of `PARTS` (the rest: "other")."""
+    shutil.copytree(case, work, ignore=shutil.ignore_patterns("*.dump", "*.txt", "log.*"))
+    (work / "in.liggghts").write_text(script)
+    record = ["perf", "record", "-q", "-o", "perf.data", "--"]
+    subprocess.run(
+        [*record, "liggghts", "-in", "in.liggghts", "-log", "log.liggghts"],
+        cwd=work,
+        env=_serial_env(),
+        capture_output=True,
+        check=True,
+    )
+    report = subprocess.run(
+        ["perf", "report", "-i", "perf.data", "--no-children", "--sort", "symbol", "--stdio"],
+        cwd=work,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    shares = dict.fromkeys([*PARTS, "other"], 0.0)
+    for share, symbol in re.findall(r"^\s+([0-9.]+)%\s+\[\.\]\s+(.+?)\s*$", report, re.M):
+        part = next((p for p, keys in PARTS.items() if any(k in symbol for k in keys)), "other")
+        shares[part] += float(share)
+    return shares
 
 
 def breakdown(log: str) -> dict[str, float]:
@@ -131,6 +196,7 @@ def run_variant(case: Path, script: str, work: Path) -> dict[str, float]:
     """The case folder copied to `work` with `script`, run by LIGGGHTS on one core."""
     shutil.copytree(case, work, ignore=shutil.ignore_patterns("*.dump", "*.txt", "log.*"))
     (work / "in.liggghts").write_text(script)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     proc = subprocess.run(
         ["liggghts", "-in", "in.liggghts", "-log", "log.liggghts"],
         cwd=work,
@@ -138,10 +204,12 @@ def run_variant(case: Path, script: str, work: Path) -> dict[str, float]:
         capture_output=True,
         text=True,
     )
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode:
         tail = "\n".join((proc.stdout + proc.stderr).splitlines()[-5:])
         raise RuntimeError(f"{case.name} in {work}: LIGGGHTS failed:\n{tail}")
-    return breakdown((work / "log.liggghts").read_text())
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    return breakdown((work / "log.liggghts").read_text()) | {"cpu_s": cpu}
 
 
 def main() -> None:
@@ -149,8 +217,17 @@ def main() -> None:
     parser.add_argument("cases", nargs="+", type=Path, help="finished case folders")
     parser.add_argument("--repeat", type=int, default=1, help="runs per variant (the fastest)")
     parser.add_argument("--only", help="variants whose name contains this")
+    parser.add_argument("--profile", action="store_true", help="perf's parts of each case as run")
     args = parser.parse_args()
-    header = f"{'case':44} {'variant':34} {'loop s':>7} {'vs run':>7} " + " ".join(
+    if args.profile:
+        with tempfile.TemporaryDirectory(prefix="sievedem-fix-profile-") as tmp:
+            for k, case in enumerate(args.cases):
+                shares = profile(case, (case / "in.liggghts").read_text(), Path(tmp) / str(k))
+                print(f"{case.parent.name}/{case.name[:36]} (% of perf's samples):")
+                for part, share in sorted(shares.items(), key=lambda kv: -kv[1]):
+                    print(f"  {part:28} {share:5.1f}")
+        return
+    header = f"{'case':44} {'variant':34} {'loop s':>7} {'vs run':>7} {'CPU s':>6} " + " ".join(
         f"{s:>6}" for s in SECTIONS
     )
     print(header + f" {'nbuilds':>8}  (sections: % of loop)")
@@ -175,7 +252,8 @@ def main() -> None:
                 label = variant.name + ("" if variant.valid else " (cost only)")
                 print(
                     f"{case.parent.name + '/' + case.name[:36]:44} {label[:34]:34} "
-                    f"{best['loop_s']:7.2f} {best['loop_s'] / base:7.2f} {shares} "
+                    f"{best['loop_s']:7.2f} {best['loop_s'] / base:7.2f} {best['cpu_s']:6.2f} "
+                    f"{shares} "
                     f"{best['neighbor_builds']:8.0f}",
                     flush=True,
                 )

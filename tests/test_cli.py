@@ -51,7 +51,7 @@ def test_plan_names_a_family_the_cost_model_has_not_measured(repo, tmp_path, mon
     study = study_file(tmp_path, "lab_frame", "  preliminary: {frame: lab}\n")
     text = cli.plan_study(str(study))
     assert "nan" not in text.lower() and "unknown" in text
-    assert "not priced: 84 case(s) of family preliminary:flat:lab" in text
+    assert "not priced: 21 case(s) of family preliminary:square_flat:lab" in text
 
 
 def test_plan_refuses_a_study_that_changes_no_compared_case(repo, tmp_path, monkeypatch, capsys):

@@ -71,7 +71,13 @@ def test_measured_cpu_is_the_case_tables_not_the_benchmarks_sample(tmp_path):
     for name, job_cpu in (("new", 39.5), ("old", None)):
         case = results / "sims/preliminary" / name
         case.mkdir(parents=True)
-        row = {"sieve_config": "flat", "n_inserted": 200, "steps": 100000, "wall_time_s": 38.0}
+        row = {
+            "shape": "square",
+            "sieve_config": "flat",
+            "n_inserted": 200,
+            "steps": 100000,
+            "wall_time_s": 38.0,
+        }
         if job_cpu is not None:
             row["job_cpu_time_s"] = job_cpu
         pd.DataFrame([row]).to_csv(case / "case.csv", index=False)

@@ -2,7 +2,7 @@
 priced with it, and what a finished run measured (bench/study_cost.py, results/tables/
 study_cost.csv).
 
-The model, per case family (stage, particle kind, release, sieve configuration, frame):
+The model, per case family (stage, particle kind, release, sieve, frame):
 cpu_s = start_s + steps * (step_s + body_step_s * bodies), fitted by least squares to the
 measured cases of a run: each case table's `job_cpu_time_s` (the job's Python and LIGGGHTS
 together, counted by the OS). Runs older than that column give the benchmark's wall time `s`
@@ -34,9 +34,12 @@ COLUMNS = [
 
 
 def family(stage: str, case: dict) -> str:
-    """Cases that cost alike: same stage, particle kind, release, sieve configuration, frame."""
+    """Cases that cost alike: same stage, particle kind, release, sieve (the preliminary's
+    shape and configuration: its mesh, the contacts with which are most of a case's time),
+    frame."""
     if stage == "preliminary":
-        return f"preliminary:{case['sieve_config']}:{case.get('frame', 'box')}"
+        sieve = f"{case['shape']}_{case['sieve_config']}"
+        return f"preliminary:{sieve}:{case.get('frame', 'box')}"
     if stage in ("tube", "calibration"):
         kind = "iron_ore" if case["particle_type"] == "iron_ore" else "pellet"
         return f"tube:{kind}:{case['release']}"
