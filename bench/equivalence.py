@@ -104,10 +104,18 @@ def compare_runs(reference: Path, new: Path) -> pd.DataFrame:
 
 
 def stage_shift(table: pd.DataFrame) -> pd.DataFrame:
-    """Per stage and quantity: the cells' mean difference, its 95% t interval over the cells
-    and the TOST p within +-STAGE_MARGIN_PP, with the verdicts' counts."""
+    """Per stage and quantity, over all its cells and over those whose counts changed (a cell
+    the change left identical dilutes a shift): the cells' mean difference, its 95% t interval
+    over the cells and the TOST p within +-STAGE_MARGIN_PP, with the verdicts' counts."""
     rows = []
-    for (stage, name), group in table.groupby(["stage", "quantity"], sort=False):
+    groups = [
+        (key, cells, group[~group.identical] if changed else group)
+        for key, group in table.groupby(["stage", "quantity"], sort=False)
+        for changed, cells in ((False, "all"), (True, "changed"))
+    ]
+    for (stage, name), cells, group in groups:
+        if len(group) < 2:
+            continue
         d = group.difference_pp.to_numpy()
         mean, se = float(d.mean()), float(d.std(ddof=1) / math.sqrt(len(d)))
         t = stats.t(len(d) - 1)
@@ -122,6 +130,7 @@ def stage_shift(table: pd.DataFrame) -> pd.DataFrame:
             {
                 "stage": stage,
                 "quantity": name,
+                "of_cells": cells,
                 "cells": len(d),
                 "identical": int(group.identical.sum()),
                 "mean_difference_pp": mean,
