@@ -33,7 +33,7 @@ import pandas as pd
 import xarray as xr
 from scipy import stats
 
-from sievedem.studies.compare import ALPHA, cell_test, q_values
+from sievedem.studies.compare import ALPHA, cell_test, q_values, tested
 
 MARGIN_PP = 5.0
 STAGE_MARGIN_PP = 1.0
@@ -71,9 +71,7 @@ def compare_runs(reference: Path, new: Path) -> pd.DataFrame:
         ref = xr.open_dataset(reference / "cubes" / f"{stage}.nc")
         now = xr.open_dataset(new / "cubes" / f"{stage}.nc")
         for cell, (k1, n1), (k0, n0) in cells(ref, now, name):
-            diff, low, high, p, tost, mdd = cell_test(
-                (k1, n1), (k0, n0), phi, math.inf, MARGIN_PP, paired=False
-            )
+            result = cell_test((k1, n1), (k0, n0), phi, math.inf, MARGIN_PP, paired=False)
             rows.append(
                 {
                     "stage": stage,
@@ -84,12 +82,7 @@ def compare_runs(reference: Path, new: Path) -> pd.DataFrame:
                     "new_k": int(k1[0]),
                     "new_n": int(n1[0]),
                     "identical": bool(k1[0] == k0[0] and n1[0] == n0[0]),
-                    "difference_pp": diff,
-                    "ci_low_pp": low,
-                    "ci_high_pp": high,
-                    "p_value": p,
-                    "equivalence_p": tost,
-                    "min_detectable_pp": mdd,
+                    **tested(result),
                 }
             )
     table = pd.DataFrame(rows)

@@ -100,6 +100,21 @@ def cell_test(study: tuple, baseline: tuple, phi: float, df: float, margin_pp: f
     return diff, diff - half, diff + half, p, tost, detectable
 
 
+TESTED = (
+    "difference_pp",
+    "ci_low_pp",
+    "ci_high_pp",
+    "p_value",
+    "equivalence_p",
+    "min_detectable_pp",
+)
+
+
+def tested(result: tuple) -> dict:
+    """`cell_test`'s values by their column names."""
+    return dict(zip(TESTED, result, strict=True))
+
+
 def q_values(p: pd.Series) -> pd.Series:
     """Benjamini-Hochberg q-values of the finite p-values (NaN elsewhere), statsmodels."""
     from statsmodels.stats.multitest import multipletests

@@ -68,9 +68,7 @@ def contrasts(ds, margin_pp: float) -> pd.DataFrame:
                 phi, df = compare.dispersion([other[0], base[0]], [other[1], base[1]])
                 if not (df >= 1 and math.isfinite(phi)):  # unpaired and unmeasured: counting
                     phi, df = 1.0, math.inf
-                diff, low, high, p, tost, mdd = compare.cell_test(
-                    other, base, phi, df, margin_pp, paired
-                )
+                result = compare.cell_test(other, base, phi, df, margin_pp, paired)
                 rows.append(
                     {
                         "quantity": quantity,
@@ -82,12 +80,7 @@ def contrasts(ds, margin_pp: float) -> pd.DataFrame:
                         "replicates": len(base[0]),
                         "from_pct": 100 * base[0].sum() / base[1].sum(),
                         "to_pct": 100 * other[0].sum() / other[1].sum(),
-                        "difference_pp": diff,
-                        "ci_low_pp": low,
-                        "ci_high_pp": high,
-                        "p_value": p,
-                        "equivalence_p": tost,
-                        "min_detectable_pp": mdd,
+                        **compare.tested(result),
                         "verdict": "",
                     }
                 )
