@@ -51,18 +51,6 @@ def study_cases(results: Path, measured: pd.DataFrame) -> dict[str, pd.DataFrame
     return out
 
 
-def with_inputs(measured: pd.DataFrame, results: Path) -> pd.DataFrame:
-    """`measured` with each case's input hash from its table."""
-    from sievedem.stages import registry
-
-    hashes = []
-    for row in measured.itertuples():
-        stage = "tube" if row.stage == "calibration" else row.stage
-        table = results / "sims" / stage / row.case / registry.stage(stage).table
-        hashes.append(pd.read_csv(table, usecols=["input_sha256"]).input_sha256.iloc[0])
-    return measured.assign(input_sha256=hashes)
-
-
 def check(by_study: dict[str, pd.DataFrame], model: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for name, cases in by_study.items():
@@ -90,12 +78,12 @@ def main() -> None:
     parser.add_argument("--write-model", help="save the refitted model here")
     args = parser.parse_args()
     table10 = thesis.table10_parameters(REPO / "resources/thesis/table10_best_parameters.csv")
-    measured = with_inputs(cost.measured_cases(args.results, table10), args.results)
+    measured = cost.measured_cases(args.results, table10)
     by_study = study_cases(args.results, measured)
     if args.fit:
         fitted = []
         for run in args.fit:
-            cases = with_inputs(cost.measured_cases(run, table10), run)
+            cases = cost.measured_cases(run, table10)
             if args.baseline_only:
                 added = study_cases(run, cases).values()
                 cases = cases[

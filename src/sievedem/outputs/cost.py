@@ -53,8 +53,8 @@ def family(stage: str, case: dict) -> str:
 
 def measured_cases(results: str | Path, table10: dict[str, tuple[str, str]]) -> pd.DataFrame:
     """Every LIGGGHTS case of a finished run: stage, family, steps, bodies, CPU time (the
-    case's `job_cpu_time_s`, see the module's note), wall time (Snakemake's benchmark) and when
-    it started and ended (the benchmark's mtime is its end).
+    case's `job_cpu_time_s`, see the module's note), wall time (Snakemake's benchmark), its
+    input hash and when it started and ended (the benchmark's mtime is its end).
     Tube batch cases away from Table 10's pairs (`table10`) are the calibration's."""
     from sievedem.stages import registry
 
@@ -90,6 +90,7 @@ def measured_cases(results: str | Path, table10: dict[str, tuple[str, str]]) -> 
                     "wall_s": float(timing["s"]),
                     "liggghts_s": float(case.get("wall_time_s", math.nan)),
                     "liggghts_cpu_s": float(case.get("cpu_time_s", math.nan)),
+                    "input_sha256": case.get("input_sha256", ""),
                     "start": end - float(timing["s"]),
                     "end": end,
                 }
