@@ -60,7 +60,7 @@ particle_types:
     poisson_ratio: 0.283           # Section 2.4.1.5 (Li et al., 2017), Table 11
     restitution_measured: 0.56     # Table 6, Table 11
     friction_measured: 0.71        # Table 7, Table 11
-    mass_monte_carlo_points: 1000000  # LIGGGHTS's ntry for each clump's mass and inertia (config/README)
+    mass_monte_carlo_points: 200000   # our choice: LIGGGHTS's ntry per clump, +-0.2% on its mass (config/README)
 
 # Theory: Equations 1-10, no simulation.
 theory:
@@ -177,7 +177,7 @@ space:
   timestep_s: 1.95e-5                                    # Table 11 (as the tube case)
   insertion_window_s: 0.4                                # Section 2.5.2: inserted while the plate approaches
   fill_time_s: 0.77                                      # Section 2.5.2: they meet in the middle (config/README)
-  neighbor_skin_mm: 6.0                                  # as the tube case (measured: 1.8x less CPU than 2 mm)
+  neighbor_skin_mm: 3.0                                  # measured: the fastest of 2, 3, 6 mm (config/README)
   allow_invalid_cases: true                              # a body knocked back into the duct is counted apart
 
 # The chance of each iron-ore clump through one space-case aperture by Monte Carlo on its

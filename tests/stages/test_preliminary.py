@@ -137,7 +137,11 @@ def test_the_box_frame_has_static_meshes_and_the_stroke_as_inertial_force(repo, 
         r"fix inertia all gravity v_inertia_m_s2 vector (\S+) (\S+) (\S+)", script
     )
     assert [float(v) for v in direction.groups()] == pytest.approx([0.5**0.5, 0.0, 0.5**0.5])
-    assert "fix gravity all gravity" in script
+    # zero g (Table 4): no gravity fix, whose zero force would cost 3% of the loop
+    assert "fix gravity all" not in script and "# zero gravity: no fix gravity" in script
+    with_g = {**p, "gravity": liggghts.gravity_fix(9.81)}
+    rendered = liggghts.render(template, stage.template_params(with_g))
+    assert "fix gravity all gravity 9.81 vector 0.0 0.0 -1.0\n" in rendered
     # the box starts at full speed A w: in its frame the particles start with minus that
     lab = feed_velocity(params(config, angle="45", frame="lab")["feed"])
     speed = 0.0283 / math.sqrt(2) * w

@@ -46,6 +46,15 @@ def _format(value) -> str:
     return str(value)
 
 
+def gravity_fix(gravity_m_s2: float) -> str:
+    """The `fix gravity` line (along -z), or in zero g a comment instead: the fix would add
+    m x 0 to every force each step, the same forces for about 3% of a preliminary case's loop
+    (measured, docs/performance.md)."""
+    if gravity_m_s2 == 0:
+        return "# zero gravity: no fix gravity (it would add 0 to every force, every step)"
+    return f"fix gravity all gravity {_format(float(gravity_m_s2))} vector 0.0 0.0 -1.0"
+
+
 def render(template: str, params: Mapping[str, object], case: str = "?") -> str:
     """Fill `{{name}}` placeholders; a missing or an unused parameter is an error."""
     names = set(PLACEHOLDER.findall(template))

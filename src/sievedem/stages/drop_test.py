@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sievedem.core import theory
+from sievedem.run.liggghts import gravity_fix
 from sievedem.run.stage import Check, Coord, CubeSpec, Stage, Var
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
@@ -33,7 +34,7 @@ def case_params(particle: dict, drop: dict, materials: dict) -> dict:
     return {
         "youngs_modulus_pa": float(materials["youngs_modulus_pa"]),
         "plate_poisson_ratio": float(drop["plate_poisson_ratio"]),
-        "gravity_m_s2": float(materials["gravity_m_s2"]),
+        "gravity": gravity_fix(materials["gravity_m_s2"]),
         **{  # the pellet's measured values (Tables 6-9)
             ours: float(particle[key])
             for ours, key in (

@@ -16,6 +16,7 @@ import numpy as np
 from sievedem.core.naming import wildcard
 from sievedem.core.seeds import SIEVE_BOX_SEED_BASE, prime_seeds, replicate_seeds
 from sievedem.run import dumps
+from sievedem.run.liggghts import gravity_fix
 from sievedem.run.stage import Coord, CubeSpec, Stage, Var, counts, share_check, sum_check
 
 if TYPE_CHECKING:  # pandas is imported where used: the Snakefile imports this module
@@ -100,7 +101,8 @@ def case_params(prelim: dict, materials: dict, box: dict, preset: dict, wildcard
         "youngs_modulus_pa": float(
             prelim.get("youngs_modulus_pa") or materials["youngs_modulus_pa"]
         ),
-        **{key: float(prelim[key]) for key in ("poisson_ratio", "timestep_s", "gravity_m_s2")},
+        **{key: float(prelim[key]) for key in ("poisson_ratio", "timestep_s")},
+        "gravity": gravity_fix(prelim["gravity_m_s2"]),
         **contact_pairs(prelim),
         **feed_params(prelim, diameters, half, seeds),
         "n_particles": n_inserted,

@@ -21,6 +21,7 @@ from sievedem.core.theory import sieve_theory_pct
 from sievedem.geometry import particles
 from sievedem.geometry.particles import PARTICLE_TYPES
 from sievedem.run import dumps
+from sievedem.run.liggghts import gravity_fix
 from sievedem.run.stage import Check, Coord, CubeSpec, Stage, Var, counts, share_check
 
 FINAL, IMPACT = "final.dump", "impact.dump"
@@ -105,7 +106,7 @@ def case_params(
         "insertion_spin_rad_s": [float(w) for w in space.get("insertion_spin_rad_s", [0, 0, 0])],
         "extrude_m": (chamber["inlet_depth_mm"] - FACE_BELOW_INLET_MM) * 1e-3,
         "sieve_speed_m_s": float(space["sieve_speed_m_s"]),
-        "gravity_m_s2": float(space["gravity_m_s2"]),
+        "gravity": gravity_fix(space["gravity_m_s2"]),
         "dump_columns": f"{templates['_body_columns']} x y z radius vx vy vz omegax omegay omegaz",
         "fill_steps": fill,
         "impact_steps": impact - fill,

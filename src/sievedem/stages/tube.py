@@ -20,6 +20,7 @@ from sievedem.geometry import particles
 from sievedem.geometry.particles import PARTICLE_TYPES
 from sievedem.geometry.rigs import IMPACT_OFFSET_MM
 from sievedem.run import dumps
+from sievedem.run.liggghts import gravity_fix
 from sievedem.run.stage import Check, Coord, CubeSpec, Stage, Var, share_check
 
 TRACK, FLIGHT = "track.dump", "flight.csv"
@@ -74,7 +75,7 @@ def case_params(
         "skin_m": tube["neighbor_skin_mm"] * 1e-3,
         "neigh_exclude": "exclude group all all" if wildcards["release"] == "single" else "",
         "timestep_s": float(tube["timestep_s"]),
-        "gravity_m_s2": float(materials["gravity_m_s2"]),
+        "gravity": gravity_fix(materials["gravity_m_s2"]),
         "seed_insertion": seeds[-1],
         "n_particles": n_particles,
         # the thesis-fidelity stream's rate at every preset: fewer particles arrive as densely
