@@ -1,5 +1,6 @@
 """`sievedem archive verify PATH`, `sievedem archive diff A B`,
-`sievedem rerun ARCHIVE STAGE/CASE`, `sievedem plan STUDY` and `sievedem show CASE`."""
+`sievedem rerun ARCHIVE STAGE/CASE`, `sievedem plan STUDY`, `sievedem show CASE` and
+`sievedem front-page ARCHIVE`."""
 
 from __future__ import annotations
 
@@ -50,8 +51,18 @@ def main(argv: list[str] | None = None) -> int:
     shown.add_argument(
         "--archive", help="the case of this archive, rerun first with today's code into DIR"
     )
+    front = sub.add_parser(
+        "front-page", help="render the README's numbers from an archive (its marked blocks)"
+    )
+    front.add_argument("archive", help="an archive, e.g. published/sievedem-thesis-*.tar.gz")
+    front.add_argument("file", nargs="?", default="README.md", help="default: README.md")
+    front.add_argument(
+        "--check", action="store_true", help="only say which blocks differ (exit 1 if any)"
+    )
     args = parser.parse_args(argv)
     try:
+        if args.command == "front-page":
+            return _front_page(args)
         if args.command == "show":
             return _show(args)
         if args.command == "plan":
@@ -176,6 +187,22 @@ def workflow_root(study: Path, cwd: Path) -> Path:
         f"sievedem plan {study}: no workflow (config/config.yaml and Snakefile) in "
         f"{cwd.resolve()} or around the study file: run it in the workflow's folder"
     )
+
+
+def _front_page(args) -> int:
+    from sievedem.outputs import front_page
+
+    path = Path(args.file)
+    text = path.read_text()
+    tables = front_page.tables_of(args.archive)
+    stale = front_page.stale_blocks(text, tables)
+    if args.check:
+        for name in stale:
+            print(f"{path}: block {name} is not what {args.archive} renders", file=sys.stderr)
+        return 1 if stale else 0
+    path.write_text(front_page.render(text, tables))
+    print(f"{path}: rendered from {args.archive}; changed: {', '.join(stale) or 'nothing'}")
+    return 0
 
 
 def _run(args) -> int:

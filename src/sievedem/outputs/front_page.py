@@ -1,0 +1,293 @@
+"""The README's numbers, rendered from a result archive: every number on the front page is read
+from the archive's own tables, none typed (`sievedem front-page ARCHIVE --write README.md`).
+
+The README marks each rendered block with `<!-- archive:NAME -->` ... `<!-- /archive:NAME -->`;
+a test renders them from the published archive and fails when the README holds anything else.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from sievedem.outputs.summary import THESIS_CLAIM_PP
+
+Z95 = 1.959964
+STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
+
+
+class Tables:
+    """An archive's CSV tables by their path inside it (results/tables/x.csv ...)."""
+
+    def __init__(self, members: Mapping[str, bytes], archive_name: str, archive_bytes: int):
+        self.members = members
+        self.name = archive_name
+        self.size_mb = archive_bytes / 1e6
+
+    def __call__(self, path: str) -> pd.DataFrame:
+        if path not in self.members:
+            raise ValueError(f"{self.name}: no {path} in the archive")
+        return pd.read_csv(io.BytesIO(self.members[path]))
+
+    def has(self, path: str) -> bool:
+        return path in self.members
+
+
+def _fmt(x: float, digits: int = 1) -> str:
+    return f"{x:.{digits}f}"
+
+
+def _coverage(rows: pd.DataFrame) -> str:
+    """'k of n (x r)': the thesis's value inside both runs' noise, and the mean squared
+    difference over that noise (as summary.md's table)."""
+    c = rows[rows.coverage_low.notna()]
+    if c.empty:
+        return "no counts"
+    inside = c.thesis_value.between(c.coverage_low, c.coverage_high)
+    sd = (c.coverage_high - c.coverage_low) / (2 * Z95)
+    ratio = float(((c.ours - c.thesis_value) / sd).pow(2).mean())
+    return f"{int(inside.sum())} of {len(c)} (x {ratio:.2g})"
+
+
+def _rows(
+    summary: pd.DataFrame, table: str, parameter_set: str = "", kind: str = ""
+) -> pd.DataFrame:
+    rows = summary[(summary.table == table) & (summary.parameter_set.fillna("") == parameter_set)]
+    if kind:
+        rows = rows[rows.kind == kind]
+    if rows.empty:
+        raise ValueError(f"reproduction_summary.csv has no rows of {table} {parameter_set} {kind}")
+    return rows
+
+
+def _plain(
+    summary: pd.DataFrame, table: str, label: str, unit: str = " pp", kind: str = ""
+) -> list[str]:
+    """A row of mean and largest absolute difference (and coverage, where counted)."""
+    g = _rows(summary, table, kind=kind)
+    d = g.difference.abs()
+    return [
+        label,
+        g.kind.iloc[0],
+        str(len(g)),
+        f"{d.mean():.2g}{unit}",
+        _coverage(g),
+        f"{d.max():.2g}{unit}",
+    ]
+
+
+def _table22(summary: pd.DataFrame, parameter_set: str, label: str) -> list[str]:
+    g = _rows(summary, "Table 22", parameter_set)  # both sides: |DEM - experiment|
+    within = int((g.ours <= THESIS_CLAIM_PP).sum())
+    largest = f"our DEM {_fmt(g.ours.max())} pp from the experiment"
+    if parameter_set == "thesis":
+        largest += f" ({g.difference.abs().max():.0f} pp from the thesis's own deviation)"
+    return [
+        label,
+        g.kind.iloc[0],
+        str(len(g)),
+        f"{within} of {len(g)} cells within {THESIS_CLAIM_PP:g} pp",
+        "no counts",
+        largest,
+    ]
+
+
+def _table18(summary: pd.DataFrame) -> list[str]:
+    g = _rows(summary, "Table 18", "thesis")
+    inside = int(g.thesis_value.between(g.ci_low, g.ci_high).sum())
+    label = "Table 18, thesis DEM inside our 95% interval, Table 10's pairs"
+    return [label, g.kind.iloc[0], str(len(g)), f"{inside} of {len(g)}", "no counts", ""]
+
+
+def _heldout(heldout: pd.DataFrame) -> list[str]:
+    d = heldout.difference_pp.abs()
+    agree = int((heldout.p_value > 0.05).sum())
+    return [
+        "Tube at the selected pairs on fresh seeds, both releases (held out)",
+        "simulated",
+        str(len(heldout)),
+        f"{_fmt(d.mean())} pp (noise floor {_fmt(heldout.noise_floor_pp.mean())} pp; "
+        f"{agree} of {len(heldout)} p > 0.05)",
+        "no counts",
+        f"{d.max():.0f} pp",
+    ]
+
+
+def table10_levels(posterior: pd.DataFrame, best: pd.DataFrame) -> pd.Series:
+    """Per particle type, the posterior mass on grid pairs denser than Table 10's pair (its
+    highest-density level: above 0.95, the pair is outside the 95% region)."""
+    levels = {}
+    for particle_type, g in posterior.groupby("particle_type"):
+        b = best[best.particle_type == particle_type].iloc[0]
+        at = g[
+            np.isclose(g.restitution, b.thesis_restitution)
+            & np.isclose(g.friction, b.thesis_friction)
+        ]
+        if at.empty:
+            raise ValueError(
+                f"calibration_posterior.csv: no grid pair at {particle_type}'s Table 10 pair"
+            )
+        w = g.posterior_weight / g.posterior_weight.sum()
+        levels[particle_type] = float(
+            w[w > at.posterior_weight.iloc[0] / g.posterior_weight.sum()].sum()
+        )
+    return pd.Series(levels)
+
+
+def _table10(posterior: pd.DataFrame, best: pd.DataFrame) -> list[str]:
+    levels = table10_levels(posterior, best)
+    inside = int((levels <= 0.95).sum())
+    return [
+        "Table 10's pair inside the calibration's posterior 95% region",
+        "simulated",
+        str(len(levels)),
+        f"{inside} of {len(levels)}",
+        "no counts",
+        "",
+    ]
+
+
+def _eq(summary: pd.DataFrame) -> list[str]:
+    p = _rows(summary, "Section 2.3.5 (Eq. 2-5)").difference.abs()
+    t = _rows(summary, "Eq. 10").difference.abs()
+    return [
+        "Eq. 2-5 probabilities, Eq. 10 Rayleigh times",
+        "computed",
+        str(len(p) + len(t)),
+        f"{p.mean():.2g} pp, {t.mean():.2g} s",
+        "no counts",
+        f"{p.max():.2g} pp, {t.max():.2g} s",
+    ]
+
+
+def results_table(t: Tables) -> str:
+    """The README's results table: each reproduced thesis table, its kind, how close."""
+    summary = t("results/tables/reproduction_summary.csv")
+    rows = [
+        _plain(summary, "Appendix E (passed)", "Appendix E, passed % (168 cases)"),
+        _plain(
+            summary, "Appendix E (retained)", "Appendix E, retained % (the thesis's manual count)"
+        ),
+        _table22(summary, "thesis", "Table 22, DEM vs experiment, at Table 10's pairs"),
+        _heldout(t("results/tables/calibration_heldout.csv")),
+        _table18(summary),
+        _table10(
+            t("results/tables/calibration_posterior.csv"), t("results/tables/calibration_best.csv")
+        ),
+        _plain(
+            summary,
+            "Table 21",
+            "Table 21, zero-g screened % (the meeting point was chosen with it in view)",
+            kind="fitted",
+        ),
+        _eq(summary),
+        _table22(
+            summary,
+            "calibrated",
+            "Table 22 at the pairs our calibration selected (its fit, not evidence)",
+        ),
+        _plain(summary, "Tables 2, 3, 5, 12", "Tables 2, 3, 5, 12, open areas"),
+        _plain(summary, "Table 19", "Table 19, bounding spheres", " mm"),
+        _plain(summary, "Tables 14-17", "Tables 14-17, batch means"),
+    ]
+    head = [
+        "thesis table",
+        "kind",
+        "values",
+        "mean abs. difference",
+        "coverage (squared diff. over noise)",
+        "largest",
+    ]
+    return _markdown(head, rows)
+
+
+def _markdown(head: list[str], rows: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows])
+
+
+def published_run(t: Tables) -> str:
+    """The archive's name and size, and what the thesis study cost (its study_cost.csv)."""
+    cost = t("results/tables/study_cost.csv").set_index("stage").loc["total"]
+    studies = sorted({m.split("/")[2] for m in t.members if m.startswith("results/studies/")})
+    return (
+        f"The published run: `published/{t.name}` ({t.size_mb:.1f} MB): the whole study at "
+        f"thesis fidelity and all {len(studies)} studies, run by `snakemake -j2` from a clean "
+        f"`results/` on this project's 2-core machine. The thesis study cost {int(cost.jobs)} "
+        f"LIGGGHTS cases, {cost.measured_cpu_h:.2f} CPU-h, {cost.measured_wall_min:.1f} min at "
+        f"`-j2`, {cost.measured_outside_liggghts_pct:.1f}% of the cores' time outside LIGGGHTS "
+        f"(predicted {cost.predicted_cpu_h:.2f} CPU-h, {cost.predicted_wall_min:.1f} min)."
+    )
+
+
+def where_we_differ(t: Tables) -> str:
+    """The open residual in numbers: the grid at 1800 particles and steep strokes, Table 18's
+    cells outside our interval, and the iron ore's screened count in the space case."""
+    g = t("results/tables/preliminary_efficiency.csv")
+    steep = (g.n_particles == 1800) & (g.stroke_angle_deg >= STEEP_DEG)
+    square90 = g[
+        (g["shape"] == "square")
+        & (g.sieve_config == "flat")
+        & (g.n_particles == 1800)
+        & (g.stroke_angle_deg == 90)
+    ].iloc[0]
+    summary = t("results/tables/reproduction_summary.csv")
+    t18 = _rows(summary, "Table 18", "thesis")
+    outside = int((~t18.thesis_value.between(t18.ci_low, t18.ci_high)).sum())
+    space = t("results/tables/table21_space.csv")
+    ore = space[space.row == "iron_ore"]  # over the four sieves
+    screened = int((ore.screened_pct * ore.screened_n / 100).round().sum())
+    thesis = int((ore.thesis_pct * ore.thesis_n / 100).round().sum())
+    return (
+        f"Where we still differ (in this archive): at 1800 particles and {STEEP_DEG}-90 deg the "
+        f"grid passes too few (those {int(steep.sum())} cells "
+        f"{-g.passed_diff_pp[steep].mean():.1f} pp low, the other {int((~steep).sum())} off by "
+        f"{g.passed_diff_pp[~steep].abs().mean():.1f}; square flat 90 deg: "
+        f"{square90.passed_pct:.0f}% against {square90.thesis_passed_pct:.0f}%); {outside} tube "
+        f"cells at Table 10's pairs fall outside our 95% interval around the thesis's DEM. "
+        f"Meeting the plate mid-chamber, iron ore screens {screened} of "
+        f"{int(ore.screened_n.sum())} over the four sieves against the thesis's {thesis} of "
+        f"{int(ore.thesis_n.sum())} (docs/why-we-differ.md)."
+    )
+
+
+BLOCKS: dict[str, Callable[[Tables], str]] = {
+    "published-run": published_run,
+    "results": results_table,
+    "differ": where_we_differ,
+}
+_BLOCK = re.compile(
+    r"(<!-- archive:(?P<name>[a-z-]+) -->\n)(?P<body>.*?)(<!-- /archive:(?P=name) -->)", re.S
+)
+
+
+def tables_of(archive_path) -> Tables:
+    from sievedem.outputs import archive
+
+    path = Path(archive_path)
+    return Tables(archive.sievedem_members(path), path.name, path.stat().st_size)
+
+
+def render(text: str, t: Tables) -> str:
+    """`text` with every marked block rendered from the archive; ValueError for a block
+    name this module does not render."""
+
+    def block(m: re.Match) -> str:
+        if m["name"] not in BLOCKS:
+            raise ValueError(
+                f"unknown block <!-- archive:{m['name']} --> (known: {', '.join(BLOCKS)})"
+            )
+        return m.group(1) + BLOCKS[m["name"]](t) + "\n" + m.group(4)
+
+    return _BLOCK.sub(block, text)
+
+
+def stale_blocks(text: str, t: Tables) -> list[str]:
+    """The names of the marked blocks whose text is not what the archive renders."""
+    fresh = {m["name"]: m["body"] for m in _BLOCK.finditer(render(text, t))}
+    return [m["name"] for m in _BLOCK.finditer(text) if fresh[m["name"]] != m["body"]]
