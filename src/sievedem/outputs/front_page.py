@@ -256,10 +256,65 @@ def where_we_differ(t: Tables) -> str:
     )
 
 
+def _range(values: pd.Series) -> str:
+    lo, hi = values.min(), values.max()
+    return f"{lo:g}" if lo == hi else f"{lo:g}-{hi:g}"
+
+
+def posterior_answer(t: Tables) -> str:
+    """The calibration_posterior study's answer: each type's 95% region of restitution, Table
+    10's pair against it, and its agreement with the grid's own runs."""
+    posterior = t("results/tables/calibration_posterior.csv")
+    agreement = t("results/studies/calibration_posterior/grid_agreement.csv")
+    levels = table10_levels(posterior, t("results/tables/calibration_best.csv"))
+    region = posterior[posterior.in_credible_95.astype(str) == "True"]
+    grid = _range(posterior.restitution)
+    per_type = "; ".join(
+        f"{p.replace('_', ' ')} {_range(g.restitution)}"
+        + (" (not identified)" if _range(g.restitution) == grid else "")
+        for p, g in region.groupby("particle_type", sort=False)
+    )
+    inside = int((levels <= 0.95).sum())
+    return (
+        f"- `calibration_posterior` (fitted: a posterior over restitution and friction from our "
+        f"tube runs and the experiment's batch drops with their own scatter): restitution's 95% "
+        f"region on the grid's {grid}: {per_type}; Table 10's pair inside it for {inside} of "
+        f"{len(levels)} types; it agrees with the grid's own runs on "
+        f"{100 * agreement.agreement.min():.0f}-{100 * agreement.agreement.max():.0f}% of pairs."
+    )
+
+
+def _value(v) -> str:
+    """A factor's value as best.csv holds it (a number, or a JSON list of one name)."""
+    try:
+        return f"{float(v):.3g}"
+    except ValueError:
+        return str(v).strip("[]").replace('"', "")
+
+
+def best_design_answer(t: Tables) -> str:
+    """The best_zero_g_sieve study's answer: its best design against the thesis's on fresh
+    seeds, with the compare verdict."""
+    best = t("results/studies/best_zero_g_sieve/best.csv").iloc[0]
+    trials = t("results/studies/best_zero_g_sieve/trials.csv")
+    factors = ", ".join(
+        f"{c[len('best_') :]} {_value(best[c])}" for c in best.index if c.startswith("best_")
+    )
+    return (
+        f"- `best_zero_g_sieve` ({len(trials)} trials, Optuna): a better zero-g sieve than the "
+        f"thesis's? Best found ({factors}; its trial a fit): {best.study_pct:.1f}% against "
+        f"{best.baseline_pct:.1f}% ({best.cell}) on fresh seeds, {best.difference_pp:+.1f} pp "
+        f"({best.ci_low_pp:+.1f} to {best.ci_high_pp:+.1f}), q {best.q_value:.2f}: "
+        f"{best.verdict} (detectable {best.min_detectable_pp:.1f} pp)."
+    )
+
+
 BLOCKS: dict[str, Callable[[Tables], str]] = {
     "published-run": published_run,
     "results": results_table,
     "differ": where_we_differ,
+    "posterior": posterior_answer,
+    "best-design": best_design_answer,
 }
 _BLOCK = re.compile(
     r"(<!-- archive:(?P<name>[a-z-]+) -->\n)(?P<body>.*?)(<!-- /archive:(?P=name) -->)", re.S
