@@ -190,3 +190,38 @@ rule docs:
         action="copy_files",
     script:
         "../scripts/report.py"
+
+
+def documented_studies():
+    """The studies with a page docs/studies/<name>.md (with from_archive: those it holds)."""
+    return [
+        n
+        for n in USABLE_STUDIES
+        if os.path.exists(os.path.join(PROJECT, "docs/studies", f"{n}.md"))
+        and (not FROM_ARCHIVE or archived_study(n))
+    ]
+
+
+STUDY_DOC_FIGURES = {  # docs/studies/figures/<name> -> the study's file it copies
+    name: study_file(n, source)
+    for n in documented_studies()
+    for name, source in studies.doc_figures(study_of(n)).items()
+}
+
+
+rule docs_studies:
+    """docs/studies/figures/: the figure each study's page shows, copied from its results."""
+    localrule: True
+    input:
+        list(STUDY_DOC_FIGURES.values()),
+    output:
+        [
+            os.path.relpath(os.path.join(PROJECT, "docs/studies/figures", name))
+            for name in STUDY_DOC_FIGURES
+        ],
+    log:
+        "results/logs/report/docs_studies.log",
+    params:
+        action="copy_files",
+    script:
+        "../scripts/report.py"

@@ -370,6 +370,27 @@ def outputs(study: Study) -> tuple[str, ...]:
     }[study.kind]
 
 
+HEADLINE_FIGURE = {
+    "compare": "comparison.png",
+    "screen": "sensitivity.png",
+    "optimise": "convergence.png",
+}
+
+
+def doc_figures(study: Study) -> dict[str, str]:
+    """The figures docs/studies/<name>.md shows, by their name in docs/studies/figures/, each
+    the study file it copies: its module's figures (`figure`, `figure_<part>`), else its
+    kind's headline figure."""
+    own = {
+        key: path
+        for key, path in (study.module.OUTPUTS.items() if study.module else ())
+        if key == "figure" or key.startswith("figure_")
+    }
+    if not own:
+        return {f"{study.name}.png": HEADLINE_FIGURE[study.kind]}
+    return {f"{study.name}{key[len('figure') :]}.png": path for key, path in own.items()}
+
+
 def merged(baseline: dict, overlay: Mapping) -> dict:
     """`baseline` with `overlay` merged in as `--configfile` merges (mappings key by key,
     anything else replaced)."""
