@@ -1,10 +1,13 @@
 """`sievedem` commands given what a user may type: one line and exit 1, never a traceback."""
 
+from pathlib import Path
+
 import pytest
 
 from sievedem import cli
 
-ARCHIVE = "published/sievedem-thesis-8f2b40e-20261222.tar.gz"
+REPO = Path(__file__).resolve().parents[1]
+(ARCHIVE,) = (str(p.relative_to(REPO)) for p in REPO.glob("published/sievedem-thesis-*.tar.gz"))
 
 
 def study_file(tmp_path, name: str, overlay: str):
