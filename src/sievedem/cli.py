@@ -55,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
         "front-page", help="render the README's numbers from an archive (its marked blocks)"
     )
     front.add_argument("archive", help="an archive, e.g. published/sievedem-thesis-*.tar.gz")
-    front.add_argument("file", nargs="?", default="README.md", help="default: README.md")
+    front.add_argument("files", nargs="*", help="pages (default: README.md, docs/studies.md)")
     front.add_argument(
         "--check", action="store_true", help="only say which blocks differ (exit 1 if any)"
     )
@@ -192,17 +192,19 @@ def workflow_root(study: Path, cwd: Path) -> Path:
 def _front_page(args) -> int:
     from sievedem.outputs import front_page
 
-    path = Path(args.file)
-    text = path.read_text()
     tables = front_page.tables_of(args.archive)
-    stale = front_page.stale_blocks(text, tables)
-    if args.check:
-        for name in stale:
-            print(f"{path}: block {name} is not what {args.archive} renders", file=sys.stderr)
-        return 1 if stale else 0
-    path.write_text(front_page.render(text, tables))
-    print(f"{path}: rendered from {args.archive}; changed: {', '.join(stale) or 'nothing'}")
-    return 0
+    stale_pages = 0
+    for path in map(Path, args.files or front_page.PAGES):
+        text = path.read_text()
+        stale = front_page.stale_blocks(text, tables)
+        stale_pages += bool(stale)
+        if args.check:
+            for name in stale:
+                print(f"{path}: block {name} is not what {args.archive} renders", file=sys.stderr)
+            continue
+        path.write_text(front_page.render(text, tables))
+        print(f"{path}: rendered from {args.archive}; changed: {', '.join(stale) or 'nothing'}")
+    return 1 if args.check and stale_pages else 0
 
 
 def _run(args) -> int:

@@ -6,13 +6,15 @@ import pytest
 from sievedem.outputs import front_page
 
 
-def test_the_readme_holds_exactly_what_the_published_archive_renders(repo):
+def test_the_pages_hold_exactly_what_the_published_archive_renders(repo):
     (path,) = sorted((repo / "published").glob("sievedem-thesis-*.tar.gz"))
-    text = (repo / "README.md").read_text()
-    for name in front_page.BLOCKS:  # every block is on the page
-        assert f"<!-- archive:{name} -->" in text
-    assert front_page.stale_blocks(text, front_page.tables_of(path)) == []
-    assert path.name in text
+    tables = front_page.tables_of(path)
+    texts = {page: (repo / page).read_text() for page in front_page.PAGES}
+    for name in front_page.BLOCKS:  # every block is on a page
+        assert any(f"<!-- archive:{name} -->" in text for text in texts.values()), name
+    for page, text in texts.items():
+        assert front_page.stale_blocks(text, tables) == [], page
+    assert path.name in texts["README.md"]
 
 
 def _tables(cost_total_cpu_h: float = 1.5) -> front_page.Tables:

@@ -1,8 +1,9 @@
 """The README's numbers, rendered from a result archive: every number on the front page is read
-from the archive's own tables, none typed (`sievedem front-page ARCHIVE --write README.md`).
+from the archive's own tables, none typed (`sievedem front-page ARCHIVE [FILE]`).
 
-The README marks each rendered block with `<!-- archive:NAME -->` ... `<!-- /archive:NAME -->`;
-a test renders them from the published archive and fails when the README holds anything else.
+A page marks each rendered block with `<!-- archive:NAME -->` ... `<!-- /archive:NAME -->`; a
+test renders the blocks of every file in PAGES from the published archive and fails when a page
+holds anything else.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import pandas as pd
 
 from sievedem.outputs.summary import THESIS_CLAIM_PP
 
+PAGES = ("README.md", "docs/studies.md")  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
 
@@ -309,7 +311,43 @@ def best_design_answer(t: Tables) -> str:
     )
 
 
+VERDICTS = ("differs", "equivalent", "inconclusive", "unchanged")
+
+
+def _cell(row) -> str:
+    where = "/".join(part.split("=", 1)[1] for part in row.cell.split(";"))
+    sweep = "" if pd.isna(row.sweep_value) else f" at {row.sweep_value}"
+    return (
+        f"{where}{sweep}, {row.quantity.replace('_pct', '')}: {row.baseline_pct:.1f} -> "
+        f"{row.study_pct:.1f}% (q {row.q_value:.1g})"
+    )
+
+
+def study_verdicts(t: Tables) -> str:
+    """Every compare study's cells by verdict, the median smallest difference its
+    inconclusive cells could have detected, and its two surest differing cells."""
+    names = sorted(
+        m.split("/")[2]
+        for m in t.members
+        if m.startswith("results/studies/") and m.endswith("/comparison.csv")
+    )
+    rows = []
+    for name in names:
+        c = t(f"results/studies/{name}/comparison.csv")
+        counts = c.verdict.value_counts()
+        unsure = c[c.verdict == "inconclusive"].min_detectable_pp
+        surest = c[c.verdict == "differs"].sort_values("q_value").head(2)
+        rows.append(
+            [f"`{name}`", str(len(c)), *(str(int(counts.get(v, 0))) for v in VERDICTS),
+             f"{unsure.median():.1f}" if unsure.notna().any() else "-",
+             "; ".join(_cell(r) for r in surest.itertuples()) or "-"]
+        )  # fmt: skip
+    head = ["study", "cells", *VERDICTS, "median detectable, pp", "surest cells that differ"]
+    return _markdown(head, rows)
+
+
 BLOCKS: dict[str, Callable[[Tables], str]] = {
+    "verdicts": study_verdicts,
     "published-run": published_run,
     "results": results_table,
     "differ": where_we_differ,
@@ -337,7 +375,13 @@ def render(text: str, t: Tables) -> str:
             raise ValueError(
                 f"unknown block <!-- archive:{m['name']} --> (known: {', '.join(BLOCKS)})"
             )
-        return m.group(1) + BLOCKS[m["name"]](t) + "\n" + m.group(4)
+        try:
+            body = BLOCKS[m["name"]](t)
+        except (KeyError, AttributeError, IndexError) as error:  # an older archive's tables
+            raise ValueError(
+                f"{t.name}: block {m['name']} cannot be rendered: its tables lack {error}"
+            ) from error
+        return m.group(1) + body + "\n" + m.group(4)
 
     return _BLOCK.sub(block, text)
 
