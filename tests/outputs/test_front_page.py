@@ -68,3 +68,28 @@ def test_table10_level_is_the_posterior_mass_denser_than_its_pair():
     best.loc[0, "thesis_friction"] = 0.3  # not a grid pair
     with pytest.raises(ValueError, match="Table 10 pair"):
         front_page.table10_levels(grid, best)
+
+
+def test_an_inline_verdict_block_reads_its_study_comparison():
+    rows = pd.DataFrame(
+        {
+            "quantity": ["passed_pct"] * 3,
+            "cell": ["n_particles=200;stroke_angle_deg=0", "n_particles=200;stroke_angle_deg=90",
+                     "n_particles=600;stroke_angle_deg=0"],
+            "sweep_value": [float("nan")] * 3,
+            "baseline_pct": [17.0, 50.0, 20.0],
+            "study_pct": [51.7, 52.0, 21.0],
+            "q_value": [1e-7, 0.8, 0.9],
+            "verdict": ["differs", "inconclusive", "equivalent"],
+            "min_detectable_pp": [float("nan"), 15.2, float("nan")],
+        }
+    )  # fmt: skip
+    members = {"results/studies/box/comparison.csv": rows.to_csv(index=False).encode()}
+    t = front_page.Tables(members, "a.tar.gz", 1)
+    page = "- `box`: gravity? <!-- archive:verdict:box -->old<!-- /archive:verdict:box -->.\n"
+    assert front_page.stale_blocks(page, t) == ["verdict:box"]
+    assert front_page.render(page, t) == (
+        "- `box`: gravity? <!-- archive:verdict:box -->3 cells: 1 differ, 1 equivalent, "
+        "1 inconclusive (median detectable 15.2 pp); surest: 200/0, passed: 17.0 -> 51.7% "
+        "(q 1e-07)<!-- /archive:verdict:box -->.\n"
+    )

@@ -323,27 +323,51 @@ def _cell(row) -> str:
     )
 
 
-def study_verdicts(t: Tables) -> str:
-    """Every compare study's cells by verdict, the median smallest difference its
-    inconclusive cells could have detected, and its two surest differing cells."""
-    names = sorted(
+def _compared(t: Tables) -> list[str]:
+    return sorted(
         m.split("/")[2]
         for m in t.members
         if m.startswith("results/studies/") and m.endswith("/comparison.csv")
     )
+
+
+def _verdict_counts(c: pd.DataFrame) -> tuple[dict[str, int], str, list[str]]:
+    """A comparison's cells by verdict, the median smallest difference its inconclusive
+    cells could have detected, and its two surest differing cells."""
+    counts = c.verdict.value_counts()
+    unsure = c[c.verdict == "inconclusive"].min_detectable_pp
+    surest = c[c.verdict == "differs"].sort_values("q_value").head(2)
+    detectable = f"{unsure.median():.1f}" if unsure.notna().any() else "-"
+    return (
+        {v: int(counts.get(v, 0)) for v in VERDICTS},
+        detectable,
+        [_cell(r) for r in surest.itertuples()],
+    )
+
+
+def study_verdicts(t: Tables) -> str:
+    """Every compare study's row: its cells by verdict, detectable difference, surest cells."""
     rows = []
-    for name in names:
+    for name in _compared(t):
         c = t(f"results/studies/{name}/comparison.csv")
-        counts = c.verdict.value_counts()
-        unsure = c[c.verdict == "inconclusive"].min_detectable_pp
-        surest = c[c.verdict == "differs"].sort_values("q_value").head(2)
-        rows.append(
-            [f"`{name}`", str(len(c)), *(str(int(counts.get(v, 0))) for v in VERDICTS),
-             f"{unsure.median():.1f}" if unsure.notna().any() else "-",
-             "; ".join(_cell(r) for r in surest.itertuples()) or "-"]
-        )  # fmt: skip
+        counts, detectable, surest = _verdict_counts(c)
+        rows.append([f"`{name}`", str(len(c)), *map(str, counts.values()), detectable,
+                     "; ".join(surest) or "-"])  # fmt: skip
     head = ["study", "cells", *VERDICTS, "median detectable, pp", "surest cells that differ"]
     return _markdown(head, rows)
+
+
+def study_verdict(t: Tables, name: str) -> str:
+    """One compare study's verdicts in a line (inline, for a list of studies)."""
+    c = t(f"results/studies/{name}/comparison.csv")
+    counts, detectable, surest = _verdict_counts(c)
+    line = (
+        f"{len(c)} cells: {counts['differs']} differ, {counts['equivalent']} equivalent, "
+        f"{counts['inconclusive']} inconclusive (median detectable {detectable} pp)"
+    )
+    if counts["unchanged"]:
+        line += f", {counts['unchanged']} unchanged"
+    return line + (f"; surest: {surest[0]}" if surest else "")
 
 
 BLOCKS: dict[str, Callable[[Tables], str]] = {
@@ -354,9 +378,24 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "posterior": posterior_answer,
     "best-design": best_design_answer,
 }
+# blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
+PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
+# a block on lines of its own (each marker on one) or inline within a line
 _BLOCK = re.compile(
-    r"(<!-- archive:(?P<name>[a-z-]+) -->\n)(?P<body>.*?)(<!-- /archive:(?P=name) -->)", re.S
+    r"(?P<open><!-- archive:(?P<name>[a-z0-9_:-]+) -->)(?P<body>.*?)"
+    r"(?P<close><!-- /archive:(?P=name) -->)",
+    re.S,
 )
+
+
+def _renderer(name: str) -> Callable[[Tables], str]:
+    kind, _, argument = name.partition(":")
+    if argument and kind in PARAMETRISED:
+        return lambda t: PARAMETRISED[kind](t, argument)
+    if not argument and name in BLOCKS:
+        return BLOCKS[name]
+    known = [*BLOCKS, *(f"{k}:<name>" for k in PARAMETRISED)]
+    raise ValueError(f"unknown block <!-- archive:{name} --> (known: {', '.join(known)})")
 
 
 def tables_of(archive_path) -> Tables:
@@ -371,17 +410,16 @@ def render(text: str, t: Tables) -> str:
     name this module does not render."""
 
     def block(m: re.Match) -> str:
-        if m["name"] not in BLOCKS:
-            raise ValueError(
-                f"unknown block <!-- archive:{m['name']} --> (known: {', '.join(BLOCKS)})"
-            )
+        renderer = _renderer(m["name"])
         try:
-            body = BLOCKS[m["name"]](t)
+            body = renderer(t)
         except (KeyError, AttributeError, IndexError) as error:  # an older archive's tables
             raise ValueError(
                 f"{t.name}: block {m['name']} cannot be rendered: its tables lack {error}"
             ) from error
-        return m.group(1) + body + "\n" + m.group(4)
+        if m["body"].startswith("\n"):  # on lines of its own
+            body = f"\n{body}\n"
+        return m["open"] + body + m["close"]
 
     return _BLOCK.sub(block, text)
 
