@@ -18,7 +18,7 @@ import pandas as pd
 
 from sievedem.outputs.summary import THESIS_CLAIM_PP
 
-PAGES = ("README.md", "docs/studies.md")  # the pages with rendered blocks
+PAGES = ("README.md", "docs/studies.md", "docs/calibration.md")  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
 
@@ -311,6 +311,49 @@ def best_design_answer(t: Tables) -> str:
     )
 
 
+def _pair(r, prefix: str = "") -> str:
+    return f"({r[prefix + 'restitution']:g}, {r[prefix + 'friction']:g})"
+
+
+def calibration_pairs(t: Tables) -> str:
+    """The pairs the calibration selected (fitted) beside Table 10's."""
+    best = t("results/tables/calibration_best.csv")
+    ours = ", ".join(f"{r.particle_type.replace('_', ' ')} {_pair(r)}" for _, r in best.iterrows())
+    theirs = ", ".join(_pair(r, "thesis_") for _, r in best.iterrows())
+    return (
+        f"Selected pairs (fitted), as (restitution, friction): {ours}; Table 10: {theirs} "
+        f"(`calibration_best.csv`)."
+    )
+
+
+def heldout_table(t: Tables) -> str:
+    """The held-out check at the selected pairs: per type and release, how far from the
+    experiment, against the noise floor, and the smallest p."""
+    h = t("results/tables/calibration_heldout.csv")
+    h = h.assign(abs_pp=h.difference_pp.abs(), within=h.difference_pp.abs() <= THESIS_CLAIM_PP)
+    rows = []
+    for particle_type, g in h.groupby("particle_type", sort=False):
+        by = {r: g[g.release == r] for r in ("single", "batch")}
+        rows.append(
+            [particle_type.replace("_", " "), "single / batch",
+             " / ".join(f"{b.abs_pp.mean():.2f}" for b in by.values()),
+             " / ".join(f"{b.noise_floor_pp.mean():.2f}" for b in by.values()),
+             " / ".join(str(int(b.within.sum())) for b in by.values()) + f" of {len(by['single'])}",
+             " / ".join(f"{b.p_value.min():.2f}" for b in by.values())]
+        )  # fmt: skip
+    head = ["particle type", "release", "mean abs. difference (pp)", "noise floor (pp)",
+            f"within {THESIS_CLAIM_PP:g} pp", "smallest p"]  # fmt: skip
+    seeds = int(h.seeds.max())
+    return (
+        _markdown(head, rows)
+        + f"\n\nAll {len(h)} cells ({seeds} fresh seeds each): mean |difference| "
+        f"{h.abs_pp.mean():.2f} pp against a noise floor of {h.noise_floor_pp.mean():.2f} pp, "
+        f"{int(h.within.sum())} of {len(h)} within {THESIS_CLAIM_PP:g} pp, "
+        f"{int((h.p_value < 0.05).sum())} of {len(h)} with p < 0.05 "
+        f"({0.05 * len(h):.1f} expected by chance)."
+    )
+
+
 VERDICTS = ("differs", "equivalent", "inconclusive", "unchanged")
 
 
@@ -377,6 +420,8 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "differ": where_we_differ,
     "posterior": posterior_answer,
     "best-design": best_design_answer,
+    "calibration-pairs": calibration_pairs,
+    "heldout": heldout_table,
 }
 # blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
 PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
