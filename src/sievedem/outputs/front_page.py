@@ -145,8 +145,8 @@ def _table10(posterior: pd.DataFrame, best: pd.DataFrame) -> list[str]:
     levels = table10_levels(posterior, best)
     inside = int((levels <= 0.95).sum())
     return [
-        "Table 10's pair inside the calibration's posterior 95% region",
-        "simulated",
+        "Table 10's pair inside the calibration's posterior 95% region (the region a fit)",
+        "fitted",
         str(len(levels)),
         f"{inside} of {len(levels)}",
         "no counts",
@@ -263,26 +263,34 @@ def _range(values: pd.Series) -> str:
     return f"{lo:g}" if lo == hi else f"{lo:g}-{hi:g}"
 
 
+def _region(region: pd.DataFrame, grid: pd.DataFrame, parameter: str) -> str:
+    """Which types' 95% region narrows `parameter` below the grid's span, and to what."""
+    span = _range(grid[parameter])
+    narrowed = [
+        f"{p.replace('_', ' ')} {_range(g[parameter])}"
+        for p, g in region.groupby("particle_type", sort=False)
+        if _range(g[parameter]) != span
+    ]
+    if not narrowed:
+        return f"{parameter} not identified for any type (the whole {span})"
+    return f"{parameter} {', '.join(narrowed)} (the others the whole {span})"
+
+
 def posterior_answer(t: Tables) -> str:
-    """The calibration_posterior study's answer: each type's 95% region of restitution, Table
-    10's pair against it, and its agreement with the grid's own runs."""
+    """The calibration_posterior study's answer: where each type's 95% region narrows the
+    grid, Table 10's pair against it, and its agreement with the grid's own runs."""
     posterior = t("results/tables/calibration_posterior.csv")
     agreement = t("results/studies/calibration_posterior/grid_agreement.csv")
     levels = table10_levels(posterior, t("results/tables/calibration_best.csv"))
     region = posterior[posterior.in_credible_95.astype(str) == "True"]
-    grid = _range(posterior.restitution)
-    per_type = "; ".join(
-        f"{p.replace('_', ' ')} {_range(g.restitution)}"
-        + (" (not identified)" if _range(g.restitution) == grid else "")
-        for p, g in region.groupby("particle_type", sort=False)
-    )
+    narrowed = "; ".join(_region(region, posterior, p) for p in ("restitution", "friction"))
     inside = int((levels <= 0.95).sum())
     return (
         f"- `calibration_posterior` (fitted: a posterior over restitution and friction from our "
-        f"tube runs and the experiment's batch drops with their own scatter): restitution's 95% "
-        f"region on the grid's {grid}: {per_type}; Table 10's pair inside it for {inside} of "
-        f"{len(levels)} types; it agrees with the grid's own runs on "
-        f"{100 * agreement.agreement.min():.0f}-{100 * agreement.agreement.max():.0f}% of pairs."
+        f"tube runs and the experiment's batch drops with their own scatter): 95% regions: "
+        f"{narrowed}; Table 10's pair inside for {inside} of {len(levels)} types; it agrees "
+        f"with the grid's own runs on {100 * agreement.agreement.min():.0f}-"
+        f"{100 * agreement.agreement.max():.0f}% of pairs."
     )
 
 
