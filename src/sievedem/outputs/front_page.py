@@ -18,7 +18,12 @@ import pandas as pd
 
 from sievedem.outputs.summary import THESIS_CLAIM_PP
 
-PAGES = ("README.md", "docs/studies.md", "docs/calibration.md")  # the pages with rendered blocks
+PAGES = (
+    "README.md",
+    "docs/studies.md",
+    "docs/calibration.md",
+    "docs/studies/calibration_posterior.md",
+)  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
 
@@ -294,6 +299,71 @@ def posterior_answer(t: Tables) -> str:
     )
 
 
+PREDICTIVE_ROWS = {
+    "table22": "single drops held out (Table 22's experiment)",
+    "table18": "Table 18 (the thesis's DEM)",
+    "table21": "Table 21 (the thesis's space case)",
+    "leave_one_sieve_out": "a sieve left out (batch)",
+}
+
+
+def posterior_table(t: Tables) -> str:
+    """The calibration_posterior study per particle type: its 95% region, Table 10's level,
+    its agreement with the grid, the predictive intervals' coverage, and its cost."""
+    posterior = t("results/tables/calibration_posterior.csv")
+    best = t("results/tables/calibration_best.csv").set_index("particle_type")
+    agreement = t("results/studies/calibration_posterior/grid_agreement.csv")
+    agreement = agreement.set_index("particle_type")
+    predictive = t("results/tables/calibration_predictive.csv")
+    cost = t("results/studies/calibration_posterior/study_cost.csv")
+    types = list(agreement.index)
+    levels = table10_levels(posterior, best.reset_index())
+    region = posterior[posterior.in_credible_95.astype(str) == "True"]
+
+    def row(label, value):
+        return [label, *(value(p) for p in types)]
+
+    def covered(table):
+        def cell(p):
+            g = predictive[(predictive.table == table) & (predictive.particle_type == p)]
+            return f"{int(g.covered.astype(str).eq('True').sum())} / {len(g)}"
+
+        return cell
+
+    rows = [
+        row("95% region: restitution (fitted)",
+            lambda p: _range(region[region.particle_type == p].restitution)),
+        row("95% region: friction (fitted)",
+            lambda p: _range(region[region.particle_type == p].friction)),
+        row("Table 10's pair, highest-density level (fitted)",
+            lambda p: f"{_pair(best.loc[p], 'thesis_')}: {levels[p]:.2f}"),
+        row("grid agreement, the declared check",
+            lambda p: f"{agreement.agreeing_pairs[p]} / {agreement.grid_pairs[p]} "
+            f"({100 * agreement.agreement[p]:.0f}%)"),
+        row("grid agreement, the smoothed reading",
+            lambda p: f"{agreement.smoothed_agreeing_pairs[p]} / {agreement.grid_pairs[p]} "
+            f"({100 * agreement.smoothed_agreement[p]:.0f}%)"),
+        *(row(label + " inside the 95% predictive interval", covered(table))
+          for table, label in PREDICTIVE_ROWS.items()),
+        row("cost of its case jobs (measured), CPU-h",
+            lambda p: f"{cost[cost.particle_type == p].job_cpu_h.sum():.2f}"),
+    ]  # fmt: skip
+    predictive = predictive.assign(
+        width=predictive.predictive_high_pct - predictive.predictive_low_pct
+    )
+    widths = predictive.groupby("table").width.median()
+    cases = int(cost.cases.sum())
+    return (
+        _markdown(["", *(p.replace("_", " ") for p in types)], rows)
+        + f"\n\n{cases} case jobs, {cost.job_cpu_h.sum():.2f} CPU-h (measured). Median width "
+        f"of the 95% predictive intervals: "
+        + ", ".join(
+            f"{PREDICTIVE_ROWS[k].split(' (')[0]} {widths[k]:.1f} pp" for k in PREDICTIVE_ROWS
+        )
+        + "."
+    )
+
+
 def _value(v) -> str:
     """A factor's value as best.csv holds it (a number, or a JSON list of one name)."""
     try:
@@ -430,6 +500,7 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "best-design": best_design_answer,
     "calibration-pairs": calibration_pairs,
     "heldout": heldout_table,
+    "posterior-table": posterior_table,
 }
 # blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
 PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
