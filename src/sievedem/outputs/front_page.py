@@ -23,6 +23,7 @@ PAGES = (
     "docs/studies.md",
     "docs/calibration.md",
     "docs/studies/calibration_posterior.md",
+    "docs/studies/best_zero_g_sieve.md",
 )  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
@@ -491,6 +492,18 @@ def study_verdict(t: Tables, name: str) -> str:
     return line + (f"; surest: {surest[0]}" if surest else "")
 
 
+def search_by_shape(t: Tables) -> str:
+    """The best_zero_g_sieve search's trials by aperture shape: how many, their mean, their
+    best (single-seed trials: the best a fit)."""
+    trials = t("results/studies/best_zero_g_sieve/trials.csv")
+    by = trials.groupby("space.sieves").objective.agg(["size", "mean", "max"])
+    rows = [
+        [_value(shape), str(int(g["size"])), f"{g['mean']:.1f}", f"{g['max']:.1f}"]
+        for shape, g in by.sort_values("mean", ascending=False).iterrows()
+    ]
+    return _markdown(["shape", "trials", "mean screened %", "best trial % (a fit)"], rows)
+
+
 BLOCKS: dict[str, Callable[[Tables], str]] = {
     "verdicts": study_verdicts,
     "published-run": published_run,
@@ -501,6 +514,7 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "calibration-pairs": calibration_pairs,
     "heldout": heldout_table,
     "posterior-table": posterior_table,
+    "search-by-shape": search_by_shape,
 }
 # blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
 PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
