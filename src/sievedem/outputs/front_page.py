@@ -504,6 +504,39 @@ def search_by_shape(t: Tables) -> str:
     return _markdown(["shape", "trials", "mean screened %", "best trial % (a fit)"], rows)
 
 
+def irregular_answer(t: Tables) -> str:
+    """irregular_probability (computed): the iron-ore mix's chance through one aperture
+    square on, the range over the four sieves."""
+    p = t("results/studies/irregular_probability/probabilities.csv")
+    by_sieve = (
+        p[p.approach_angle_deg == p.approach_angle_deg.max()].groupby("sieve").pass_pct.mean()
+    )
+    return f"{by_sieve.min():.0f}-{by_sieve.max():.0f}% over the four sieves"
+
+
+def clogging_answer(t: Tables) -> str:
+    """extruded_clogging: particles lodged in the apertures per case, mean by shape."""
+    c = t("results/studies/extruded_clogging/clogging.csv")
+    m = c.groupby(["sieve_config", "shape"]).lodged_count.mean()
+    ext, flat = m["extruded"], m["flat"]
+    return (
+        f"{ext.min():.0f}-{ext.max():.0f} lodged per case (mean by shape) against "
+        f"{flat.min():.0f}-{flat.max():.0f} on the flat sieves"
+    )
+
+
+def region_answer(t: Tables) -> str:
+    """calibration_region (chi2 per pair, the experiment's scatter left out): the pairs it
+    leaves per type and Table 10's."""
+    r = t("results/studies/calibration_region/region_extent.csv")
+    per_type = ", ".join(
+        f"{x.particle_type.replace('_', ' ')} {x.pairs_consistent} of {x.pairs_tested}"
+        for x in r.itertuples()
+    )
+    inside = int(r.table10_in_region.astype(str).eq("True").sum())
+    return f"consistent pairs {per_type}; Table 10's in {inside} of {len(r)}"
+
+
 BLOCKS: dict[str, Callable[[Tables], str]] = {
     "verdicts": study_verdicts,
     "published-run": published_run,
@@ -515,6 +548,9 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "heldout": heldout_table,
     "posterior-table": posterior_table,
     "search-by-shape": search_by_shape,
+    "answer-irregular": irregular_answer,
+    "answer-clogging": clogging_answer,
+    "answer-region": region_answer,
 }
 # blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
 PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
