@@ -45,6 +45,20 @@ class Tables:
     def has(self, path: str) -> bool:
         return path in self.members
 
+    def cube(self, path: str):
+        """A cube of the archive, loaded (netCDF4 reads files, so through a temporary one)."""
+        import tempfile
+
+        import xarray as xr
+
+        if path not in self.members:
+            raise ValueError(f"{self.name}: no {path} in the archive")
+        with tempfile.NamedTemporaryFile(suffix=".nc") as f:
+            f.write(self.members[path])
+            f.flush()
+            with xr.open_dataset(f.name) as ds:
+                return ds.load()
+
 
 def _fmt(x: float, digits: int = 1) -> str:
     return f"{x:.{digits}f}"
@@ -537,6 +551,20 @@ def region_answer(t: Tables) -> str:
     return f"consistent pairs {per_type}; Table 10's in {inside} of {len(r)}"
 
 
+def screen_answer(t: Tables) -> str:
+    """screen_1800_steep: the 1800-particle cell's passed % over the screen's design points
+    against Appendix E's."""
+    ds = t.cube("results/studies/screen_1800_steep/cubes/preliminary.nc")
+    cell = ds.sel(n_particles=1800)
+    ours, thesis = cell.passed_pct.values.ravel(), cell.thesis_passed_pct.values.ravel()
+    angles = "/".join(f"{a:g}" for a in ds.stroke_angle_deg.values)
+    return (
+        f"{np.nanmin(ours):.0f}-{np.nanmax(ours):.0f}% at 1800 particles, {angles} deg, over "
+        f"{ds.sizes['design_point']} points against Appendix E's "
+        f"{_range(pd.Series(np.round(thesis[~np.isnan(thesis)])))}%"
+    )
+
+
 BLOCKS: dict[str, Callable[[Tables], str]] = {
     "verdicts": study_verdicts,
     "published-run": published_run,
@@ -551,6 +579,7 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "answer-irregular": irregular_answer,
     "answer-clogging": clogging_answer,
     "answer-region": region_answer,
+    "answer-screen": screen_answer,
 }
 # blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
 PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
