@@ -12,7 +12,7 @@ from sievedem.core.preset import fidelity_folder
 from sievedem.outputs import archive
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="sievedem",
         description="The sievedem study's commands: plan a study, show or rerun a case, check "
@@ -59,7 +59,11 @@ def main(argv: list[str] | None = None) -> int:
     front.add_argument(
         "--check", action="store_true", help="only say which blocks differ (exit 1 if any)"
     )
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
     try:
         if args.command == "front-page":
             return _front_page(args)
