@@ -93,3 +93,32 @@ def test_an_inline_verdict_block_reads_its_study_comparison():
         "1 inconclusive (median detectable 15.2 pp); surest: 200/0, passed: 17.0 -> 51.7% "
         "(q 1e-07)<!-- /archive:verdict:box -->.\n"
     )
+
+
+def test_the_computed_studies_answers_read_their_tables():
+    clogging = pd.DataFrame(
+        {
+            "sieve_config": ["extruded", "extruded", "extruded", "flat", "flat"],
+            "shape": ["square", "square", "oval", "square", "oval"],
+            "lodged_count": [60, 80, 135, 8, 13],
+        }
+    )
+    region = pd.DataFrame(
+        {
+            "particle_type": ["iron_ore", "yellow_pellet"],
+            "pairs_consistent": [6, 29],
+            "pairs_tested": [42, 41],
+            "table10_in_region": [False, True],
+        }
+    )
+    members = {
+        "results/studies/extruded_clogging/clogging.csv": clogging.to_csv(index=False).encode(),
+        "results/studies/calibration_region/region_extent.csv": region.to_csv(index=False).encode(),
+    }
+    t = front_page.Tables(members, "a.tar.gz", 1)
+    assert front_page.clogging_answer(t) == (
+        "70-135 lodged per case (mean by shape) against 8-13 on the flat sieves"
+    )
+    assert front_page.region_answer(t) == (
+        "consistent pairs iron ore 6 of 42, yellow pellet 29 of 41; Table 10's in 1 of 2"
+    )
