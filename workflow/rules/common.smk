@@ -612,3 +612,13 @@ def say_where_results_are(follower=None):
     found = [os.path.relpath(os.path.abspath(p), PROJECT) for p in found]  # from where it began
     if found:
         print(f"sievedem: done; see {' and '.join(found)}", file=sys.stderr)
+
+
+def documented_studies():
+    """The studies with a page docs/studies/<name>.md (with from_archive: those it holds)."""
+    return [
+        n
+        for n in USABLE_STUDIES
+        if os.path.exists(os.path.join(PROJECT, "docs/studies", f"{n}.md"))
+        and (not FROM_ARCHIVE or archived_study(n))
+    ]

@@ -192,16 +192,6 @@ rule docs:
         "../scripts/report.py"
 
 
-def documented_studies():
-    """The studies with a page docs/studies/<name>.md (with from_archive: those it holds)."""
-    return [
-        n
-        for n in USABLE_STUDIES
-        if os.path.exists(os.path.join(PROJECT, "docs/studies", f"{n}.md"))
-        and (not FROM_ARCHIVE or archived_study(n))
-    ]
-
-
 STUDY_DOC_FIGURES = {  # docs/studies/figures/<name> -> the study's file it copies
     name: study_file(n, source)
     for n in documented_studies()

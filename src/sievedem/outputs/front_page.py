@@ -42,9 +42,6 @@ class Tables:
             raise ValueError(f"{self.name}: no {path} in the archive")
         return pd.read_csv(io.BytesIO(self.members[path]))
 
-    def has(self, path: str) -> bool:
-        return path in self.members
-
     def cube(self, path: str):
         """A cube of the archive, loaded (netCDF4 reads files, so through a temporary one)."""
         import tempfile
