@@ -122,3 +122,40 @@ def test_the_computed_studies_answers_read_their_tables():
     assert front_page.region_answer(t) == (
         "consistent pairs iron ore 6 of 42, yellow pellet 29 of 41; Table 10's in 1 of 2"
     )
+
+
+def test_the_goals_are_met_or_not_by_the_archives_numbers():
+    grid = pd.DataFrame(
+        {
+            "shape": ["square", "oval", "square", "oval"],
+            "n_particles": [200, 200, 1800, 1800],
+            "stroke_angle_deg": [45, 45, 90, 90],
+            "passed_diff_pp": [2.0, -4.0, -20.0, -30.0],
+            "retained_diff_pp": [1.0, 1.0, -5.0, -5.0],
+            "first_contact_share_pct": [25.0, 29.0, 30.0, 60.0],
+        }
+    )
+    space = pd.DataFrame(
+        {
+            "row": ["iron_ore"] * 3,
+            "sieve": ["square", "rectangular", "oval"],
+            "screened_pct": [20.0, 35.0, 30.0],
+            "screened_n": [100, 100, 100],
+            "thesis_pct": [21.0, 35.0, 31.0],
+            "thesis_n": [100, 100, 100],
+        }
+    )
+    members = {
+        "results/tables/preliminary_efficiency.csv": grid.to_csv(index=False).encode(),
+        "results/tables/table21_space.csv": space.to_csv(index=False).encode(),
+    }
+    rows = front_page.goals_table(front_page.Tables(members, "a.tar.gz", 1)).splitlines()[2:]
+    assert [r.rsplit("|", 2)[1].strip() for r in rows] == [
+        "no",  # passed: mean |difference| 14 pp
+        "yes",  # retained: 3 pp
+        "no",  # the 2 steep cells 25 pp low
+        "no",  # first-contact share 27% at 200, 45% at 1800
+        "yes, as a fit, not as evidence",  # 85/300 against 87/300
+    ]
+    assert "25.0 pp passed (all too low)" in rows[2]
+    assert "means 27% (200), 45% (1800)" in rows[3]

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.stats import fisher_exact
 
 from sievedem.outputs.summary import THESIS_CLAIM_PP
 
@@ -24,6 +25,7 @@ PAGES = (
     "docs/calibration.md",
     "docs/studies/calibration_posterior.md",
     "docs/studies/best_zero_g_sieve.md",
+    "docs/why-we-differ.md",
 )  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
@@ -273,6 +275,56 @@ def where_we_differ(t: Tables) -> str:
         f"{int(ore.screened_n.sum())} over the four sieves against the thesis's {thesis} of "
         f"{int(ore.thesis_n.sum())} (docs/why-we-differ.md)."
     )
+
+
+def goals_table(t: Tables) -> str:
+    """docs/why-we-differ.md's goals, each measured in the archive: the grid against Appendix E,
+    its steep 1800-particle cells, the first-contact share (Section 2.2.5: 20-30%), and the iron
+    ore's pooled space result against Table 21 (Fisher's exact test)."""
+    g = t("results/tables/preliminary_efficiency.csv")
+    steep = (g.n_particles == 1800) & (g.stroke_angle_deg >= STEEP_DEG)
+    square = g["shape"] == "square"
+    passed, retained = g.passed_diff_pp.abs(), g.retained_diff_pp.abs()
+    share = g.groupby("n_particles").first_contact_share_pct.mean()
+    space = t("results/tables/table21_space.csv")
+    ore = space[(space.row == "iron_ore") & space.sieve.isin(["square", "rectangular", "oval"])]
+    k, n = int((ore.screened_pct * ore.screened_n / 100).round().sum()), int(ore.screened_n.sum())
+    kt, nt = int((ore.thesis_pct * ore.thesis_n / 100).round().sum()), int(ore.thesis_n.sum())
+    p = fisher_exact([[k, n - k], [kt, nt - kt]])[1]
+    low = "all too low" if (g.passed_diff_pp[steep] < 0).all() else "mean difference"
+    rows = [
+        [
+            f"passed, mean abs. difference over {len(g)} cases, at most 5 pp",
+            f"{passed.mean():.2f} pp (square {passed[square].mean():.2f}, the other shapes "
+            f"{passed[~square].mean():.2f})",
+            "yes" if passed.mean() <= 5 else "no",
+        ],
+        [
+            "retained, mean abs. difference, at most 7 pp",
+            f"{retained.mean():.2f} pp",
+            "yes" if retained.mean() <= 7 else "no",
+        ],
+        [
+            f"the {int(steep.sum())} cells at 1800 particles and {STEEP_DEG}-90 deg within 10 pp "
+            "on average",
+            f"{-g.passed_diff_pp[steep].mean():.1f} pp passed ({low}), "
+            f"{retained[steep].mean():.1f} pp retained",
+            "yes" if passed[steep].mean() <= 10 and retained[steep].mean() <= 10 else "no",
+        ],
+        [
+            "first-contact share within 20-30% at every particle count",
+            "means " + ", ".join(f"{v:.0f}% ({c})" for c, v in share.items()),
+            "yes" if share.between(20, 30).all() else "no",
+        ],
+        [
+            "iron ore's pooled space result not different from Table 21 (p > 0.05)",
+            f"square + rectangular + oval {k}/{n} = {100 * k / n:.1f}% against {kt}/{nt}, Fisher "
+            f"p = {p:.2g}; a test that finds no difference is not an equivalence, and the "
+            "meeting point was chosen with Table 21 in view (fitted)",
+            "yes, as a fit, not as evidence" if p > 0.05 else "no",
+        ],
+    ]
+    return _markdown(["goal", "measured", "met"], rows)
 
 
 def _range(values: pd.Series) -> str:
@@ -577,6 +629,7 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "answer-clogging": clogging_answer,
     "answer-region": region_answer,
     "answer-screen": screen_answer,
+    "goals": goals_table,
 }
 # blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
 PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
