@@ -159,3 +159,31 @@ def test_the_goals_are_met_or_not_by_the_archives_numbers():
     ]
     assert "25.0 pp passed (all too low)" in rows[2]
     assert "means 27% (200), 45% (1800)" in rows[3]
+
+
+def test_the_region_table_says_which_parameter_the_experiment_identifies():
+    region = pd.DataFrame(
+        {
+            "particle_type": ["iron_ore", "yellow_pellet"],
+            "pairs_tested": [42, 41],
+            "pairs_consistent": [6, 29],
+            **{f"restitution_{k}": v for k, v in {"low": [0.6, 0.3], "high": [0.9, 0.9]}.items()},
+            "restitution_identified": [True, True],
+            **{f"friction_{k}": v for k, v in {"low": [0.4, 0.1], "high": [0.9, 0.9]}.items()},
+            "friction_identified": [True, False],
+            "table10_restitution": [0.2, 0.7],
+            "table10_friction": [0.7, 0.1],
+            "table10_runs": [1, 3],
+            "table10_p_value": [0.00144, 0.00745],
+            "table10_in_region": [False, True],
+        }
+    )
+    members = {
+        "results/studies/calibration_region/region_extent.csv": region.to_csv(index=False).encode()
+    }
+    rows = front_page.region_table(front_page.Tables(members, "a.tar.gz", 1)).splitlines()[2:]
+    assert rows == [  # the pellets first, as the thesis's tables order them
+        "| yellow pellet | 29 / 41 | 0.3-0.9 | 0.1-0.9 (not identified) | (0.7, 0.1) "
+        "| 0.0075 (3 seeds) | yes |",
+        "| iron ore | 6 / 42 | 0.6-0.9 | 0.4-0.9 | (0.2, 0.7) | 0.0014 (1 seed) | no |",
+    ]

@@ -26,6 +26,7 @@ PAGES = (
     "docs/studies/calibration_posterior.md",
     "docs/studies/best_zero_g_sieve.md",
     "docs/why-we-differ.md",
+    "docs/studies/calibration_region.md",
 )  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
@@ -600,6 +601,34 @@ def region_answer(t: Tables) -> str:
     return f"consistent pairs {per_type}; Table 10's in {inside} of {len(r)}"
 
 
+def region_table(t: Tables) -> str:
+    """calibration_region's extent per type (region_extent.csv): the consistent pairs, the span
+    of each parameter (identified unless it spans the grid), Table 10's pair, its p and seeds."""
+    r = t("results/studies/calibration_region/region_extent.csv")
+    order = ["yellow_pellet", "white_pellet", "steel_pellet", "iron_ore"]
+    r = r.set_index("particle_type").loc[[x for x in order if x in set(r.particle_type)]]
+
+    def span(x, parameter: str) -> str:
+        identified = str(x[f"{parameter}_identified"]) == "True"
+        low, high = x[f"{parameter}_low"], x[f"{parameter}_high"]
+        return f"{low:g}-{high:g}" + ("" if identified else " (not identified)")
+
+    rows = [
+        [
+            name.replace("_", " "),
+            f"{x.pairs_consistent} / {x.pairs_tested}",
+            span(x, "restitution"),
+            span(x, "friction"),
+            f"({x.table10_restitution:g}, {x.table10_friction:g})",
+            f"{x.table10_p_value:.2g} ({x.table10_runs} seed{'s' if x.table10_runs > 1 else ''})",
+            "yes" if str(x.table10_in_region) == "True" else "no",
+        ]
+        for name, x in r.iterrows()
+    ]
+    head = ["particle type", "consistent / tested", "restitution", "friction", "Table 10's pair"]
+    return _markdown([*head, "its p", "in the region"], rows)
+
+
 def screen_answer(t: Tables) -> str:
     """screen_1800_steep: the 1800-particle cell's passed % over the screen's design points
     against Appendix E's."""
@@ -628,6 +657,7 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "answer-irregular": irregular_answer,
     "answer-clogging": clogging_answer,
     "answer-region": region_answer,
+    "region-table": region_table,
     "answer-screen": screen_answer,
     "goals": goals_table,
 }
