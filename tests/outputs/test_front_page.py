@@ -187,3 +187,26 @@ def test_the_region_table_says_which_parameter_the_experiment_identifies():
         "| 0.0075 (3 seeds) | yes |",
         "| iron ore | 6 / 42 | 0.6-0.9 | 0.4-0.9 | (0.2, 0.7) | 0.0014 (1 seed) | no |",
     ]
+
+
+def test_a_comparison_table_sums_each_stage_and_swept_value_apart():
+    rows = pd.DataFrame(
+        {
+            "stage": ["space"] * 4,
+            "quantity": ["screened_pct"] * 4,
+            "cell": ["sieve=square", "sieve=oval"] * 2,
+            "sweep_value": [100.0, 100.0, 800.0, 800.0],
+            "difference_pp": [0.0, 0.0, 9.6, 2.4],
+            "q_value": [float("nan")] * 2 + [0.03, 0.5],
+            "verdict": ["unchanged", "unchanged", "differs", "inconclusive"],
+            "min_detectable_pp": [float("nan")] * 3 + [9.4],
+            "baseline_pct": [8.0] * 4,
+            "study_pct": [8.0, 8.0, 17.6, 10.4],
+        }
+    )
+    members = {"results/studies/tonnage/comparison.csv": rows.to_csv(index=False).encode()}
+    table = front_page.comparison_table(front_page.Tables(members, "a.tar.gz", 1), "tonnage")
+    assert table.splitlines()[2:] == [
+        "| space | screened % | 100.0 | 2 | 0 | 0 | 0 | 2 | - | - | - |",  # unchanged: untested
+        "| space | screened % | 800.0 | 2 | 1 | 0 | 1 | 0 | +6.0 | +2.4 to +9.6 | 9.4 |",
+    ]

@@ -556,6 +556,26 @@ def study_verdict(t: Tables, name: str) -> str:
     return line + (f"; surest: {surest[0]}" if surest else "")
 
 
+def comparison_table(t: Tables, name: str) -> str:
+    """A compare study's cells by stage, quantity (and swept value): verdicts, the tested
+    cells' mean and range of difference, and what the inconclusive could have detected."""
+    c = t(f"results/studies/{name}/comparison.csv")
+    keys = ["stage", "quantity"] + (["sweep_value"] if c.sweep_value.notna().any() else [])
+    rows = []
+    for key, g in c.groupby(keys, sort=False):
+        counts, detectable, _ = _verdict_counts(g)
+        tested = g[g.verdict != "unchanged"].difference_pp
+        spread = (
+            [f"{tested.mean():+.1f}", f"{tested.min():+.1f} to {tested.max():+.1f}"]
+            if len(tested)
+            else ["-", "-"]
+        )
+        label = [str(k).replace("_pct", " %") for k in key]
+        rows.append([*label, str(len(g)), *map(str, counts.values()), *spread, detectable])
+    head = [k.replace("_value", "") for k in keys] + ["cells", *VERDICTS]
+    return _markdown([*head, "mean difference, pp", "range, pp", "median detectable, pp"], rows)
+
+
 def search_by_shape(t: Tables) -> str:
     """The best_zero_g_sieve search's trials by aperture shape: how many, their mean, their
     best (single-seed trials: the best a fit)."""
@@ -662,7 +682,10 @@ BLOCKS: dict[str, Callable[[Tables], str]] = {
     "goals": goals_table,
 }
 # blocks named `<kind>:<argument>`, e.g. `verdict:tonnage`
-PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {"verdict": study_verdict}
+PARAMETRISED: dict[str, Callable[[Tables, str], str]] = {
+    "verdict": study_verdict,
+    "comparison": comparison_table,
+}
 # a block on lines of its own (each marker on one) or inline within a line
 _BLOCK = re.compile(
     r"(?P<open><!-- archive:(?P<name>[a-z0-9_:-]+) -->)(?P<body>.*?)"
