@@ -27,6 +27,7 @@ PAGES = (
     "docs/studies/best_zero_g_sieve.md",
     "docs/why-we-differ.md",
     "docs/studies/calibration_region.md",
+    "docs/studies/dip_30_60.md",
 )  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
