@@ -198,7 +198,7 @@ def _front_page(args) -> int:
 
     tables = front_page.tables_of(args.archive)
     stale_pages = 0
-    for path in map(Path, args.files or front_page.PAGES):
+    for path in map(Path, args.files) if args.files else front_page.pages():
         text = path.read_text()
         stale = front_page.stale_blocks(text, tables)
         stale_pages += bool(stale)

@@ -9,7 +9,8 @@ from sievedem.outputs import front_page
 def test_the_pages_hold_exactly_what_the_published_archive_renders(repo):
     (path,) = sorted((repo / "published").glob("sievedem-thesis-*.tar.gz"))
     tables = front_page.tables_of(path)
-    texts = {page: (repo / page).read_text() for page in front_page.PAGES}
+    texts = {str(p.relative_to(repo)): p.read_text() for p in front_page.pages(repo)}
+    assert {"README.md", "docs/studies.md", "docs/why-we-differ.md"} <= set(texts)
     for name in front_page.BLOCKS:  # every block is on a page
         assert any(f"<!-- archive:{name} -->" in text for text in texts.values()), name
     for page, text in texts.items():

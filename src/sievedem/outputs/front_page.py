@@ -2,7 +2,7 @@
 from the archive's own tables, none typed (`sievedem front-page ARCHIVE [FILE]`).
 
 A page marks each rendered block with `<!-- archive:NAME -->` ... `<!-- /archive:NAME -->`; a
-test renders the blocks of every file in PAGES from the published archive and fails when a page
+test renders the blocks of every page (`pages()`) from the published archive and fails when a page
 holds anything else.
 """
 
@@ -19,18 +19,14 @@ from scipy.stats import fisher_exact
 
 from sievedem.outputs.summary import THESIS_CLAIM_PP
 
-PAGES = (
-    "README.md",
-    "docs/studies.md",
-    "docs/calibration.md",
-    "docs/studies/calibration_posterior.md",
-    "docs/studies/best_zero_g_sieve.md",
-    "docs/why-we-differ.md",
-    "docs/studies/calibration_region.md",
-    "docs/studies/dip_30_60.md",
-)  # the pages with rendered blocks
 Z95 = 1.959964
 STEEP_DEG = 75  # the open residual: 1800 particles at 75-90 deg (docs/why-we-differ.md)
+
+
+def pages(root: Path = Path(".")) -> list[Path]:
+    """The pages with rendered blocks: README.md and every docs page holding a marker."""
+    candidates = [root / "README.md", *sorted((root / "docs").rglob("*.md"))]
+    return [p for p in candidates if p.is_file() and "<!-- archive:" in p.read_text()]
 
 
 class Tables:
