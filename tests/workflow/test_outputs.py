@@ -115,7 +115,7 @@ def test_everything_is_remade_from_the_archive_without_a_simulation(archived, tm
     plan = snakemake(elsewhere, "-n", "all", "studies", "--config", f"from_archive={archived}")
     assert plan.returncode == 0, plan.stdout + plan.stderr
     jobs = dict(re.findall(r"^(\w+)\s+(\d+)$", plan.stdout, re.M))
-    assert "unpack_cube" in jobs and "space_figure" in jobs
+    assert "unpack_archive" in jobs and "space_figure" in jobs
     assert not set(jobs) & set(SIMULATION_RULES), jobs
     run = snakemake(
         elsewhere, "-j2", "all", "docs", "studies", "--config", f"from_archive={archived}"

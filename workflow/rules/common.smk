@@ -529,6 +529,18 @@ def archived_study(name):
     return bool(FROM_ARCHIVE) and name in archive.study_names(FROM_ARCHIVE)
 
 
+def archive_unpacked():
+    """What rule unpack_archive unpacks: the archive's cubes and studies' files
+    (archive.unpacked_members) but those a study's own unpack rule takes (its module's outputs)."""
+    own = {
+        study_file(n, f)
+        for n in own_rule_studies()
+        if archived_study(n)
+        for f in study_of(n).module.OUTPUTS.values()
+    }
+    return [m for m in archive.unpacked_members(FROM_ARCHIVE) if m not in own]
+
+
 def study_problems():
     """The study files that cannot be used, by name: one line each (their targets then match
     no rule, so that the other studies and the baseline run)."""

@@ -37,31 +37,28 @@ ARCHIVE = os.path.join(
 
 if FROM_ARCHIVE:
 
-    rule unpack_cube:
-        """A cube of the archive named by from_archive, unpacked in place of running its stage."""
+    rule unpack_archive:
+        """The cubes and the studies' files of the archive named by from_archive, unpacked in
+        one job in place of running their stages and cases."""
         localrule: True
         input:
             FROM_ARCHIVE,
         output:
-            "results/cubes/{cube}.nc",
+            archive_unpacked(),
         log:
-            "results/logs/report/unpack_{cube}.log",
-        wildcard_constraints:
-            cube="|".join(
-                re.escape(n[len("results/cubes/") : -3]) for n in archive.cube_names(FROM_ARCHIVE)
-            ),
+            "results/logs/report/unpack_archive.log",
         params:
             action="unpack",
         script:
             "../scripts/report.py"
 
-    ruleorder: unpack_cube > drop_test_cube
-    ruleorder: unpack_cube > preliminary_cube
-    ruleorder: unpack_cube > preliminary_snapshot
-    ruleorder: unpack_cube > calibration_cube
-    ruleorder: unpack_cube > tube_cube
-    ruleorder: unpack_cube > space_cube
-    ruleorder: unpack_cube > space_snapshot
+    ruleorder: unpack_archive > drop_test_cube
+    ruleorder: unpack_archive > preliminary_cube
+    ruleorder: unpack_archive > preliminary_snapshot
+    ruleorder: unpack_archive > calibration_cube
+    ruleorder: unpack_archive > tube_cube
+    ruleorder: unpack_archive > space_cube
+    ruleorder: unpack_archive > space_snapshot
 
 
 rule reproduction_summary:

@@ -4,27 +4,10 @@
 # another study) are the same folders, computed once.
 if FROM_ARCHIVE:
 
-    rule unpack_study_file:
-        """A study's cube or cost table from the archive named by from_archive."""
-        localrule: True
-        input:
-            FROM_ARCHIVE,
-        output:
-            "results/studies/{study}/{file}",
-        log:
-            "results/logs/studies/{study}/unpack_{file}.log",
-        wildcard_constraints:
-            study="|".join(re.escape(n) for n in archive.study_names(FROM_ARCHIVE)),
-            file=r"cubes/\w+\.nc|study_cost\.csv|rounds/\w+\.csv",
-        params:
-            action="unpack",
-        script:
-            "../scripts/report.py"
-
-    ruleorder: unpack_study_file > study_cube
-    ruleorder: unpack_study_file > study_added_cost
-    ruleorder: unpack_study_file > optimise_proposals
-    ruleorder: unpack_study_file > optimise_results
+    ruleorder: unpack_archive > study_cube
+    ruleorder: unpack_archive > study_added_cost
+    ruleorder: unpack_archive > optimise_proposals
+    ruleorder: unpack_archive > optimise_results
 
 
 rule study_cube:

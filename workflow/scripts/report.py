@@ -43,8 +43,7 @@ def make_archive():
 def unpack():
     from sievedem.outputs import archive
 
-    for path in job.output:  # each the member of the same name
-        archive.extract(job.input[0], path, path)
+    archive.extract_many(job.input[0], list(job.output))  # each the member of its name
 
 
 def study_cost():

@@ -7,6 +7,7 @@ import functools
 import gzip
 import hashlib
 import io
+import re
 import tarfile
 import tempfile
 import zlib
@@ -340,6 +341,32 @@ def extract(path, name: str, dest) -> None:
     data = members[name]
     with atomic_path(dest) as tmp:
         Path(tmp).write_bytes(data)
+
+
+def extract_many(path, names: list[str]) -> None:
+    """Members of the archive, each to the path of its own name (atomically), from one read
+    of it: a from_archive run's cubes and study files in one job, not one read apiece."""
+    members = sievedem_members(path, checked=False)  # the members read are checked
+    missing = [n for n in names if n not in members]
+    if missing:
+        raise ArchiveError(path, f"no {missing[0]} in it")
+    check_sums(path, members, names)
+    for name in names:
+        with atomic_path(name) as tmp:
+            Path(tmp).write_bytes(members[name])
+
+
+# What a from_archive run unpacks in place of running a stage or a study's cases: the cubes,
+# and each study's cubes, cost table and rounds' tables.
+_UNPACKED = re.compile(
+    r"results/cubes/[^/{}]+\.nc"  # no braces: an output name, not a wildcard
+    r"|results/studies/[^/{}]+/(cubes/\w+\.nc|study_cost\.csv|rounds/\w+\.csv)"
+)
+
+
+def unpacked_members(path) -> list[str]:
+    """The archive's members a from_archive run unpacks (`_UNPACKED`)."""
+    return sorted(n for n in sievedem_members(path) if _UNPACKED.fullmatch(n))
 
 
 def study_names(path) -> list[str]:
