@@ -38,8 +38,7 @@ ARCHIVE = os.path.join(
 if FROM_ARCHIVE:
 
     rule unpack_archive:
-        """The cubes and the studies' files of the archive named by from_archive, unpacked in
-        one job in place of running their stages and cases."""
+        """The from_archive archive's cubes and study files, all unpacked in one job."""
         localrule: True
         input:
             FROM_ARCHIVE,
