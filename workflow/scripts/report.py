@@ -43,7 +43,7 @@ def make_archive():
 def unpack():
     from sievedem.outputs import archive
 
-    archive.extract_many(job.input[0], list(job.output))  # each the member of its name
+    archive.extract_many(job.input[0], {path: path for path in job.output})  # same names
 
 
 def study_cost():

@@ -334,25 +334,19 @@ def config_of(path) -> dict:
 
 def extract(path, name: str, dest) -> None:
     """One member of the archive to `dest` (atomically)."""
-    members = sievedem_members(path, checked=False)  # the one member read is checked
-    if name not in members:
-        raise ArchiveError(path, f"no {name} in it")
-    check_sums(path, members, [name])
-    data = members[name]
-    with atomic_path(dest) as tmp:
-        Path(tmp).write_bytes(data)
+    extract_many(path, {name: dest})
 
 
-def extract_many(path, names: list[str]) -> None:
-    """Members of the archive, each to the path of its own name (atomically), from one read
+def extract_many(path, targets: dict) -> None:
+    """Members of the archive (name -> destination), each written atomically, from one read
     of it: a from_archive run's cubes and study files in one job, not one read apiece."""
     members = sievedem_members(path, checked=False)  # the members read are checked
-    missing = [n for n in names if n not in members]
+    missing = [n for n in targets if n not in members]
     if missing:
         raise ArchiveError(path, f"no {missing[0]} in it")
-    check_sums(path, members, names)
-    for name in names:
-        with atomic_path(name) as tmp:
+    check_sums(path, members, list(targets))
+    for name, dest in targets.items():
+        with atomic_path(dest) as tmp:
             Path(tmp).write_bytes(members[name])
 
 
@@ -373,13 +367,6 @@ def study_names(path) -> list[str]:
     """The studies an archive holds (results/studies/<name>/...)."""
     return sorted(
         {n.split("/")[2] for n in sievedem_members(path) if n.startswith("results/studies/")}
-    )
-
-
-def cube_names(path) -> list[str]:
-    """The archive's cubes (results/cubes/<name>.nc)."""
-    return sorted(
-        n for n in sievedem_members(path) if n.startswith("results/cubes/") and n.endswith(".nc")
     )
 
 

@@ -244,6 +244,11 @@ def published_run(t: Tables) -> str:
     )
 
 
+def _counts(rows: pd.DataFrame, pct: str, n: str) -> tuple[int, int]:
+    """(count, total) pooled over `rows` from a percentage column and its sample size."""
+    return int((rows[pct] * rows[n] / 100).round().sum()), int(rows[n].sum())
+
+
 def where_we_differ(t: Tables) -> str:
     """The open residual in numbers: the grid at 1800 particles and steep strokes, Table 18's
     cells outside our interval, and the iron ore's screened count in the space case."""
@@ -260,8 +265,8 @@ def where_we_differ(t: Tables) -> str:
     outside = int((~t18.thesis_value.between(t18.ci_low, t18.ci_high)).sum())
     space = t("results/tables/table21_space.csv")
     ore = space[space.row == "iron_ore"]  # over the four sieves
-    screened = int((ore.screened_pct * ore.screened_n / 100).round().sum())
-    thesis = int((ore.thesis_pct * ore.thesis_n / 100).round().sum())
+    (screened, n), (thesis, thesis_n) = (_counts(ore, "screened_pct", "screened_n"),
+                                         _counts(ore, "thesis_pct", "thesis_n"))  # fmt: skip
     return (
         f"Where we still differ (in this archive): at 1800 particles and {STEEP_DEG}-90 deg the "
         f"grid passes too few (those {int(steep.sum())} cells "
@@ -269,9 +274,8 @@ def where_we_differ(t: Tables) -> str:
         f"{g.passed_diff_pp[~steep].abs().mean():.1f}; square flat 90 deg: "
         f"{square90.passed_pct:.0f}% against {square90.thesis_passed_pct:.0f}%); {outside} tube "
         f"cells at Table 10's pairs fall outside our 95% interval around the thesis's DEM. "
-        f"Meeting the plate mid-chamber, iron ore screens {screened} of "
-        f"{int(ore.screened_n.sum())} over the four sieves against the thesis's {thesis} of "
-        f"{int(ore.thesis_n.sum())} (docs/why-we-differ.md)."
+        f"Meeting the plate mid-chamber, iron ore screens {screened} of {n} over the four "
+        f"sieves against the thesis's {thesis} of {thesis_n} (docs/why-we-differ.md)."
     )
 
 
@@ -286,8 +290,10 @@ def goals_table(t: Tables) -> str:
     share = g.groupby("n_particles").first_contact_share_pct.mean()
     space = t("results/tables/table21_space.csv")
     ore = space[(space.row == "iron_ore") & space.sieve.isin(["square", "rectangular", "oval"])]
-    k, n = int((ore.screened_pct * ore.screened_n / 100).round().sum()), int(ore.screened_n.sum())
-    kt, nt = int((ore.thesis_pct * ore.thesis_n / 100).round().sum()), int(ore.thesis_n.sum())
+    (k, n), (kt, nt) = (
+        _counts(ore, "screened_pct", "screened_n"),
+        _counts(ore, "thesis_pct", "thesis_n"),
+    )
     p = fisher_exact([[k, n - k], [kt, nt - kt]])[1]
     low = "all too low" if (g.passed_diff_pp[steep] < 0).all() else "mean difference"
     rows = [
